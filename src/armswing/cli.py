@@ -1,0 +1,46 @@
+"""The ``armswing`` command: one subcommand per pipeline stage.
+
+Each stage lives in its own module with a ``main(argv: list[str]) -> int``; this dispatcher
+imports it lazily so ``armswing report`` does not pay for importing torch or MuJoCo.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+#: subcommand -> (module, one-line help)
+STAGES: dict[str, tuple[str, str]] = {
+    "train": ("armswing.agent.trainer", "train one ES-SAC run (mode x seed) -> policy.pt, learning_curve.parquet"),
+    "evaluate": ("armswing.analysis.evaluate", "roll out a returned policy on flat or rough terrain -> Parquet"),
+    "metrics": ("armswing.analysis.metrics", "steady-state gait metrics, gait-cycle series, learning curves"),
+    "stats": ("armswing.analysis.stats", "Tables 6-8, Kruskal-Wallis, eta^2_H, Mann-Whitney, bootstrap -> numbers.json"),
+    "figures": ("armswing.figures.paper_figures", "Figures 3 and 4 (PNG and PDF)"),
+    "report": ("armswing.report.build", "the HTML report beside the paper's numbers"),
+    "walk-check": ("armswing.analysis.walk_check", "does each returned policy walk? (measured rollouts)"),
+    "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),
+    "validate-config": ("armswing.config", "validate a config file against the schema"),
+}
+
+
+def _usage() -> str:
+    lines = ["usage: armswing <stage> [options]   (armswing <stage> --help for a stage's options)", "", "stages:"]
+    lines += [f"  {name:<16} {help_}" for name, (_, help_) in STAGES.items()]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(_usage())
+        return 0
+    stage, rest = argv[0], argv[1:]
+    if stage not in STAGES:
+        print(f"armswing: unknown stage {stage!r}; allowed: {', '.join(STAGES)}", file=sys.stderr)
+        return 2
+    module = importlib.import_module(STAGES[stage][0])
+    return int(module.main(rest) or 0)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,88 @@
+"""Typed access to the armswing configuration.
+
+``load_config(path)`` reads a YAML file, fills every default declared in
+``schemas/config.schema.yaml`` and validates it, so a misspelled key, an unknown arm mode or a
+negative seed fails before any work starts, with a message naming the key and the allowed values.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+SCHEMA_RESOURCE = "schemas/config.schema.yaml"
+
+
+class ConfigError(ValueError):
+    """A config file that does not match the schema; the message names the offending key."""
+
+
+def load_schema() -> dict[str, Any]:
+    text = resources.files("armswing").joinpath(SCHEMA_RESOURCE).read_text()
+    return yaml.safe_load(text)
+
+
+def _extend_with_default(validator_class):
+    validate_properties = validator_class.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for prop, subschema in properties.items():
+                if "default" in subschema and prop not in instance:
+                    instance[prop] = copy.deepcopy(subschema["default"])
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return jsonschema.validators.extend(validator_class, {"properties": set_defaults})
+
+
+_DefaultFillingValidator = _extend_with_default(jsonschema.Draft202012Validator)
+
+
+def _describe(error: jsonschema.ValidationError) -> str:
+    key = ".".join(str(p) for p in error.absolute_path) or "<top level>"
+    if error.validator == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        return f"config key {key}: {error.message}; allowed keys: {', '.join(allowed)}"
+    if error.validator == "enum":
+        return f"config key {key}: {error.instance!r} is not allowed; allowed values: {error.validator_value}"
+    return f"config key {key}: {error.message}"
+
+
+def validate_config(config: dict[str, Any]) -> dict[str, Any]:
+    """Fill defaults into a copy of ``config`` and validate it; raise ConfigError naming the key."""
+    config = copy.deepcopy(config) if config is not None else {}
+    validator = _DefaultFillingValidator(load_schema())
+    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
+    if errors:
+        raise ConfigError("; ".join(_describe(e) for e in errors))
+    return config
+
+
+def load_config(path: str | Path) -> dict[str, Any]:
+    """Read, default-fill and validate a YAML config file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file {str(path)!r} does not exist")
+    with path.open() as fh:
+        raw = yaml.safe_load(fh) or {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"config file {str(path)!r} must hold a mapping at the top level")
+    return validate_config(raw)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="armswing validate-config", description=__doc__)
+    parser.add_argument("--config", required=True)
+    args = parser.parse_args(argv)
+    try:
+        load_config(args.config)
+    except ConfigError as exc:
+        parser.exit(2, f"armswing: invalid config: {exc}\n")
+    print(f"{args.config}: valid")
+    return 0
