@@ -1,0 +1,215 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: "https://armswing.invalid/schemas/config.schema.yaml"
+title: armswing pipeline configuration
+description: >
+  The contract of config.yaml. Every key has a `default` equal to its value in the top-level
+  config.yaml (the 2-core overnight budget); armswing.config.load_config and the Snakefile
+  (snakemake.utils.validate) fill missing keys from these defaults and reject unknown keys,
+  values outside the closed sets and out-of-range numbers. Also reachable as
+  workflow/schemas/config.schema.yaml (a symlink).
+type: object
+additionalProperties: false
+
+$defs:
+  arm_mode:
+    type: string
+    enum: [normal, anti_normal, fixed]
+  nonneg_int:
+    type: integer
+    minimum: 0
+  pos_int:
+    type: integer
+    minimum: 1
+  pos_number:
+    type: number
+    exclusiveMinimum: 0
+  nonneg_number:
+    type: number
+    minimum: 0
+  weight:
+    type: number
+    description: a reward weight (any sign; Table 2 gives costs as negative weights)
+  probability:
+    type: number
+    exclusiveMinimum: 0
+    exclusiveMaximum: 1
+
+properties:
+  modes:
+    description: arm configurations to train and evaluate (§4, Table 5)
+    type: array
+    items: {$ref: "#/$defs/arm_mode"}
+    minItems: 1
+    uniqueItems: true
+    default: [normal, anti_normal, fixed]
+  seeds:
+    description: training seeds per mode (§3.5)
+    type: array
+    items: {$ref: "#/$defs/nonneg_int"}
+    minItems: 1
+    uniqueItems: true
+    default: [0, 1, 2, 3, 4]
+  terrain_seeds:
+    description: rough-terrain realisations, evaluated as rough0..rough{n-1} (§4, Table 8)
+    type: array
+    items: {$ref: "#/$defs/nonneg_int"}
+    minItems: 1
+    uniqueItems: true
+    default: [0, 1, 2, 3, 4]
+
+  env:
+    description: constructor keywords of armswing/Walker-v0 (arm_mode, terrain, terrain_seed come from wildcards)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      control_dt_s: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.025}
+      physics_dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.005}
+      action_mode: {type: string, enum: [torque, setpoint], default: setpoint}
+      torque_limit_nm: {$ref: "#/$defs/pos_number", default: 100.0}
+      setpoint_stiffness_nm_per_rad: {$ref: "#/$defs/nonneg_number", default: 80.0}
+      setpoint_damping_nms_per_rad: {$ref: "#/$defs/nonneg_number", default: 1.0}
+      power_penalty: {type: string, enum: [signed, absolute], default: signed}
+      duration_reward: {type: number, default: 0.025}
+      duration_reward_weight: {$ref: "#/$defs/weight", default: 1.0}
+      forward_reward_weight: {$ref: "#/$defs/weight", default: 2.0}
+      lateral_penalty_weight: {$ref: "#/$defs/weight", default: -5.0}
+      vertical_penalty_weight: {$ref: "#/$defs/weight", default: -10.0}
+      power_penalty_weight: {$ref: "#/$defs/weight", default: -0.0005}
+      arm_antiphase_weight: {$ref: "#/$defs/weight", default: 1.0}
+      arm_symmetry_weight: {$ref: "#/$defs/weight", default: -1.0}
+      min_dz_m: {type: number, maximum: 0, default: -0.5}
+      max_abs_x_m: {$ref: "#/$defs/pos_number", default: 1.5}
+      max_tilt_rad: {type: number, exclusiveMinimum: 0, maximum: 3.1416, default: 0.5236}
+      no_progress_window_s: {$ref: "#/$defs/nonneg_number", default: 2.0}
+      no_progress_min_m: {$ref: "#/$defs/nonneg_number", default: 0.5}
+      track_length_m: {$ref: "#/$defs/pos_number", default: 50.0}
+      reset_noise_scale: {$ref: "#/$defs/nonneg_number", default: 0.01}
+      torso_world_damping: {$ref: "#/$defs/nonneg_number", default: 0.0}
+      terrain_rms_height_m: {$ref: "#/$defs/nonneg_number", default: 0.02}
+      terrain_correlation_length_m: {$ref: "#/$defs/pos_number", default: 1.0}
+      terrain_feature_density_per_m2: {$ref: "#/$defs/nonneg_number", default: 0.2}
+      terrain_feature_height_m: {$ref: "#/$defs/nonneg_number", default: 0.03}
+      terrain_feature_radius_m: {$ref: "#/$defs/pos_number", default: 0.3}
+      terrain_resolution_m: {$ref: "#/$defs/pos_number", default: 0.05}
+
+  agent:
+    description: SAC agent and networks (§3.2–3.3, Table 4)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      algorithm: {type: string, enum: [es_sac, sac, es], default: es_sac}
+      network: {type: string, enum: [lstm, mlp], default: mlp}
+      hidden_size: {$ref: "#/$defs/pos_int", default: 256}
+      lstm_hidden_size: {$ref: "#/$defs/pos_int", default: 256}
+      sequence_length: {$ref: "#/$defs/pos_int", default: 8}
+      burn_in: {$ref: "#/$defs/nonneg_int", default: 4}
+      gamma: {type: number, minimum: 0, maximum: 1, default: 0.99}
+      batch_size: {$ref: "#/$defs/pos_int", default: 256}
+      replay_size: {$ref: "#/$defs/pos_int", default: 1000000}
+      polyak_tau: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.005}
+      warm_start_steps: {$ref: "#/$defs/nonneg_int", default: 1024}
+      epochs_per_update: {$ref: "#/$defs/pos_int", default: 2}
+      actor_lr: {$ref: "#/$defs/pos_number", default: 1.0e-4}
+      critic_lr: {$ref: "#/$defs/pos_number", default: 5.0e-4}
+      alpha_lr: {$ref: "#/$defs/pos_number", default: 3.0e-4}
+      grad_clip_norm: {$ref: "#/$defs/pos_number", default: 1.0}
+      weight_decay: {$ref: "#/$defs/nonneg_number", default: 1.0e-5}
+      initial_alpha: {$ref: "#/$defs/pos_number", default: 0.2}
+      target_entropy_per_action: {type: number, default: -1.0}
+      log_std_min: {type: number, default: -5.0}
+      log_std_max: {type: number, default: 2.0}
+      obs_normalization: {type: string, enum: [running, none], default: running}
+
+  es:
+    description: evolution strategy (§3.1, §4)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      population_size: {type: integer, minimum: 2, default: 24}
+      elite_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+      sigma_init: {$ref: "#/$defs/nonneg_number", default: 0.25}
+      sigma_final: {$ref: "#/$defs/nonneg_number", default: 0.02}
+      sigma_schedule: {type: string, enum: [linear, exponential], default: exponential}
+      sigma_scale: {type: string, enum: [absolute, relative], default: relative}
+      elite_weighting: {type: string, enum: [log_rank, uniform], default: log_rank}
+      evaluations_per_individual: {$ref: "#/$defs/pos_int", default: 1}
+      train_epochs: {$ref: "#/$defs/nonneg_int", default: 50}
+      update_scheme: {type: string, enum: [matlab, cem_rl], default: matlab}
+
+  train:
+    description: training budget and bookkeeping
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      generations: {$ref: "#/$defs/pos_int", default: 200}
+      max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
+      checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
+      torch_threads: {$ref: "#/$defs/pos_int", default: 1}
+
+  evaluate:
+    description: evaluation rollouts of the returned policies
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      horizon_s: {$ref: "#/$defs/pos_number", default: 20.0}
+      deterministic: {type: boolean, default: true}
+
+  metrics:
+    description: gait metrics from the evaluation rollouts
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      steady_state_skip_s: {$ref: "#/$defs/nonneg_number", default: 2.0}
+      gait_cycle_points: {type: integer, minimum: 2, default: 101}
+      phase_portrait_max_samples: {$ref: "#/$defs/pos_int", default: 4000}
+
+  stats:
+    description: statistics for Tables 6–8
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      bootstrap_resamples: {$ref: "#/$defs/pos_int", default: 2000}
+      bootstrap_seed: {$ref: "#/$defs/nonneg_int", default: 0}
+      confidence_level: {$ref: "#/$defs/probability", default: 0.95}
+      pairwise_correction: {type: string, enum: [holm, bonferroni, none], default: holm}
+      alpha: {$ref: "#/$defs/probability", default: 0.05}
+
+  tune:
+    description: Bayesian optimisation of batch size and learning rates (§3.5, Eq 3.9)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_trials: {$ref: "#/$defs/pos_int", default: 12}
+      n_startup_trials: {$ref: "#/$defs/nonneg_int", default: 4}
+      sampler_seed: {$ref: "#/$defs/nonneg_int", default: 0}
+      generations: {$ref: "#/$defs/pos_int", default: 20}
+      mode: {$ref: "#/$defs/arm_mode", default: normal}
+      batch_size:
+        description: "[low, high] search range"
+        type: array
+        prefixItems: [{$ref: "#/$defs/pos_int"}, {$ref: "#/$defs/pos_int"}]
+        items: false
+        minItems: 2
+        default: [64, 512]
+      actor_lr:
+        description: "[low, high] search range (log scale)"
+        type: array
+        prefixItems: [{$ref: "#/$defs/pos_number"}, {$ref: "#/$defs/pos_number"}]
+        items: false
+        minItems: 2
+        default: [1.0e-5, 1.0e-3]
+      critic_lr:
+        description: "[low, high] search range (log scale)"
+        type: array
+        prefixItems: [{$ref: "#/$defs/pos_number"}, {$ref: "#/$defs/pos_number"}]
+        items: false
+        minItems: 2
+        default: [5.0e-5, 5.0e-3]

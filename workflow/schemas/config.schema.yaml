@@ -1,0 +1,1 @@
+../../src/armswing/schemas/config.schema.yaml
