@@ -1,0 +1,243 @@
+"""Does each returned policy walk? Measured rollouts, never a claim without one (issue 4).
+
+``armswing walk-check --config FILE --train-dir results/train --out-dir results/walk_check``
+loads every ``{train_dir}/{mode}/seed{seed}/policy.pt`` the config names, rolls each one out
+deterministically (mean action) and prints, per mode and seed:
+
+- flat ground, ``walk_check.flat_horizon_s`` (20 s = 800 control steps): fell?, mean forward
+  speed V_y = Δy / T, mean |X|, heel strikes per second (step frequency), the fraction of
+  consecutive heel strikes that alternate feet, and the shoulder–hip correlations that say whether
+  the arms do what the mode asks (Eq 3.7's sign convention: forward-positive hip = −θ_hip);
+- rough terrain, for each terrain seed: did the policy cover ``rough_distance_m`` (20 m) without a
+  fall?
+
+It writes ``walk_check.csv`` (one row per policy × terrain), ``summary.json`` (the criteria of
+issue 4, each with its measured value and pass/fail) and side-view gait filmstrips
+``filmstrip_{mode}.png`` for the first seed of each mode (rendered in a child process from saved
+states: rendering beside torch in one process has segfaulted on these machines).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from armswing.config import load_config
+
+#: issue 4's criteria (flat speed per mode, lateral bound, rough success fraction, seeds that must pass)
+MIN_SPEED_MPS = {"normal": 1.0, "anti_normal": 1.0, "fixed": 0.8}
+MAX_MEAN_ABS_X_M = 0.5
+MIN_ROUGH_SUCCESS_FRACTION = 0.6
+MIN_PASSING_SEEDS = 4
+MIN_ALTERNATION = 0.8
+FLAT_HORIZON_S = 20.0
+ROUGH_DISTANCE_M = 20.0
+ROUGH_MAX_S = 60.0
+
+
+@dataclass
+class Rollout:
+    mode: str
+    seed: int
+    terrain: str
+    steps: int
+    duration_s: float
+    fell: bool
+    termination_reason: str
+    distance_m: float
+    mean_vy_mps: float
+    mean_abs_x_m: float
+    step_frequency_hz: float
+    alternation: float
+    corr_rs_contra_hip: float
+    corr_rs_ipsi_hip: float
+    shoulder_range_rad: float
+
+
+def heel_strikes(contact: np.ndarray) -> np.ndarray:
+    """Indices where a boolean contact series rises (swing → stance)."""
+    c = np.asarray(contact, dtype=bool)
+    return np.flatnonzero(c[1:] & ~c[:-1]) + 1
+
+
+def alternation_fraction(right: np.ndarray, left: np.ndarray) -> float:
+    """Fraction of consecutive heel strikes made by alternating feet (1.0 = perfect R-L-R-L)."""
+    events = sorted([(i, "R") for i in heel_strikes(right)] + [(i, "L") for i in heel_strikes(left)])
+    if len(events) < 2:
+        return 0.0
+    feet = [f for _, f in events]
+    return float(np.mean([a != b for a, b in zip(feet[:-1], feet[1:], strict=False)]))
+
+
+def _corr(a: np.ndarray, b: np.ndarray) -> float:
+    if len(a) < 3 or np.std(a) < 1e-9 or np.std(b) < 1e-9:
+        return float("nan")
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int, env_kwargs: dict,
+                   horizon_s: float, stop_at_y_m: float | None = None, record_states: bool = False):
+    """Roll out ``policy`` deterministically; return a Rollout and (optionally) the qpos history."""
+    import gymnasium as gym
+
+    import armswing  # noqa: F401  (registers the env)
+
+    kwargs = dict(env_kwargs)
+    dt = float(kwargs.get("control_dt_s", 0.025))
+    max_steps = int(round(horizon_s / dt))
+    env = gym.make("armswing/Walker-v0", arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
+                   max_episode_steps=max_steps, **kwargs)
+    obs, info = env.reset(seed=seed)
+    policy.reset()
+    joints = list(env.unwrapped.joint_names)
+    ys, xs, q, cr, cl, states = [], [], [], [], [], []
+    fell, reason, steps = False, "", 0
+    y0 = float(env.unwrapped.data.qpos[1])
+    for _ in range(max_steps):
+        action = policy.act(obs)
+        obs, _, terminated, truncated, info = env.step(action)
+        steps += 1
+        pos = info["torso_pos_m"]
+        xs.append(pos[0])
+        ys.append(pos[1])
+        q.append(np.asarray(info["joint_angle_rad"], dtype=float))
+        cr.append(bool(info["foot_contact"][0]))
+        cl.append(bool(info["foot_contact"][1]))
+        if record_states:
+            states.append(np.array(env.unwrapped.data.qpos, dtype=float))
+        if terminated or truncated:
+            fell = bool(info.get("fell", False)) or (terminated and info.get("termination_reason") != "track_end")
+            reason = str(info.get("termination_reason", "")) if terminated else ""
+            break
+        if stop_at_y_m is not None and pos[1] - y0 >= stop_at_y_m:
+            break
+    env.close()
+    q = np.array(q)
+    duration = steps * dt
+    distance = (ys[-1] - y0) if ys else 0.0
+    strikes = len(heel_strikes(np.array(cr))) + len(heel_strikes(np.array(cl)))
+    col = {name: i for i, name in enumerate(joints)}
+    corr_contra = corr_ipsi = float("nan")
+    shoulder_range = 0.0
+    if "right_shoulder" in col:
+        rs = q[:, col["right_shoulder"]]
+        # Eq 3.7 sign convention: a hip's forward swing is −θ_hip (hip flexion is negative, §2 range −90…30°).
+        corr_contra = _corr(rs, -q[:, col["left_hip"]])
+        corr_ipsi = _corr(rs, -q[:, col["right_hip"]])
+        shoulder_range = float(np.ptp(q[:, [col["right_shoulder"], col["left_shoulder"]]], axis=0).max())
+    result = Rollout(
+        mode=mode, seed=seed, terrain=terrain if terrain == "flat" else f"rough{terrain_seed}",
+        steps=steps, duration_s=duration, fell=fell, termination_reason=reason, distance_m=float(distance),
+        mean_vy_mps=float(distance / duration) if duration > 0 else 0.0,
+        mean_abs_x_m=float(np.mean(np.abs(xs))) if xs else float("nan"),
+        step_frequency_hz=float(strikes / duration) if duration > 0 else 0.0,
+        alternation=alternation_fraction(np.array(cr), np.array(cl)),
+        corr_rs_contra_hip=corr_contra, corr_rs_ipsi_hip=corr_ipsi, shoulder_range_rad=shoulder_range,
+    )
+    return result, (np.array(states) if record_states else None)
+
+
+def flat_passes(r: Rollout) -> bool:
+    """Issue 4's flat criterion for one policy: no fall, speed, lateral bound, an alternating gait."""
+    arms_ok = True
+    if r.mode == "normal":
+        arms_ok = r.corr_rs_contra_hip > 0
+    elif r.mode == "anti_normal":
+        arms_ok = r.corr_rs_ipsi_hip > 0
+    return (not r.fell and r.duration_s >= FLAT_HORIZON_S - 1e-6 and r.mean_vy_mps >= MIN_SPEED_MPS[r.mode]
+            and r.mean_abs_x_m <= MAX_MEAN_ABS_X_M and r.alternation >= MIN_ALTERNATION and arms_ok)
+
+
+def summarise(rows: list[Rollout], modes: list[str]) -> dict:
+    df = pd.DataFrame([asdict(r) for r in rows])
+    out: dict = {"criteria": {"min_speed_mps": MIN_SPEED_MPS, "max_mean_abs_x_m": MAX_MEAN_ABS_X_M,
+                              "min_alternation": MIN_ALTERNATION, "min_passing_seeds": MIN_PASSING_SEEDS,
+                              "min_rough_success_fraction": MIN_ROUGH_SUCCESS_FRACTION},
+                 "modes": {}}
+    for mode in modes:
+        flat = [r for r in rows if r.mode == mode and r.terrain == "flat"]
+        passing = [r.seed for r in flat if flat_passes(r)]
+        out["modes"][mode] = {
+            "flat_passing_seeds": passing,
+            "flat_pass": len(passing) >= min(MIN_PASSING_SEEDS, len(flat)) and len(flat) > 0,
+            "median_vy_mps": float(np.median([r.mean_vy_mps for r in flat])) if flat else float("nan"),
+            "median_step_frequency_hz": float(np.median([r.step_frequency_hz for r in flat])) if flat else float("nan"),
+        }
+    rough = df[df.terrain != "flat"] if len(df) else df
+    if len(rough):
+        success = (~rough.fell) & (rough.distance_m >= ROUGH_DISTANCE_M - 1e-6)
+        out["rough_success_fraction"] = float(success.mean())
+    else:
+        out["rough_success_fraction"] = float("nan")
+    out["rough_pass"] = bool(out["rough_success_fraction"] >= MIN_ROUGH_SUCCESS_FRACTION)
+    out["all_pass"] = bool(all(m["flat_pass"] for m in out["modes"].values()) and out["rough_pass"])
+    return out
+
+
+def render_filmstrip(states: np.ndarray, mode: str, env_kwargs: dict, out_png: Path, every_s: float = 0.15,
+                     n_frames: int = 8) -> None:
+    """Render a side-view filmstrip from saved qpos states in a child process."""
+    with tempfile.TemporaryDirectory() as tmp:
+        npz = Path(tmp) / "states.npz"
+        np.savez(npz, qpos=states)
+        cmd = [sys.executable, "-m", "armswing.analysis.filmstrip", "--states", str(npz), "--mode", mode,
+               "--env-kwargs", json.dumps(env_kwargs), "--every-s", str(every_s), "--frames", str(n_frames),
+               "--out", str(out_png)]
+        subprocess.run(cmd, check=True, env={**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")})
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="armswing walk-check", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", required=True)
+    parser.add_argument("--train-dir", required=True, type=Path)
+    parser.add_argument("--out-dir", required=True, type=Path)
+    parser.add_argument("--no-filmstrip", action="store_true", help="skip the rendered filmstrips")
+    args = parser.parse_args(argv)
+    from armswing.agent.policy import load_policy
+
+    config = load_config(args.config)
+    env_kwargs = dict(config["env"])
+    rows: list[Rollout] = []
+    film_states: dict[str, np.ndarray] = {}
+    for mode in config["modes"]:
+        for seed in config["seeds"]:
+            path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
+            if not path.is_file():
+                raise FileNotFoundError(f"--train-dir: no policy at {path} (train {mode} seed {seed} first)")
+            policy = load_policy(path)
+            r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, FLAT_HORIZON_S,
+                                       record_states=(seed == config["seeds"][0]))
+            rows.append(r)
+            if states is not None:
+                film_states[mode] = states
+            for ts in config["terrain_seeds"]:
+                rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, ROUGH_MAX_S,
+                                       stop_at_y_m=ROUGH_DISTANCE_M)
+                rows.append(rr)
+            print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
+                  f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
+                  f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
+                  f"flat_pass={flat_passes(r)}", flush=True)
+    summary = summarise(rows, config["modes"])
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    df = pd.DataFrame([asdict(r) for r in rows])
+    df.to_csv(args.out_dir / "walk_check.csv", index=False)
+    (args.out_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    with pd.option_context("display.width", 200, "display.max_columns", 20):
+        print(df.groupby(["mode", "terrain"])[["fell", "mean_vy_mps", "mean_abs_x_m", "distance_m",
+                                                "step_frequency_hz", "alternation"]].mean().round(3))
+    print(json.dumps(summary, indent=2))
+    if not args.no_filmstrip:
+        for mode, states in film_states.items():
+            render_filmstrip(states, mode, env_kwargs, args.out_dir / f"filmstrip_{mode}.png")
+    return 0
