@@ -1,0 +1,291 @@
+"""Steady-state gait metrics, gait-cycle series and phase-portrait samples from evaluation rollouts.
+
+``armswing metrics --config FILE --eval FILE... --curves FILE... --out-dir DIR`` writes
+``gait_metrics.parquet`` (one row per rollout), ``gait_cycle.parquet`` (right-foot strides resampled
+to 0–100 %), ``phase_portraits.parquet`` (stride-aligned joint angle/velocity samples, Figure 4) and
+``learning_curves.parquet`` (every run's learning curve with mode and seed columns).
+
+The metric definitions are the paper's (§3.4 end, §4, Tables 7–8, Figure 3 caption), computed over
+the steady-state window ``t_s >= metrics.steady_state_skip_s``:
+
+* V_y = mean v_y; |V_x| = mean |v_x|; |X| = mean |x|; dz = mean (z − z_0), z_0 the torso height at
+  reset (deviation A4);
+* |P| = mean over steps of Σ_j |τ_j θ̇_j|; |τ| = mean of Σ_j |τ_j|; |P|/V_y and |τ|/V_y;
+* E = ∫|P| dt (trapezoid over the window), Δy = y(end) − y(start) of the window;
+  W_step = E / steps, W_dist = E / Δy, CoT = E / (m g Δy).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from armswing.analysis.schema import (
+    CYCLE_QUANTITIES,
+    GAIT_CYCLE,
+    GAIT_METRIC_COLUMNS,
+    GAIT_METRICS,
+    LEARNING_CURVE,
+    LEARNING_CURVES,
+    PHASE_PORTRAITS,
+    Schema,
+    read_metadata,
+    read_parquet,
+    validate_frame,
+    write_parquet,
+)
+
+GRAVITY_MPS2 = 9.81
+
+
+def heel_strikes(contact: np.ndarray) -> np.ndarray:
+    """Indices of heel strikes: rising edges (False -> True) of a foot's contact flag.
+
+    A foot already on the ground at index 0 is not a strike.
+    """
+    c = np.asarray(contact, dtype=bool)
+    return np.flatnonzero(c[1:] & ~c[:-1]) + 1
+
+
+def total_abs_power_w(df: pd.DataFrame, joints: list[str]) -> np.ndarray:
+    """Σ_j |τ_j θ̇_j| per row (W), from the signed per-joint power columns."""
+    return np.abs(df[[f"power_{j}_w" for j in joints]].to_numpy()).sum(axis=1)
+
+
+def total_abs_torque_nm(df: pd.DataFrame, joints: list[str]) -> np.ndarray:
+    """Σ_j |τ_j| per row (N·m)."""
+    return np.abs(df[[f"tau_{j}_nm" for j in joints]].to_numpy()).sum(axis=1)
+
+
+def cost_of_transport(work_j: float, mass_kg: float, distance_m: float, g: float = GRAVITY_MPS2) -> float:
+    """Mechanical cost of transport CoT = ∫|P|dt / (m g Δy) (Figure 3(l)); dimensionless."""
+    if not distance_m or not np.isfinite(distance_m):
+        return float("nan")
+    return float(work_j / (mass_kg * g * distance_m))
+
+
+def _ratio(a: float, b: float) -> float:
+    return float(a / b) if b and np.isfinite(b) and np.isfinite(a) else float("nan")
+
+
+def window_mask(t_s: np.ndarray, skip_s: float) -> np.ndarray:
+    """Rows of the steady-state window: t_s >= skip_s (t_s is the time at the end of the step)."""
+    if skip_s < 0:
+        raise ValueError(f"metrics.steady_state_skip_s must be >= 0, got {skip_s}")
+    return np.asarray(t_s) >= skip_s - 1e-9
+
+
+def rollout_metrics(df: pd.DataFrame, meta: dict[str, Any], skip_s: float) -> dict[str, Any]:
+    """All per-rollout metrics (units in ``schema.GAIT_METRIC_COLUMNS``); NaN when the window is empty."""
+    joints = list(meta["joints"])
+    win = df.loc[window_mask(df["t_s"].to_numpy(), skip_s)].reset_index(drop=True)
+    out: dict[str, Any] = {name: float("nan") for name, _, _ in GAIT_METRIC_COLUMNS}
+    out["episode_return"] = float(df["reward"].sum())
+    out["duration_s"] = float(df["t_s"].iloc[-1]) if len(df) else 0.0
+    out["fell"] = bool(df["fell"].any())
+    out["window_s"] = 0.0
+    out["step_count"] = 0.0
+    if len(win) < 2:
+        return out
+    t = win["t_s"].to_numpy()
+    p_abs = total_abs_power_w(win, joints)
+    tau_abs = total_abs_torque_nm(win, joints)
+    out["window_s"] = float(t[-1] - t[0])
+    out["V_y"] = float(win["vy_mps"].mean())
+    out["abs_V_x"] = float(win["vx_mps"].abs().mean())
+    out["dz"] = float((win["z_m"] - float(meta["initial_z_m"])).mean())
+    out["abs_X"] = float(win["x_m"].abs().mean())
+    out["abs_P"] = float(p_abs.mean())
+    out["abs_tau"] = float(tau_abs.mean())
+    out["abs_P_per_V_y"] = _ratio(out["abs_P"], out["V_y"])
+    out["abs_tau_per_V_y"] = _ratio(out["abs_tau"], out["V_y"])
+    work_j = float(np.trapezoid(p_abs, t))
+    dy = float(win["y_m"].iloc[-1] - win["y_m"].iloc[0])
+    right = heel_strikes(win["contact_right"].to_numpy())
+    left = heel_strikes(win["contact_left"].to_numpy())
+    steps = len(right) + len(left)
+    out["step_count"] = float(steps)
+    out["W_step"] = _ratio(work_j, steps)
+    out["W_dist"] = _ratio(work_j, dy)
+    out["CoT"] = cost_of_transport(work_j, float(meta["total_mass_kg"]), dy)
+    out["cadence"] = _ratio(steps * 60.0, out["window_s"])
+    if len(right) >= 2:
+        out["stride_length"] = float(np.diff(win["y_m"].to_numpy()[right]).mean())
+    fm = win["free_moment_nm"].to_numpy()
+    out["free_moment_peak"] = float(np.abs(fm).max())
+    out["free_moment_rms"] = float(np.sqrt(np.mean(fm**2)))
+    out["angmom_z_range"] = float(np.ptp(win["angmom_z"].to_numpy()))
+    return out
+
+
+def _per_row_quantities(df: pd.DataFrame, meta: dict[str, Any]) -> dict[str, np.ndarray]:
+    joints = list(meta["joints"])
+    return {
+        "V_y": df["vy_mps"].to_numpy(),
+        "abs_V_x": df["vx_mps"].abs().to_numpy(),
+        "dz": df["z_m"].to_numpy() - float(meta["initial_z_m"]),
+        "abs_X": df["x_m"].abs().to_numpy(),
+        "abs_P": total_abs_power_w(df, joints),
+        "abs_tau": total_abs_torque_nm(df, joints),
+    }
+
+
+def right_strides(df: pd.DataFrame, skip_s: float) -> list[tuple[int, int]]:
+    """(start, end) row indices of complete right-foot strides (heel strike to next heel strike)
+    that start inside the steady-state window."""
+    hs = heel_strikes(df["contact_right"].to_numpy())
+    hs = hs[window_mask(df["t_s"].to_numpy()[hs], skip_s)] if len(hs) else hs
+    return list(zip(hs[:-1].tolist(), hs[1:].tolist(), strict=True))
+
+
+def gait_cycle_series(df: pd.DataFrame, meta: dict[str, Any], skip_s: float, n_points: int) -> pd.DataFrame:
+    """Mean over the rollout's right strides of each quantity resampled to ``n_points`` cycle % values."""
+    if n_points < 2:
+        raise ValueError(f"metrics.gait_cycle_points must be >= 2, got {n_points}")
+    strides = right_strides(df, skip_s)
+    pct = np.linspace(0.0, 100.0, n_points)
+    cols: dict[str, Any] = {"cycle_pct": pct, "n_strides": np.full(n_points, len(strides), dtype=np.int64)}
+    if not strides:
+        return pd.DataFrame(columns=list(cols) + list(CYCLE_QUANTITIES))
+    t = df["t_s"].to_numpy()
+    quantities = _per_row_quantities(df, meta)
+    for name in CYCLE_QUANTITIES:
+        curves = []
+        for a, b in strides:
+            phase = 100.0 * (t[a:b + 1] - t[a]) / (t[b] - t[a])
+            curves.append(np.interp(pct, phase, quantities[name][a:b + 1]))
+        cols[name] = np.mean(curves, axis=0)
+    return pd.DataFrame(cols)
+
+
+def phase_portrait_samples(df: pd.DataFrame, meta: dict[str, Any], skip_s: float) -> pd.DataFrame:
+    """Joint angle and velocity of every row inside complete right strides, aligned by cycle %."""
+    t = df["t_s"].to_numpy()
+    frames = []
+    for k, (a, b) in enumerate(right_strides(df, skip_s)):
+        phase = 100.0 * (t[a:b] - t[a]) / (t[b] - t[a])
+        for j in meta["joints"]:
+            frames.append(pd.DataFrame({
+                "joint": j, "stride": k, "cycle_pct": phase,
+                "angle_rad": df[f"q_{j}_rad"].to_numpy()[a:b],
+                "velocity_radps": df[f"qd_{j}_radps"].to_numpy()[a:b],
+            }))
+    if not frames:
+        return pd.DataFrame(columns=["joint", "stride", "cycle_pct", "angle_rad", "velocity_radps"])
+    return pd.concat(frames, ignore_index=True)
+
+
+def thin_samples(df: pd.DataFrame, max_samples: int, by: list[str]) -> pd.DataFrame:
+    """Keep at most ``max_samples`` evenly spaced rows per group (deterministic)."""
+    if max_samples < 1:
+        raise ValueError(f"metrics.phase_portrait_max_samples must be >= 1, got {max_samples}")
+    parts = []
+    for _, g in df.groupby(by, sort=False):
+        if len(g) > max_samples:
+            g = g.iloc[np.unique(np.linspace(0, len(g) - 1, max_samples).round().astype(int))]
+        parts.append(g)
+    return pd.concat(parts, ignore_index=True) if parts else df
+
+
+_RUN_RE = re.compile(r"(?P<mode>normal|anti_normal|fixed)[/\\]seed(?P<seed>\d+)")
+
+
+def read_learning_curve(path: str | Path) -> pd.DataFrame:
+    """One run's learning curve with ``mode`` and ``seed`` columns (from metadata or the path
+    ``…/{mode}/seed{seed}/learning_curve.parquet``)."""
+    path = Path(path)
+    df, meta = read_parquet(path, LEARNING_CURVE)
+    mode, seed = meta.get("mode", meta.get("arm_mode")), meta.get("seed")
+    if mode is None or seed is None:
+        m = _RUN_RE.search(str(path))
+        if m is None:
+            raise ValueError(f"curves file {str(path)!r}: no mode/seed in its metadata or path")
+        mode, seed = m["mode"], int(m["seed"])
+    df.insert(0, "seed", int(seed))
+    df.insert(0, "mode", str(mode))
+    return df
+
+
+def compute_all(eval_paths: list[str | Path], curve_paths: list[str | Path],
+                config: dict[str, Any]) -> dict[str, pd.DataFrame]:
+    """Every metrics table from evaluation and learning-curve files (no writing)."""
+    mcfg = config["metrics"]
+    skip_s, n_points = float(mcfg["steady_state_skip_s"]), int(mcfg["gait_cycle_points"])
+    rows, cycles, portraits = [], [], []
+    for path in eval_paths:
+        df, meta = read_parquet(path)
+        keys = {"mode": str(meta["mode"]), "seed": int(meta["seed"]), "terrain": str(meta["terrain"])}
+        rows.append({**keys, "terrain_seed": int(meta.get("terrain_seed", -1)),
+                     **rollout_metrics(df, meta, skip_s)})
+        cyc = gait_cycle_series(df, meta, skip_s, n_points)
+        if len(cyc):
+            cycles.append(cyc.assign(**keys))
+        pp = phase_portrait_samples(df, meta, skip_s)
+        if len(pp):
+            portraits.append(pp.assign(**keys))
+    key_cols = ["mode", "seed", "terrain"]
+    gm = pd.DataFrame(rows, columns=GAIT_METRICS.names)
+    gc = pd.concat(cycles, ignore_index=True) if cycles else pd.DataFrame(columns=GAIT_CYCLE.names)
+    pp = pd.concat(portraits, ignore_index=True) if portraits else pd.DataFrame(columns=PHASE_PORTRAITS.names)
+    if len(pp):
+        pp = thin_samples(pp, int(mcfg["phase_portrait_max_samples"]), ["mode", "terrain", "joint"])
+    curves = [read_learning_curve(p) for p in curve_paths]
+    lc = pd.concat(curves, ignore_index=True) if curves else pd.DataFrame(columns=LEARNING_CURVES.names)
+    return {
+        "gait_metrics": _typed(gm, GAIT_METRICS, key_cols),
+        "gait_cycle": _typed(gc[GAIT_CYCLE.names], GAIT_CYCLE, key_cols),
+        "phase_portraits": _typed(pp[PHASE_PORTRAITS.names], PHASE_PORTRAITS, key_cols),
+        "learning_curves": _typed(lc[LEARNING_CURVES.names], LEARNING_CURVES, ["mode", "seed"]),
+    }
+
+
+_SCHEMAS = {"gait_metrics": GAIT_METRICS, "gait_cycle": GAIT_CYCLE, "phase_portraits": PHASE_PORTRAITS,
+            "learning_curves": LEARNING_CURVES}
+
+
+def _typed(df: pd.DataFrame, schema: Schema, sort_by: list[str]) -> pd.DataFrame:
+    """Give empty frames the declared dtypes; sort rows by their keys for stable output."""
+    if df.empty:
+        return pd.DataFrame({c.name: pd.Series(dtype={"string": object}.get(c.dtype, c.dtype))
+                             for c in schema.columns})
+    df = df.sort_values(sort_by, kind="stable").reset_index(drop=True)
+    for c in schema.columns:
+        if c.dtype in ("int64", "bool"):
+            df[c.name] = df[c.name].astype(c.dtype)
+    return validate_frame(df, schema)
+
+
+def write_all(tables: dict[str, pd.DataFrame], out_dir: str | Path,
+              metadata: dict[str, Any] | None = None) -> list[Path]:
+    out_dir = Path(out_dir)
+    return [write_parquet(df, out_dir / f"{name}.parquet", _SCHEMAS[name], metadata)
+            for name, df in tables.items()]
+
+
+def main(argv: list[str] | None = None) -> int:
+    from armswing.config import load_config
+
+    parser = argparse.ArgumentParser(prog="armswing metrics", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", required=True)
+    parser.add_argument("--eval", nargs="+", required=True, metavar="FILE", help="evaluation rollouts")
+    parser.add_argument("--curves", nargs="*", default=[], metavar="FILE", help="learning_curve.parquet files")
+    parser.add_argument("--out-dir", required=True)
+    args = parser.parse_args(argv)
+    config = load_config(args.config)
+    tables = compute_all(args.eval, args.curves, config)
+    meta = {"steady_state_skip_s": config["metrics"]["steady_state_skip_s"],
+            "n_eval_files": len(args.eval), "n_curve_files": len(args.curves)}
+    for p in write_all(tables, args.out_dir, meta):
+        print(f"armswing metrics: wrote {p}", file=sys.stderr)
+    return 0
+
+
+__all__ = ["heel_strikes", "rollout_metrics", "gait_cycle_series", "phase_portrait_samples",
+           "cost_of_transport", "compute_all", "read_metadata", "main"]

@@ -1,0 +1,1 @@
+"""Paper figures drawn from the Parquet and JSON outputs."""

@@ -1,0 +1,1 @@
+"""The HTML report beside the paper's numbers."""
