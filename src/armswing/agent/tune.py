@@ -96,8 +96,10 @@ def search_space(tune: dict[str, Any]) -> dict[str, Any]:
         if not isinstance(bounds, (list, tuple)) or len(bounds) != 2:
             raise ValueError(f"config key tune.{key} must be a [low, high] pair, got {bounds!r}")
         low, high = bounds
-        if isinstance(low, bool) or isinstance(high, bool) or not all(
-            isinstance(v, (int, float)) for v in (low, high)
+        if (
+            isinstance(low, bool)
+            or isinstance(high, bool)
+            or not all(isinstance(v, (int, float)) for v in (low, high))
         ):
             raise ValueError(f"config key tune.{key} must hold two numbers, got {bounds!r}")
         if not 0 < low < high:
@@ -334,8 +336,14 @@ def plot_convergence(table: pd.DataFrame, path: Path) -> None:
     complete = done[done["state"] == "COMPLETE"]
     colors = {"random": "tab:gray", "gp": "tab:blue", "retry": "tab:purple"}
     for proposal, group in complete.groupby(complete["proposal"].fillna("retry")):
-        ax.scatter(group["trial"], group["objective"], s=18, color=colors.get(proposal, "k"),
-                   label=f"trial ({proposal})", zorder=3)
+        ax.scatter(
+            group["trial"],
+            group["objective"],
+            s=18,
+            color=colors.get(proposal, "k"),
+            label=f"trial ({proposal})",
+            zorder=3,
+        )
     ax.step(done["trial"], done["best_so_far"], where="post", color="tab:red", label="best so far")
     diverged = done[done["state"] == "DIVERGED"]
     if not diverged.empty:
@@ -446,7 +454,8 @@ def run_study(
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="armswing tune", description="Bayesian optimisation of batch size and learning rates (§3.5, Eq 3.9)"
+        prog="armswing tune",
+        description="Bayesian optimisation of batch size and learning rates (§3.5, Eq 3.9)",
     )
     parser.add_argument("--config", required=True, help="config YAML (its tune: section)")
     parser.add_argument("--out-dir", required=True, help="study directory (study.db, trials.parquet, ...)")
