@@ -1,0 +1,539 @@
+"""Tables 6–8, Kruskal–Wallis with η²_H, pairwise Mann–Whitney U, bootstrap CIs, and the claims.
+
+``armswing stats --config FILE --metrics-dir DIR --out-dir DIR`` reads ``gait_metrics.parquet`` and
+``learning_curves.parquet`` and writes ``table6.csv``, ``table7.csv``, ``table8.csv``, ``tests.csv``,
+``claims.csv`` and ``numbers.json`` (every number the report quotes).
+
+Aggregation (paper §3.5 and §4):
+
+* Table 6 — per run, "average reward" = mean of ``pop_return_mean`` over the last 10 % of the
+  generations and Q0 = mean of ``q0`` over the same window; per mode the seed median [IQR]; KW and
+  η²_H between normal and anti-normal only (the paper excludes fixed from reward/Q0 comparisons).
+* Table 7 (flat) — per mode over policy seeds: mean and SD (the paper's "group mean and
+  dispersion") and median [IQR].
+* Table 8 (rough) — for each terrain seed the median over policy seeds, then the median and IQR
+  across terrain seeds.
+* Tests between modes use one value per policy seed (on rough: the seed's median over terrains).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from scipy import stats as sps
+
+from armswing.analysis.schema import ARM_MODES, GAIT_METRICS, LEARNING_CURVES, read_metadata, read_parquet
+
+#: the eight columns of Tables 7 and 8, in the paper's order
+TABLE_METRICS: tuple[str, ...] = (
+    "V_y", "abs_V_x", "dz", "abs_X", "abs_P", "abs_P_per_V_y", "abs_tau", "abs_tau_per_V_y",
+)
+#: further per-rollout metrics reported beside them (Figure 3 (j)–(l) and beyond the paper)
+EXTRA_METRICS: tuple[str, ...] = (
+    "W_step", "W_dist", "CoT", "step_count", "cadence", "stride_length",
+    "free_moment_peak", "free_moment_rms", "angmom_z_range",
+)
+ALL_METRICS = TABLE_METRICS + EXTRA_METRICS
+FINAL_WINDOW_FRACTION = 0.10   # Table 6: last 10 % of generations (deviation A6)
+REWARD_COLUMN = "pop_return_mean"  # Figure 3(a) / Table 6 "average reward" (deviation A6)
+PLATEAU_FRACTION = 0.90        # plateau = first generation reaching 90 % of the final rise (A7)
+PAIRWISE_CORRECTIONS = ("holm", "bonferroni", "none")
+
+
+# ---------------------------------------------------------------------------- pure statistics
+def eta_squared_h(h: float, n: int, k: int) -> float:
+    """Kruskal–Wallis effect size η²_H = (H − k + 1) / (n − k) (Tomczak & Tomczak 2014; paper §3.5)."""
+    if n - k <= 0 or not np.isfinite(h):
+        return float("nan")
+    return float((h - k + 1) / (n - k))
+
+
+def kruskal_eta(groups: dict[str, np.ndarray]) -> dict[str, Any]:
+    """KW H, p and η²_H over the non-empty groups (NaN dropped). Degenerate input gives NaN + note."""
+    clean = {k: np.asarray(v, float)[np.isfinite(np.asarray(v, float))] for k, v in groups.items()}
+    clean = {k: v for k, v in clean.items() if len(v)}
+    n, k = sum(len(v) for v in clean.values()), len(clean)
+    out = {"test": "kruskal", "groups": "|".join(clean), "n": n, "k": k,
+           "statistic": float("nan"), "p": float("nan"), "eta2_H": float("nan"), "note": ""}
+    if k < 2:
+        out["note"] = f"undefined: fewer than 2 groups with data ({k})"
+    elif n - k <= 0:
+        out["note"] = f"undefined: n - k = {n - k} <= 0"
+    elif len(np.unique(np.concatenate(list(clean.values())))) == 1:
+        out["note"] = "undefined: all values are identical"
+    else:
+        res = sps.kruskal(*clean.values())
+        out.update(statistic=float(res.statistic), p=float(res.pvalue),
+                   eta2_H=eta_squared_h(float(res.statistic), n, k))
+    return out
+
+
+def mann_whitney(a: np.ndarray, b: np.ndarray, alternative: str = "two-sided") -> dict[str, Any]:
+    """Mann–Whitney U of a vs b (NaN dropped); exact p for small samples without ties."""
+    a = np.asarray(a, float)[np.isfinite(np.asarray(a, float))]
+    b = np.asarray(b, float)[np.isfinite(np.asarray(b, float))]
+    out = {"test": f"mannwhitney_{alternative}", "n": len(a) + len(b),
+           "statistic": float("nan"), "p": float("nan"), "note": ""}
+    if len(a) < 1 or len(b) < 1:
+        out["note"] = f"undefined: group sizes {len(a)} and {len(b)}"
+    elif len(np.unique(np.concatenate([a, b]))) == 1:
+        out["note"] = "undefined: all values are identical"
+    else:
+        res = sps.mannwhitneyu(a, b, alternative=alternative)
+        out.update(statistic=float(res.statistic), p=float(res.pvalue))
+    return out
+
+
+def adjust_pvalues(p: list[float], method: str) -> list[float]:
+    """Holm or Bonferroni family-wise correction; NaN p-values stay NaN and do not count."""
+    if method not in PAIRWISE_CORRECTIONS:
+        raise ValueError(f"stats.pairwise_correction must be one of {list(PAIRWISE_CORRECTIONS)}, got {method!r}")
+    p = np.asarray(p, float)
+    out = p.copy()
+    ok = np.flatnonzero(np.isfinite(p))
+    m = len(ok)
+    if method == "none" or m == 0:
+        return out.tolist()
+    if method == "bonferroni":
+        out[ok] = np.minimum(1.0, p[ok] * m)
+        return out.tolist()
+    order = ok[np.argsort(p[ok], kind="stable")]
+    running = 0.0
+    for rank, idx in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p[idx]))
+        out[idx] = running
+    return out.tolist()
+
+
+def interquartile_mean(x: np.ndarray) -> float:
+    """IQM = scipy.stats.trim_mean(x, 0.25) (rliable, ref [39])."""
+    x = np.asarray(x, float)
+    return float(sps.trim_mean(x, 0.25)) if len(x) else float("nan")
+
+
+def summarise(x: np.ndarray, *, resamples: int = 2000, seed: int = 0, level: float = 0.95) -> dict[str, Any]:
+    """n, mean, SD, median, Q1, Q3, IQR, IQM and a seeded percentile-bootstrap CI of the IQM."""
+    x = np.asarray(x, float)
+    x = x[np.isfinite(x)]
+    nan = float("nan")
+    out = {"n": int(len(x)), "mean": nan, "sd": nan, "median": nan, "q1": nan, "q3": nan, "iqr": nan,
+           "iqm": nan, "ci_low": nan, "ci_high": nan}
+    if not len(x):
+        return out
+    q1, med, q3 = np.percentile(x, [25, 50, 75])
+    out.update(mean=float(x.mean()), median=float(med), q1=float(q1), q3=float(q3), iqr=float(q3 - q1),
+               iqm=interquartile_mean(x))
+    if len(x) >= 2:
+        out["sd"] = float(x.std(ddof=1))
+        if len(np.unique(x)) > 1:
+            res = sps.bootstrap((x,), lambda s, axis=-1: sps.trim_mean(s, 0.25, axis=axis),
+                                n_resamples=resamples, confidence_level=level, method="percentile",
+                                rng=np.random.default_rng(seed))
+            out.update(ci_low=float(res.confidence_interval.low), ci_high=float(res.confidence_interval.high))
+        else:
+            out.update(ci_low=float(x[0]), ci_high=float(x[0]))
+    return out
+
+
+def median_of_medians(df: pd.DataFrame, metric: str, inner: str = "seed", outer: str = "terrain") -> np.ndarray:
+    """Table 8's order: for each ``outer`` level the median over ``inner``; returns those medians."""
+    del inner  # the inner level is whatever varies within an outer group
+    return df.groupby(outer, sort=True)[metric].median().to_numpy()
+
+
+# ------------------------------------------------------------------------- learning curves
+def final_window(curve: pd.DataFrame, fraction: float = FINAL_WINDOW_FRACTION) -> pd.DataFrame:
+    """Rows of the last ``fraction`` of generations (at least one)."""
+    curve = curve.sort_values("generation")
+    k = max(1, int(math.ceil(fraction * len(curve))))
+    return curve.iloc[-k:]
+
+
+def plateau_generation(curve: pd.DataFrame, column: str = REWARD_COLUMN,
+                       fraction: float = PLATEAU_FRACTION) -> float:
+    """First generation where the running mean (5 % window) reaches start + fraction·(final − start)."""
+    curve = curve.sort_values("generation")
+    y = curve[column].to_numpy(float)
+    if len(y) < 2:
+        return float("nan")
+    w = max(1, int(round(0.05 * len(y))))
+    smooth = pd.Series(y).rolling(w, min_periods=1).mean().to_numpy()
+    start, final = smooth[0], final_window(curve)[column].mean()
+    if not final > start:
+        return float("nan")
+    hit = np.flatnonzero(smooth >= start + fraction * (final - start))
+    return float(curve["generation"].to_numpy()[hit[0]]) if len(hit) else float("nan")
+
+
+def run_summaries(curves: pd.DataFrame) -> pd.DataFrame:
+    """One row per (mode, seed): average_reward, q0, elite_reward, plateau_generation, generations."""
+    rows = []
+    for (mode, seed), c in curves.groupby(["mode", "seed"], sort=True):
+        fw = final_window(c)
+        rows.append({"mode": mode, "seed": int(seed), "average_reward": float(fw[REWARD_COLUMN].mean()),
+                     "q0": float(fw["q0"].mean()), "elite_reward": float(fw["elite_return_mean"].mean()),
+                     "plateau_generation": plateau_generation(c), "generations": int(len(c))})
+    return pd.DataFrame(rows, columns=["mode", "seed", "average_reward", "q0", "elite_reward",
+                                       "plateau_generation", "generations"])
+
+
+# --------------------------------------------------------------------------------- tables
+@dataclass(frozen=True)
+class StatsOptions:
+    resamples: int = 2000
+    seed: int = 0
+    level: float = 0.95
+    correction: str = "holm"
+    alpha: float = 0.05
+
+    @classmethod
+    def from_config(cls, config: dict[str, Any]) -> StatsOptions:
+        s = config["stats"]
+        return cls(int(s["bootstrap_resamples"]), int(s["bootstrap_seed"]), float(s["confidence_level"]),
+                   str(s["pairwise_correction"]), float(s["alpha"]))
+
+
+def _modes_present(df: pd.DataFrame) -> list[str]:
+    return [m for m in ARM_MODES if m in set(df["mode"])]
+
+
+def table6(runs: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
+    rows = []
+    for mode in _modes_present(runs):
+        r = runs[runs["mode"] == mode]
+        for q in ("average_reward", "q0", "elite_reward", "plateau_generation"):
+            rows.append({"table": "table6", "mode": mode, "metric": q,
+                         **summarise(r[q].to_numpy(), resamples=opt.resamples, seed=opt.seed, level=opt.level)})
+    return pd.DataFrame(rows)
+
+
+def table7(gm: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
+    """Flat terrain: per mode, summaries over policy seeds."""
+    flat = gm[gm["terrain"] == "flat"]
+    rows = []
+    for mode in _modes_present(flat):
+        g = flat[flat["mode"] == mode]
+        for metric in ALL_METRICS:
+            rows.append({"table": "table7", "terrain": "flat", "mode": mode, "metric": metric,
+                         "n_fell": int(g["fell"].sum()),
+                         **summarise(g[metric].to_numpy(), resamples=opt.resamples, seed=opt.seed,
+                                     level=opt.level)})
+    return pd.DataFrame(rows)
+
+
+def table8(gm: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
+    """Rough terrain: per terrain seed the median over policy seeds, then summaries across terrains."""
+    rough = gm[gm["terrain"] != "flat"]
+    rows = []
+    for mode in _modes_present(rough):
+        g = rough[rough["mode"] == mode]
+        for metric in ALL_METRICS:
+            per_terrain = median_of_medians(g.dropna(subset=[metric]), metric)
+            rows.append({"table": "table8", "terrain": "rough", "mode": mode, "metric": metric,
+                         "n_fell": int(g["fell"].sum()), "n_rollouts": int(len(g)),
+                         **summarise(per_terrain, resamples=opt.resamples, seed=opt.seed, level=opt.level)})
+    return pd.DataFrame(rows)
+
+
+def seed_values(gm: pd.DataFrame, scope: str, metric: str) -> dict[str, np.ndarray]:
+    """One value per policy seed per mode: flat → the flat rollout; rough → median over terrains."""
+    part = gm[gm["terrain"] == "flat"] if scope == "flat" else gm[gm["terrain"] != "flat"]
+    per_seed = part.groupby(["mode", "seed"])[metric].median().reset_index()
+    return {m: per_seed.loc[per_seed["mode"] == m, metric].to_numpy() for m in _modes_present(part)}
+
+
+def between_mode_tests(gm: pd.DataFrame, runs: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
+    """KW + η²_H across modes for every metric and scope, then pairwise two-sided MWU with correction."""
+    rows = []
+    scopes = [s for s in ("flat", "rough") if ((gm["terrain"] == "flat") == (s == "flat")).any()]
+    for scope in scopes:
+        for metric in ALL_METRICS:
+            groups = seed_values(gm, scope, metric)
+            rows.append({"scope": scope, "metric": metric, **kruskal_eta(groups)})
+            pair_rows = []
+            names = list(groups)
+            for i in range(len(names)):
+                for j in range(i + 1, len(names)):
+                    r = mann_whitney(groups[names[i]], groups[names[j]])
+                    pair_rows.append({"scope": scope, "metric": metric, "groups": f"{names[i]}|{names[j]}", **r})
+            adj = adjust_pvalues([r["p"] for r in pair_rows], opt.correction)
+            for r, pa in zip(pair_rows, adj, strict=True):
+                r["p_adjusted"], r["correction"] = pa, opt.correction
+            rows += pair_rows
+    for metric in ("average_reward", "q0", "plateau_generation"):
+        groups = {m: runs.loc[runs["mode"] == m, metric].to_numpy() for m in ("normal", "anti_normal")
+                  if m in set(runs["mode"])}
+        rows.append({"scope": "training", "metric": metric, **kruskal_eta(groups),
+                     "correction": "none (normal vs anti-normal only; fixed excluded as in the paper)"})
+    cols = ["scope", "metric", "test", "groups", "n", "k", "statistic", "p", "p_adjusted", "correction",
+            "eta2_H", "note"]
+    return pd.DataFrame(rows).reindex(columns=cols)
+
+
+# --------------------------------------------------------------------------------- claims
+@dataclass(frozen=True)
+class Claim:
+    """A directional claim: every (greater, metric, smaller) comparison must hold in ``scope``."""
+
+    claim_id: str
+    text: str
+    source: str
+    scope: str                     # flat | rough | training
+    comparisons: tuple[tuple[str, str, str], ...]   # (mode_a, ">"|"<", mode_b)
+    metric: str
+    test: str = "mannwhitney"      # mannwhitney (one-sided per comparison) | kruskal (2-group KW + direction)
+
+
+CLAIMS: tuple[Claim, ...] = (
+    Claim("C1", "anti-normal walks faster than normal (flat)", "§4 Table 7, §5", "flat",
+          (("anti_normal", ">", "normal"),), "V_y"),
+    Claim("C2", "anti-normal walks faster than normal (rough)", "§4 Table 8, §5", "rough",
+          (("anti_normal", ">", "normal"),), "V_y"),
+    Claim("C3", "normal has lower |P|/V_y than anti-normal (flat)", "§4 Table 7", "flat",
+          (("normal", "<", "anti_normal"),), "abs_P_per_V_y"),
+    Claim("C4", "normal has lower |P|/V_y than anti-normal (rough)", "§4 Table 8, §5", "rough",
+          (("normal", "<", "anti_normal"),), "abs_P_per_V_y"),
+    Claim("C5", "anti-normal has lower |τ|/V_y than normal (flat)", "§4 Table 7, §5", "flat",
+          (("anti_normal", "<", "normal"),), "abs_tau_per_V_y"),
+    Claim("C6", "anti-normal has lower |τ|/V_y than normal (rough)", "§4 Table 8", "rough",
+          (("anti_normal", "<", "normal"),), "abs_tau_per_V_y"),
+    Claim("C7", "fixed arms walk markedly slower than both swinging modes (flat)", "§4 Table 7", "flat",
+          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "V_y"),
+    Claim("C8", "fixed arms walk markedly slower than both swinging modes (rough)", "§4 Table 8", "rough",
+          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "V_y"),
+    Claim("C9", "normal reaches a higher average reward than anti-normal (significant KW)", "§4 Table 6, Fig 3(b)",
+          "training", (("normal", ">", "anti_normal"),), "average_reward", "kruskal"),
+    Claim("C10", "normal reaches a higher Q0 than anti-normal (significant KW)", "§4 Table 6, Fig 3(c)",
+          "training", (("normal", ">", "anti_normal"),), "q0", "kruskal"),
+    Claim("C11", "anti-normal keeps a lower |X| than normal on rough terrain", "§4 Table 8, §5", "rough",
+          (("anti_normal", "<", "normal"),), "abs_X"),
+    Claim("C12", "normal keeps a slightly lower |X| than anti-normal on flat ground", "§4 Table 7", "flat",
+          (("normal", "<", "anti_normal"),), "abs_X"),
+    Claim("C13", "anti-normal has higher |V_x| than normal (flat)", "§4 Table 7", "flat",
+          (("anti_normal", ">", "normal"),), "abs_V_x"),
+    Claim("C14", "anti-normal has lower |V_x| than normal (rough)", "§4 Table 8", "rough",
+          (("anti_normal", "<", "normal"),), "abs_V_x"),
+    Claim("C15", "anti-normal needs more total joint power |P| than normal (flat)", "§4 Fig 3(h)", "flat",
+          (("anti_normal", ">", "normal"),), "abs_P"),
+    Claim("C16", "anti-normal needs less total joint torque |τ| than normal (flat)", "§4 Fig 3(i)", "flat",
+          (("anti_normal", "<", "normal"),), "abs_tau"),
+    Claim("C17", "fixed arms use less total power |P| than both swinging modes (flat)", "§4 Table 7", "flat",
+          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "abs_P"),
+    Claim("C18", "fixed arms use less total torque |τ| than both swinging modes (flat)", "§4 Table 7", "flat",
+          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "abs_tau"),
+    Claim("C19", "anti-normal has higher work per distance W_dist than normal (flat)", "§4 Fig 3(k)", "flat",
+          (("anti_normal", ">", "normal"),), "W_dist"),
+    Claim("C20", "anti-normal has a higher mechanical CoT than normal (flat)", "§4 Fig 3(l)", "flat",
+          (("anti_normal", ">", "normal"),), "CoT"),
+    Claim("C21", "anti-normal has higher work per step W_step than normal (flat)", "§4 Fig 3(j)", "flat",
+          (("anti_normal", ">", "normal"),), "W_step"),
+    Claim("C22", "anti-normal's dz is more negative than normal's (flat)", "§4 Table 7", "flat",
+          (("anti_normal", "<", "normal"),), "dz"),
+    Claim("C23", "normal reaches the reward plateau at an earlier generation than anti-normal",
+          "§4 Fig 3(a), end of §4", "training", (("normal", "<", "anti_normal"),), "plateau_generation"),
+)
+
+
+def _groups_for(claim: Claim, gm: pd.DataFrame, runs: pd.DataFrame) -> dict[str, np.ndarray]:
+    if claim.scope == "training":
+        return {m: runs.loc[runs["mode"] == m, claim.metric].to_numpy() for m in ARM_MODES
+                if m in set(runs["mode"])}
+    return seed_values(gm, claim.scope, claim.metric)
+
+
+def evaluate_claim(claim: Claim, groups: dict[str, np.ndarray], alpha: float) -> dict[str, Any]:
+    """Verdict from the data: reproduced (every comparison significant in the claimed direction),
+    not reproduced (any comparison significant in the opposite direction), else inconclusive."""
+    details, verdicts = [], []
+    ps = []
+    for a, op, b in claim.comparisons:
+        xa, xb = groups.get(a, np.array([])), groups.get(b, np.array([]))
+        med_a = float(np.nanmedian(xa)) if np.isfinite(xa).any() else float("nan")
+        med_b = float(np.nanmedian(xb)) if np.isfinite(xb).any() else float("nan")
+        if claim.test == "kruskal":
+            r = kruskal_eta({a: xa, b: xb})
+            p_claim = r["p"] if ((med_a > med_b) if op == ">" else (med_a < med_b)) else 1.0
+            p_opp = r["p"] if ((med_a < med_b) if op == ">" else (med_a > med_b)) else 1.0
+            if not np.isfinite(r["p"]):
+                p_claim = p_opp = float("nan")
+            test = f"Kruskal–Wallis (η²_H = {r['eta2_H']:.3f})" if np.isfinite(r["eta2_H"]) else "Kruskal–Wallis"
+            p_report = r["p"]
+        else:
+            alt = "greater" if op == ">" else "less"
+            p_claim = mann_whitney(xa, xb, alt)["p"]
+            p_opp = mann_whitney(xa, xb, "less" if alt == "greater" else "greater")["p"]
+            test, p_report = "one-sided Mann–Whitney U", p_claim
+        ps.append(p_report)
+        if np.isfinite(p_claim) and p_claim < alpha:
+            verdicts.append("reproduced")
+        elif np.isfinite(p_opp) and p_opp < alpha:
+            verdicts.append("not reproduced")
+        else:
+            verdicts.append("inconclusive")
+        details.append(f"median {a} {med_a:.4g} vs {b} {med_b:.4g} (claimed {op})")
+    if "not reproduced" in verdicts:
+        verdict = "not reproduced"
+    elif all(v == "reproduced" for v in verdicts):
+        verdict = "reproduced"
+    else:
+        verdict = "inconclusive"
+    finite = [p for p in ps if np.isfinite(p)]
+    return {"claim_id": claim.claim_id, "claim": claim.text, "source": claim.source, "scope": claim.scope,
+            "metric": claim.metric, "test": test, "p": max(finite) if finite else float("nan"),
+            "medians": "; ".join(details), "verdict": verdict,
+            "n_per_mode": "/".join(f"{m}={int(np.isfinite(groups.get(m, np.array([]))).sum())}"
+                                   for m in dict.fromkeys(x for c in claim.comparisons for x in (c[0], c[2])))}
+
+
+def evaluate_claims(gm: pd.DataFrame, runs: pd.DataFrame, alpha: float) -> pd.DataFrame:
+    return pd.DataFrame([evaluate_claim(c, _groups_for(c, gm, runs), alpha) for c in CLAIMS])
+
+
+# ------------------------------------------------------------------ Collins 2009 comparison
+def collins_comparison(gm: pd.DataFrame) -> pd.DataFrame:
+    """Our flat-ground relative differences (median over seeds) beside Collins et al. 2009."""
+    flat = gm[gm["terrain"] == "flat"]
+    med = flat.groupby("mode")[list(ALL_METRICS)].median()
+    specs = [
+        ("held arms vs normal: metabolic cost +12 %", "fixed", "normal", ("CoT", "W_dist", "abs_P_per_V_y"), 12.0),
+        ("anti-normal vs normal: metabolic cost +26 %", "anti_normal", "normal",
+         ("CoT", "W_dist", "abs_P_per_V_y"), 26.0),
+        ("no arm swing vs normal: vertical free moment +63 %", "fixed", "normal",
+         ("free_moment_peak", "free_moment_rms", "angmom_z_range"), 63.0),
+    ]
+    rows = []
+    for label, a, b, metrics, human in specs:
+        for metric in metrics:
+            ours = float("nan")
+            if a in med.index and b in med.index and med.loc[b, metric]:
+                ours = float(100.0 * (med.loc[a, metric] / med.loc[b, metric] - 1.0))
+            test = mann_whitney(flat.loc[flat["mode"] == a, metric], flat.loc[flat["mode"] == b, metric])
+            rows.append({"comparison": label, "mode": a, "reference_mode": b, "metric": metric,
+                         "collins_2009_pct": human, "ours_pct": ours, "p_two_sided": test["p"],
+                         "same_direction": bool(np.isfinite(ours) and ours > 0)})
+    return pd.DataFrame(rows)
+
+
+# ----------------------------------------------------------------------------- walk status
+def walk_status(gm: pd.DataFrame, min_speed_mps: float = 0.2) -> dict[str, Any]:
+    """Did the policies walk? Banner when most rollouts fell or the median forward speed is tiny."""
+    if gm.empty:
+        return {"walked": False, "fell_fraction": float("nan"), "median_V_y": float("nan"), "n_rollouts": 0,
+                "reason": "no rollouts"}
+    fell = float(gm["fell"].mean())
+    vy = float(np.nanmedian(gm["V_y"])) if gm["V_y"].notna().any() else float("nan")
+    reasons = []
+    if fell > 0.5:
+        reasons.append(f"{100 * fell:.0f} % of the rollouts fell")
+    if not (np.isfinite(vy) and vy >= min_speed_mps):
+        reasons.append(f"median steady-state forward speed {vy:.3g} m/s < {min_speed_mps} m/s")
+    return {"walked": not reasons, "fell_fraction": fell, "median_V_y": vy, "n_rollouts": int(len(gm)),
+            "min_speed_mps": min_speed_mps, "reason": "; ".join(reasons),
+            "fell_by_mode": {m: float(g["fell"].mean()) for m, g in gm.groupby("mode")}}
+
+
+# ----------------------------------------------------------------------------------- output
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def _records(df: pd.DataFrame) -> list[dict[str, Any]]:
+    return _jsonable(df.to_dict(orient="records"))
+
+
+def _nest(table: pd.DataFrame) -> dict[str, dict[str, Any]]:
+    out: dict[str, dict[str, Any]] = {}
+    for rec in _records(table):
+        out.setdefault(rec["mode"], {})[rec["metric"]] = rec
+    return out
+
+
+def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any]) -> dict[str, Any]:
+    """Every table and the numbers.json content."""
+    opt = StatsOptions.from_config(config)
+    runs = run_summaries(curves)
+    t6, t7, t8 = table6(runs, opt), table7(gm, opt), table8(gm, opt)
+    tests = between_mode_tests(gm, runs, opt)
+    claims = evaluate_claims(gm, runs, opt.alpha)
+    collins = collins_comparison(gm)
+    numbers = {
+        "options": opt.__dict__, "final_window_fraction": FINAL_WINDOW_FRACTION, "reward_column": REWARD_COLUMN,
+        "walk": walk_status(gm), "runs": _records(runs),
+        "table6": _nest(t6), "table7": _nest(t7), "table8": _nest(t8),
+        "tests": _records(tests), "claims": _records(claims), "collins": _records(collins),
+        "claim_counts": {v: int((claims["verdict"] == v).sum())
+                         for v in ("reproduced", "not reproduced", "inconclusive")},
+        "curve_medians": _curve_medians(curves),
+    }
+    return {"table6": t6, "table7": t7, "table8": t8, "tests": tests, "claims": claims, "collins": collins,
+            "runs": runs, "numbers": _jsonable(numbers)}
+
+
+def _curve_medians(curves: pd.DataFrame) -> dict[str, Any]:
+    """Seed median and IQR of the average reward per generation (Figure 3(a))."""
+    out = {}
+    for mode, c in curves.groupby("mode"):
+        q = c.groupby("generation")[REWARD_COLUMN].quantile([0.25, 0.5, 0.75]).unstack()
+        out[mode] = {"generation": q.index.tolist(), "q1": q[0.25].tolist(), "median": q[0.5].tolist(),
+                     "q3": q[0.75].tolist()}
+    return out
+
+
+def write_stats(result: dict[str, Any], out_dir: str | Path, provenance: dict[str, Any]) -> list[Path]:
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name in ("table6", "table7", "table8", "tests", "claims", "collins", "runs"):
+        path = out_dir / f"{name}.csv"
+        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+        result[name].to_csv(tmp, index=False)
+        os.replace(tmp, path)
+        written.append(path)
+    path = out_dir / "numbers.json"
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp.write_text(json.dumps({**result["numbers"], "provenance": _jsonable(provenance)}, indent=1,
+                              allow_nan=False, ensure_ascii=False))
+    os.replace(tmp, path)
+    return written + [path]
+
+
+def load_metrics(metrics_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]:
+    metrics_dir = Path(metrics_dir)
+    gm, meta = read_parquet(metrics_dir / "gait_metrics.parquet", GAIT_METRICS)
+    curves_path = metrics_dir / "learning_curves.parquet"
+    curves, _ = read_parquet(curves_path, LEARNING_CURVES)
+    return gm, curves, {**meta, "curves": read_metadata(curves_path)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    from armswing.config import load_config
+
+    parser = argparse.ArgumentParser(prog="armswing stats", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", required=True)
+    parser.add_argument("--metrics-dir", required=True)
+    parser.add_argument("--out-dir", required=True)
+    args = parser.parse_args(argv)
+    config = load_config(args.config)
+    gm, curves, meta = load_metrics(args.metrics_dir)
+    result = compute_stats(gm, curves, config)
+    for p in write_stats(result, args.out_dir, {"metrics_metadata": meta}):
+        print(f"armswing stats: wrote {p}", file=sys.stderr)
+    return 0
