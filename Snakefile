@@ -1,0 +1,27 @@
+# armswing: regenerate every result of the paper's reproduction.
+#   snakemake --cores 2                                        # default config.yaml (2-core overnight budget)
+#   snakemake --cores 2 --configfile workflow/configs/smoke.yaml   # tiny CI setting (merged over config.yaml)
+#   snakemake --profile workflow/profiles/slurm --configfile workflow/configs/paper.yaml
+# Rules live in workflow/rules/; each calls one `armswing <stage>` CLI (see DEVELOPING.md).
+
+import os
+
+
+# The repository's config.yaml, wherever the working directory (--directory) is.
+configfile: os.path.join(workflow.basedir, "config.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/train.smk"
+include: "workflow/rules/evaluate.smk"
+include: "workflow/rules/metrics.smk"
+include: "workflow/rules/stats.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
+include: "workflow/rules/tune.smk"
+
+
+rule all:
+    input:
+        all_outputs(),
+    default_target: True

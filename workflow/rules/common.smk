@@ -1,0 +1,155 @@
+"""Config validation, wildcard constraints, paths and the final-target helper.
+
+The config (config.yaml, with any --configfile merged over it and any --config applied) is
+validated against workflow/schemas/config.schema.yaml before any job is planned; missing keys are
+filled from the schema's defaults. The resolved config is then written to
+results/config/<content hash>.yaml (RESOLVED_CONFIG) and every stage CLI reads that file with
+--config, so the CLIs see exactly what Snakemake sees, and a dry run with another config never
+changes the file that a running workflow's jobs read. RESOLVED_CONFIG is deliberately neither an
+input nor a param (its name changes with any key, which would rerun every job); shell commands
+name the global {RESOLVED_CONFIG}. Each rule instead lists the config sections it uses in
+`params:`, so Snakemake's `params` rerun trigger reruns exactly the affected jobs.
+"""
+
+import hashlib
+import os
+import tempfile
+from glob import glob
+
+import yaml
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+validate(config, schema="../schemas/config.schema.yaml")
+
+
+MODES = list(config["modes"])
+SEEDS = list(config["seeds"])
+#: evaluation terrains: flat plus one rough surface per terrain seed (roughK uses terrain_seeds[K])
+TERRAINS = ["flat"] + [f"rough{k}" for k in range(len(config["terrain_seeds"]))]
+
+
+wildcard_constraints:
+    mode="|".join(MODES),
+    seed=r"\d+",
+    terrain=r"flat|rough\d+",
+
+
+RESULTS = "results"
+TRAIN_DIR = f"{RESULTS}/train"
+CHECKPOINT_DIR = f"{RESULTS}/checkpoints"
+EVAL_DIR = f"{RESULTS}/eval"
+METRICS_DIR = f"{RESULTS}/metrics"
+STATS_DIR = f"{RESULTS}/stats"
+FIGURES_DIR = f"{RESULTS}/figures"
+REPORT_DIR = f"{RESULTS}/report"
+WALK_CHECK_DIR = f"{RESULTS}/walk_check"
+TUNE_DIR = f"{RESULTS}/tune"
+
+
+def write_resolved_config(cfg, directory):
+    """Write the validated config to `directory`/<sha256[:12]>.yaml once (atomically); return its path."""
+    text = (
+        "# Resolved armswing config written by the Snakefile (config.yaml + --configfile + --config,\n"
+        "# defaults filled from the schema). Do not edit: edit config.yaml or pass --configfile.\n"
+        + yaml.safe_dump(cfg, sort_keys=False)
+    )
+    path = os.path.join(directory, hashlib.sha256(text.encode()).hexdigest()[:12] + ".yaml")
+    if not os.path.exists(path):
+        os.makedirs(directory, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp.")
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    return path
+
+
+RESOLVED_CONFIG = write_resolved_config(config, f"{RESULTS}/config")
+
+
+def source(path):
+    """A file of this repository (package code, templates, paper data) as a rule input.
+
+    Resolved against the Snakefile's directory so `--directory elsewhere` still finds it.
+    """
+    return os.path.join(workflow.basedir, path)
+
+
+def sources(pattern):
+    """Every file matching `pattern` under the repository (sorted), e.g. the report templates."""
+    return sorted(glob(source(pattern)))
+
+
+def terrain_seed(terrain):
+    """The terrain seed behind an evaluation terrain name: flat -> None, roughK -> terrain_seeds[K]."""
+    if terrain == "flat":
+        return None
+    k = int(terrain.removeprefix("rough"))
+    if not 0 <= k < len(config["terrain_seeds"]):
+        raise ValueError(f"terrain {terrain!r}: allowed values are {TERRAINS}")
+    return config["terrain_seeds"][k]
+
+
+def train_sections():
+    """The config sections that determine a training run (its rerun trigger)."""
+    return {key: config[key] for key in ("env", "agent", "es", "train")}
+
+
+def train_checkpoint_dir(wildcards):
+    digest = hashlib.sha256(yaml.safe_dump(train_sections(), sort_keys=True).encode()).hexdigest()[:12]
+    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
+
+
+def parent_dir(path, levels=1):
+    """The directory `levels` above a file path (for params derived from inputs/outputs)."""
+    for _ in range(levels):
+        path = os.path.dirname(path)
+    return path
+
+
+def train_outputs():
+    return expand(
+        f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/{{name}}",
+        mode=MODES,
+        seed=SEEDS,
+        name=["policy.pt", "learning_curve.parquet", "provenance.json"],
+    )
+
+
+def eval_outputs():
+    return expand(f"{EVAL_DIR}/{{mode}}/seed{{seed}}/{{terrain}}.parquet", mode=MODES, seed=SEEDS, terrain=TERRAINS)
+
+
+def learning_curves():
+    return expand(f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/learning_curve.parquet", mode=MODES, seed=SEEDS)
+
+
+METRICS_OUTPUTS = {
+    name: f"{METRICS_DIR}/{name}.parquet"
+    for name in ["gait_metrics", "gait_cycle", "phase_portraits", "learning_curves"]
+}
+STATS_OUTPUTS = {
+    "table6": f"{STATS_DIR}/table6.csv",
+    "table7": f"{STATS_DIR}/table7.csv",
+    "table8": f"{STATS_DIR}/table8.csv",
+    "tests": f"{STATS_DIR}/tests.csv",
+    "numbers": f"{STATS_DIR}/numbers.json",
+}
+FIGURES_OUTPUTS = {
+    f"{fig}_{ext}": f"{FIGURES_DIR}/{fig}.{ext}" for fig in ["fig3", "fig4"] for ext in ["png", "pdf"]
+}
+REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
+
+
+def all_outputs():
+    """Every output of the paper's reproduction: the default target of `snakemake`."""
+    return [
+        *train_outputs(),
+        *eval_outputs(),
+        *METRICS_OUTPUTS.values(),
+        *STATS_OUTPUTS.values(),
+        *FIGURES_OUTPUTS.values(),
+        REPORT_OUTPUT,
+    ]

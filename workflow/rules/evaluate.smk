@@ -1,0 +1,25 @@
+# Roll out each returned policy on flat ground and on every rough-terrain realisation.
+# Like training, evaluation depends on sim/ and agent/ code, which is not declared as an input;
+# rerun it after changing that code with `snakemake --forcerun evaluate`.
+
+
+rule evaluate:
+    input:
+        policy=rules.train.output.policy,
+    output:
+        f"{EVAL_DIR}/{{mode}}/seed{{seed}}/{{terrain}}.parquet",
+    params:
+        env=config["env"],
+        evaluate=config["evaluate"],
+        terrain_seed=lambda wildcards: terrain_seed(wildcards.terrain),
+    log:
+        "logs/evaluate/{mode}/seed{seed}/{terrain}.log",
+    benchmark:
+        "benchmarks/evaluate/{mode}/seed{seed}/{terrain}.tsv"
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    shell:
+        "armswing evaluate --config {RESOLVED_CONFIG} --policy {input.policy} --mode {wildcards.mode}"
+        " --terrain {wildcards.terrain} --out {output} > {log} 2>&1"

@@ -1,0 +1,26 @@
+# Figures 3 and 4 of the paper, PNG (report) and PDF.
+
+
+rule figures:
+    input:
+        **METRICS_OUTPUTS,
+        **STATS_OUTPUTS,
+        code=source("src/armswing/figures/paper_figures.py"),
+    output:
+        **FIGURES_OUTPUTS,
+    params:
+        modes=MODES,
+        metrics_dir=lambda wildcards, input: parent_dir(input.gait_metrics),
+        stats_dir=lambda wildcards, input: parent_dir(input.table6),
+        out_dir=lambda wildcards, output: parent_dir(output.fig3_png),
+    log:
+        "logs/figures/figures.log",
+    benchmark:
+        "benchmarks/figures/figures.tsv"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=4000,
+    shell:
+        "armswing figures --config {RESOLVED_CONFIG} --metrics-dir {params.metrics_dir}"
+        " --stats-dir {params.stats_dir} --out-dir {params.out_dir} > {log} 2>&1"

@@ -1,0 +1,28 @@
+# The HTML report: our tables and figures beside the paper's reported numbers.
+
+
+rule report:
+    input:
+        **STATS_OUTPUTS,
+        **FIGURES_OUTPUTS,
+        reported=source("paper/reported.yaml"),
+        code=source("src/armswing/report/build.py"),
+        templates=sources("src/armswing/report/templates/*"),
+    output:
+        REPORT_OUTPUT,
+    params:
+        # the report shows the configuration it was built from
+        config={key: value for key, value in config.items() if key != "tune"},
+        stats_dir=lambda wildcards, input: parent_dir(input.table6),
+        figures_dir=lambda wildcards, input: parent_dir(input.fig3_png),
+    log:
+        "logs/report/report.log",
+    benchmark:
+        "benchmarks/report/report.tsv"
+    threads: 1
+    resources:
+        runtime=15,
+        mem_mb=2000,
+    shell:
+        "armswing report --config {RESOLVED_CONFIG} --stats-dir {params.stats_dir}"
+        " --figures-dir {params.figures_dir} --reported {input.reported} --out {output} > {log} 2>&1"

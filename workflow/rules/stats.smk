@@ -1,0 +1,24 @@
+# Tables 6-8, Kruskal-Wallis / eta^2_H / Mann-Whitney tests, bootstrap intervals, numbers.json.
+
+
+rule stats:
+    input:
+        **METRICS_OUTPUTS,
+        code=source("src/armswing/analysis/stats.py"),
+    output:
+        **STATS_OUTPUTS,
+    params:
+        stats=config["stats"],
+        metrics_dir=lambda wildcards, input: parent_dir(input.gait_metrics),
+        out_dir=lambda wildcards, output: parent_dir(output.table6),
+    log:
+        "logs/stats/stats.log",
+    benchmark:
+        "benchmarks/stats/stats.tsv"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=4000,
+    shell:
+        "armswing stats --config {RESOLVED_CONFIG} --metrics-dir {params.metrics_dir}"
+        " --out-dir {params.out_dir} > {log} 2>&1"

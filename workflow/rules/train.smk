@@ -1,0 +1,29 @@
+# One ES-SAC training run per (mode, seed).
+# Code is not an input (a code change must not silently retrain 15 runs); the run writes
+# provenance.json (git SHA, dirty flag, versions, resolved config) instead. Checkpoints live in
+# results/checkpoints/, outside the declared outputs, so Snakemake never deletes them: a killed
+# job restarted with --rerun-incomplete resumes. Their directory is keyed by a hash of the
+# training sections, so a changed reward weight starts afresh instead of resuming a stale run.
+
+
+rule train:
+    output:
+        policy=f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/policy.pt",
+        learning_curve=f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/learning_curve.parquet",
+        provenance=f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/provenance.json",
+    params:
+        out_dir=lambda wildcards, output: parent_dir(output.policy),
+        checkpoint_dir=train_checkpoint_dir,
+        sections=train_sections(),
+    log:
+        "logs/train/{mode}/seed{seed}.log",
+    benchmark:
+        "benchmarks/train/{mode}/seed{seed}.tsv"
+    threads: 1
+    resources:
+        runtime=24 * 60,
+        mem_mb=4000,
+        gpu=0,
+    shell:
+        "armswing train --config {RESOLVED_CONFIG} --mode {wildcards.mode} --seed {wildcards.seed}"
+        " --out {params.out_dir} --checkpoint-dir {params.checkpoint_dir} > {log} 2>&1"

@@ -1,0 +1,51 @@
+# Not part of the default target:
+#   snakemake --cores 2 tune         Bayesian optimisation of batch size and learning rates (Eq 3.9)
+#   snakemake --cores 2 walk_check   does each returned policy walk? (measured rollouts, filmstrips)
+
+
+rule tune:
+    input:
+        code=source("src/armswing/agent/tune.py"),
+    output:
+        trials=f"{TUNE_DIR}/trials.parquet",
+        best=f"{TUNE_DIR}/best.yaml",
+        convergence=f"{TUNE_DIR}/convergence.png",
+    params:
+        sections={key: config[key] for key in ("env", "agent", "es", "train", "tune")},
+        out_dir=lambda wildcards, output: parent_dir(output.trials),
+    log:
+        "logs/tune/tune.log",
+    benchmark:
+        "benchmarks/tune/tune.tsv"
+    threads: 1
+    resources:
+        runtime=24 * 60,
+        mem_mb=4000,
+        gpu=0,
+    shell:
+        "armswing tune --config {RESOLVED_CONFIG} --out-dir {params.out_dir} > {log} 2>&1"
+
+
+rule walk_check:
+    input:
+        policies=expand(f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/policy.pt", mode=MODES, seed=SEEDS),
+        code=source("src/armswing/analysis/walk_check.py"),
+    output:
+        table=f"{WALK_CHECK_DIR}/walk_check.csv",
+        summary=f"{WALK_CHECK_DIR}/summary.json",
+    params:
+        env=config["env"],
+        terrain_seeds=config["terrain_seeds"],
+        train_dir=lambda wildcards, input: parent_dir(input.policies[0], levels=3),
+        out_dir=lambda wildcards, output: parent_dir(output.table),
+    log:
+        "logs/walk_check/walk_check.log",
+    benchmark:
+        "benchmarks/walk_check/walk_check.tsv"
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    shell:
+        "armswing walk-check --config {RESOLVED_CONFIG} --train-dir {params.train_dir}"
+        " --out-dir {params.out_dir} > {log} 2>&1"
