@@ -232,15 +232,23 @@ def test_non_finite_objective_counts_as_diverged(base_config, tmp_path):
     assert "= -1.5" in (tmp_path / "s" / "best.yaml").read_text()
 
 
-def test_resume_with_a_different_config_is_refused(base_config, tmp_path):
+def test_resume_with_a_different_config_starts_afresh(base_config, tmp_path):
     config = copy.deepcopy(base_config)
     config["tune"].update(n_trials=1)
-    tune.run_study(config, tmp_path / "s", objective=synthetic, log=quiet)
+    out = tmp_path / "s"
+    tune.run_study(config, out, objective=synthetic, log=quiet)
     config["tune"]["n_trials"] = 2  # the budget may change ...
-    tune.run_study(config, tmp_path / "s", objective=synthetic, log=quiet)
-    config["agent"]["gamma"] = 0.95  # ... anything else may not
-    with pytest.raises(ValueError, match="different config"):
-        tune.run_study(config, tmp_path / "s", objective=synthetic, log=quiet)
+    config["stats"]["alpha"] = 0.01  # ... and sections the trials do not depend on
+    grown = Counting()
+    assert len(tune.run_study(config, out, objective=grown, log=quiet)) == 2
+    assert len(grown.calls) == 1
+    config["agent"]["gamma"] = 0.95  # ... anything else starts a new study; the old one is kept
+    lines, fresh = [], Counting()
+    table = tune.run_study(config, out, objective=fresh, log=lines.append)
+    assert len(fresh.calls) == 2 and list(table["trial"]) == [0, 1]
+    (stale,) = out.glob("stale-*")
+    assert (stale / "study.db").is_file() and (stale / "trials" / "trial_1").is_dir()
+    assert any("another config" in line for line in lines)
 
 
 def test_main_cli_with_injected_objective(base_config, tmp_path, monkeypatch, capsys):

@@ -21,7 +21,9 @@ over the last ⌈G/2⌉ of the G generations (:func:`objective_from_curve`).
 
 Resumable: the study lives in ``out_dir/study.db`` (SQLite). Every trial gets a fresh sampler
 seeded from ``(tune.sampler_seed, trial number)``, so an interrupted study that is rerun proposes
-exactly what the uninterrupted one would have. A trial left RUNNING by an interruption, or one
+exactly what the uninterrupted one would have. A study made with another config (a change in
+``env``, ``agent``, ``es``, ``train`` or ``tune`` other than ``tune.n_trials``) is moved aside to
+``out_dir/stale-<hash>/`` and a new one starts. A trial left RUNNING by an interruption, or one
 whose training raised, is marked FAIL and its parameters are evaluated again (once per rerun); a
 trial whose reward is not finite is a finished evaluation ("diverged"), counted in the budget but
 ignored by the GP.
@@ -191,30 +193,56 @@ def make_training_objective(config: dict[str, Any]) -> Objective:
 # ----------------------------------------------------------------------------- study
 
 
+#: The config sections that change what a trial computes (Snakemake's tune rule lists the same).
+OBJECTIVE_SECTIONS: tuple[str, ...] = ("env", "agent", "es", "train", "tune")
+
+
 def config_fingerprint(config: dict[str, Any]) -> str:
-    """SHA-256 of the config minus ``tune.n_trials`` (the budget may grow on resume)."""
-    stripped = copy.deepcopy(config)
-    stripped.get("tune", {}).pop("n_trials", None)
-    return hashlib.sha256(json.dumps(stripped, sort_keys=True, default=str).encode()).hexdigest()
+    """SHA-256 of what determines the trials: :data:`OBJECTIVE_SECTIONS` minus ``tune.n_trials``
+    (the budget may grow on resume), plus the training seed."""
+    relevant = {key: copy.deepcopy(config.get(key)) for key in OBJECTIVE_SECTIONS}
+    relevant["tune"].pop("n_trials", None)
+    relevant["training_seed"] = training_seed(config)
+    return hashlib.sha256(json.dumps(relevant, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def _open_study(config: dict[str, Any], out_dir: Path):
+def _stored_fingerprint(db_path: Path) -> str | None:
+    import optuna
+
+    storage = optuna.storages.RDBStorage(f"sqlite:///{db_path.resolve()}")
+    try:
+        study = optuna.load_study(study_name=STUDY_NAME, storage=storage)
+        return study.user_attrs.get("config_sha256")
+    except KeyError:  # a database without our study
+        return None
+    finally:
+        storage.engine.dispose()
+
+
+def _open_study(config: dict[str, Any], out_dir: Path, log: Callable[[str], None]):
+    """Create or load ``out_dir/study.db``. A study made with another config (any key of
+    :data:`OBJECTIVE_SECTIONS` other than ``tune.n_trials``) is moved aside to
+    ``out_dir/stale-<hash>/`` with its trial directories, and a new study starts."""
     import optuna
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    storage = optuna.storages.RDBStorage(f"sqlite:///{(out_dir / 'study.db').resolve()}")
+    db_path = out_dir / "study.db"
+    fingerprint = config_fingerprint(config)
+    if db_path.exists():
+        stored = _stored_fingerprint(db_path)
+        if stored is not None and stored != fingerprint:
+            stale = out_dir / f"stale-{stored[:12]}"
+            stale.mkdir(exist_ok=True)
+            os.replace(db_path, stale / "study.db")
+            if (out_dir / "trials").exists():
+                os.replace(out_dir / "trials", stale / "trials")
+            log(f"tune: {db_path} was made with another config; moved it to {stale} and started afresh")
+    storage = optuna.storages.RDBStorage(f"sqlite:///{db_path.resolve()}")
     study = optuna.create_study(
         storage=storage, study_name=STUDY_NAME, direction="maximize", load_if_exists=True
     )
-    fingerprint = config_fingerprint(config)
-    stored = study.user_attrs.get("config_sha256")
-    if stored is None:
+    if study.user_attrs.get("config_sha256") is None:
         study.set_user_attr("config_sha256", fingerprint)
-    elif stored != fingerprint:
-        raise ValueError(
-            f"out_dir {str(out_dir)!r} holds a study made with a different config (only tune.n_trials "
-            "may change on resume); remove its study.db and trials/ or pick another --out-dir"
-        )
     return study
 
 
@@ -403,7 +431,7 @@ def run_study(
     log = log or (lambda line: print(line, file=sys.stderr, flush=True))
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = _open_study(config, out_dir)
+    study = _open_study(config, out_dir, log)
     for number in _recover(study):
         log(f"tune: trial {number} was interrupted or failed; its parameters are evaluated again")
 
