@@ -261,6 +261,17 @@ def _typed(df: pd.DataFrame, schema: Schema, sort_by: list[str]) -> pd.DataFrame
     return validate_frame(df, schema)
 
 
+def eval_provenance(eval_paths: list[str | Path]) -> dict[str, Any]:
+    """Facts the figures and report quote: body mass, control step, whether inputs are synthetic."""
+    metas = [read_metadata(p) for p in eval_paths]
+    masses = sorted({float(m["total_mass_kg"]) for m in metas if "total_mass_kg" in m})
+    dts = sorted({float(m["control_dt_s"]) for m in metas if "control_dt_s" in m})
+    return {"total_mass_kg": masses[0] if len(masses) == 1 else masses,
+            "control_dt_s": dts[0] if len(dts) == 1 else dts,
+            "synthetic": any(m.get("policy") == "synthetic" for m in metas),
+            "policies": sorted({str(m.get("policy", "")) for m in metas})[:50]}
+
+
 def write_all(tables: dict[str, pd.DataFrame], out_dir: str | Path,
               metadata: dict[str, Any] | None = None) -> list[Path]:
     out_dir = Path(out_dir)
@@ -281,7 +292,7 @@ def main(argv: list[str] | None = None) -> int:
     config = load_config(args.config)
     tables = compute_all(args.eval, args.curves, config)
     meta = {"steady_state_skip_s": config["metrics"]["steady_state_skip_s"],
-            "n_eval_files": len(args.eval), "n_curve_files": len(args.curves)}
+            "n_eval_files": len(args.eval), "n_curve_files": len(args.curves), **eval_provenance(args.eval)}
     for p in write_all(tables, args.out_dir, meta):
         print(f"armswing metrics: wrote {p}", file=sys.stderr)
     return 0
