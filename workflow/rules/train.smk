@@ -19,7 +19,8 @@ rule train:
         "logs/train/{mode}/seed{seed}.log",
     benchmark:
         "benchmarks/train/{mode}/seed{seed}.tsv"
-    threads: 1
+    # torch's intra-op threads (train.torch_threads), reserved so parallel jobs do not oversubscribe
+    threads: config["train"]["torch_threads"]
     resources:
         runtime=24 * 60,
         mem_mb=4000,

@@ -1,0 +1,110 @@
+# armswing: the paper's full setting (§3.3, §3.5, §4, Tables 1-5) for a GPU workstation or a cluster.
+#   snakemake --profile workflow/profiles/slurm --configfile workflow/configs/paper.yaml
+#   snakemake --cores 16 --resources gpu=1 --configfile workflow/configs/paper.yaml
+# A complete config (every key), so edits to the top-level config.yaml do not leak into it
+# (Snakemake merges a --configfile over config.yaml: keys given here win, lists are replaced).
+# Differences from config.yaml are marked "paper:". The schema: src/armswing/schemas/config.schema.yaml.
+
+modes: [normal, anti_normal, fixed]      # §4, Table 5: the three arm configurations
+seeds: [0, 1, 2, 3, 4]                   # §3.5: five independent seeds per condition
+terrain_seeds: [0, 1, 2, 3, 4]           # §4, Table 8: five terrain realisations, same for every mode
+
+# Constructor arguments of armswing/Walker-v0 (src/armswing/sim/env.py documents each one).
+env:
+  control_dt_s: 0.025                    # Table 4: sample time 0.025 s
+  physics_dt_s: 0.005                    # not in paper: 5 MuJoCo steps per control step
+  action_mode: setpoint                  # torque | setpoint; paper §2 says torque inputs, MATLAB's example uses set-points (DEVIATIONS D3)
+  torque_limit_nm: 100.0                 # not in paper: MATLAB example saturation ±100 N·m
+  setpoint_stiffness_nm_per_rad: 80.0    # not in paper: MATLAB example K
+  setpoint_damping_nms_per_rad: 1.0      # not in paper: MATLAB example B
+  power_penalty: signed                  # signed | absolute; Table 1 range −1000…4000 W implies signed (DEVIATIONS D4)
+  duration_reward: 0.025                 # Table 1 / Table 3: r_d = 0.025 per step upright
+  duration_reward_weight: 1.0            # Table 2: w_d = 1
+  forward_reward_weight: 2.0             # Table 2: w_f = 2
+  lateral_penalty_weight: -5.0           # Table 2: w_l = −5 (on x²)
+  vertical_penalty_weight: -10.0         # Table 2: w_v = −10 (on ż²)
+  power_penalty_weight: -0.0005          # Table 2: w_p = −0.0005 (on P)
+  arm_antiphase_weight: 1.0              # Table 2: w_a1 = 1 (Eq 3.7)
+  arm_symmetry_weight: -1.0              # Table 2: w_a2 = −1 (Eq 3.8; Table 3's "+" sign read as a typo, DEVIATIONS D5)
+  min_dz_m: -0.5                         # not in paper: MATLAB example, fall when torso drops 0.5 m
+  max_abs_x_m: 1.5                       # not in paper: leaving the 3 m wide corridor
+  max_tilt_rad: 0.5236                   # not in paper: MATLAB example |roll|,|pitch|,|yaw| ≥ 30°
+  no_progress_window_s: 2.0              # not in paper: MATLAB example, terminate if < min travel in the last 2 s
+  no_progress_min_m: 0.5                 # not in paper: MATLAB uses 1 m (DEVIATIONS)
+  track_length_m: 50.0                   # §4 / Figure 5: 50 m track
+  reset_noise_scale: 0.01                # not in paper: uniform noise on initial joint angles (rad) and velocities
+  torso_world_damping: 0.0               # not in paper: MATLAB's torso-to-world assist damping; 0 = off
+  terrain_rms_height_m: 0.02             # not in paper: rough terrain RMS height (Figure 5 shows cm-scale relief)
+  terrain_correlation_length_m: 1.0      # not in paper
+  terrain_feature_density_per_m2: 0.2    # not in paper: rounded humps/depressions per m²
+  terrain_feature_height_m: 0.03         # not in paper
+  terrain_feature_radius_m: 0.3          # not in paper
+  terrain_resolution_m: 0.05             # not in paper: heightfield grid spacing
+
+agent:
+  algorithm: es_sac                      # es_sac | sac | es (ablations under the same budget)
+  network: lstm                          # paper: §3.3, Figure 1 (LSTM256 actor and critics)
+  hidden_size: 256                       # §3.3: FC256
+  lstm_hidden_size: 256                  # §3.3: LSTM256
+  sequence_length: 8                     # not in paper: recurrent replay window (DEVIATIONS)
+  burn_in: 4                             # not in paper: steps that only warm the LSTM state
+  gamma: 0.99                            # not in paper (MATLAB example 0.99)
+  batch_size: 256                        # Table 4
+  replay_size: 1000000                   # Table 4: 1e6
+  polyak_tau: 0.005                      # Table 4 / Eq 3.3: 5e-3
+  warm_start_steps: 1024                 # Table 4
+  epochs_per_update: 2                   # Table 4: 2 epochs per update
+  actor_lr: 1.0e-4                       # Table 4
+  critic_lr: 5.0e-4                      # Table 4
+  alpha_lr: 3.0e-4                       # not in paper
+  grad_clip_norm: 1.0                    # Table 4: gradient threshold 1
+  weight_decay: 1.0e-5                   # Table 4: L2 1e-5
+  initial_alpha: 0.2                     # not in paper
+  target_entropy_per_action: -1.0        # not in paper: target entropy = −|A| (Eq 3.5)
+  log_std_min: -5.0                      # not in paper
+  log_std_max: 2.0                       # not in paper
+  obs_normalization: running             # running | none (not in paper)
+
+es:
+  population_size: 24                    # §4: 50 % elites = 12 individuals → 24
+  elite_fraction: 0.5                    # §4: elite fraction 50 %
+  sigma_init: 0.25                       # §4: initial standard deviation 0.25
+  sigma_final: 0.02                      # not in paper: "narrowed near the end" (§3.1)
+  sigma_schedule: exponential            # linear | exponential (not in paper)
+  sigma_scale: relative                  # absolute | relative to each tensor's init scale (DEVIATIONS)
+  elite_weighting: log_rank              # log_rank | uniform: "weighted mixing" (§4), CEM-RL weights
+  evaluations_per_individual: 1          # §4
+  train_epochs: 50                       # §4: 50 SAC updates per generation
+  update_scheme: matlab                  # matlab | cem_rl (paper's literal reading, DEVIATIONS)
+
+train:
+  generations: 750                       # paper: §4, 750 generations per condition
+  max_episode_steps: 2400                # paper: 60 s episodes / 0.025 s (MATLAB example Tf = 60 s; §4 "episode length = horizon / sample time")
+  checkpoint_every: 10                   # generations between resumable checkpoints
+  torch_threads: 2                       # not in paper: per training job (set threads with --set-threads train=N)
+
+evaluate:
+  horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)
+  deterministic: true                    # mean action (§4 returned policy)
+
+metrics:
+  steady_state_skip_s: 2.0               # not in paper: drop the first 2 s (gait start-up)
+  gait_cycle_points: 101                 # 0..100 % of the stride
+  phase_portrait_max_samples: 4000
+
+stats:
+  bootstrap_resamples: 2000
+  bootstrap_seed: 0
+  confidence_level: 0.95
+  pairwise_correction: holm              # holm | bonferroni | none
+  alpha: 0.05
+
+tune:
+  n_trials: 12
+  n_startup_trials: 4                    # §3.5: "a few random evaluations" before the GP
+  sampler_seed: 0
+  generations: 100                      # not in paper: generations per tuning trial
+  mode: normal
+  batch_size: [64, 512]                  # Table 4: 256 inside
+  actor_lr: [1.0e-5, 1.0e-3]             # Table 4: 1e-4 inside
+  critic_lr: [5.0e-5, 5.0e-3]            # Table 4: 5e-4 inside

@@ -1,0 +1,44 @@
+# armswing smoke setting: the whole chain (train -> evaluate -> metrics -> stats -> figures -> report)
+# in a few minutes on 2 cores; this is what .ci/run runs. It proves the plumbing, not the science:
+# the policies it returns do not walk.
+#   snakemake --cores 2 --configfile workflow/configs/smoke.yaml
+# Snakemake merges this file over config.yaml: the keys below win (lists such as modes and seeds
+# are replaced, not appended), every other key keeps its config.yaml / schema default.
+
+modes: [normal, anti_normal, fixed]      # all three, so the statistics compare three groups
+seeds: [0, 1]                            # 2 seeds per mode (the tests need >= 2 per group)
+terrain_seeds: [0, 1]                    # flat + rough0, rough1
+
+agent:
+  network: mlp                           # the default config's network; tiny sizes for both kinds
+  hidden_size: 16
+  lstm_hidden_size: 16
+  sequence_length: 4
+  burn_in: 2
+  batch_size: 32
+  replay_size: 10000
+  warm_start_steps: 64
+
+es:
+  population_size: 4
+  train_epochs: 2
+
+train:
+  generations: 3
+  max_episode_steps: 40                  # 1 s episodes
+  checkpoint_every: 1
+
+evaluate:
+  horizon_s: 2.0                         # 80 control steps
+
+metrics:
+  steady_state_skip_s: 0.5               # leaves 1.5 s of the 2 s rollout
+  phase_portrait_max_samples: 500
+
+stats:
+  bootstrap_resamples: 200
+
+tune:
+  n_trials: 3
+  n_startup_trials: 2
+  generations: 2
