@@ -1,0 +1,159 @@
+"""``BatchWalker``: n walkers sharing one MjModel, stepped in lockstep (the ES population's hot path)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from armswing.sim.core import TERMINATION_REASONS, EnvParams, WalkerCore
+from armswing.sim.reward import TERM_NAMES
+
+
+class BatchWalker:
+    """n independent copies of ``WalkerEnv`` (same model, same observation/reward/termination code).
+
+    Args:
+        n: number of simulations (≥ 1).
+        arm_mode, terrain, terrain_seed: as ``WalkerEnv``.
+        max_episode_steps: a member is truncated after this many steps (≥ 1).
+        seed: member i's reset noise comes from ``Generator(PCG64(SeedSequence(seed).spawn(n)[i]))``.
+        analysis_info: also compute ``free_moment_nm`` and ``angular_momentum_z`` (slower; off for ES).
+        **env_kwargs: every other ``WalkerEnv`` argument (config.yaml ``env:``).
+
+    Members never reset themselves: once terminated or truncated a member is frozen (not simulated;
+    ``step`` returns its last observation, reward 0 and the same done flags) until ``reset(ids)``.
+    """
+
+    def __init__(
+        self,
+        n: int,
+        arm_mode: str,
+        terrain: str = "flat",
+        terrain_seed: int = 0,
+        max_episode_steps: int = 2400,
+        seed: int | None = None,
+        analysis_info: bool = False,
+        **env_kwargs,
+    ):
+        if (
+            isinstance(max_episode_steps, bool)
+            or not isinstance(max_episode_steps, (int, np.integer))
+            or max_episode_steps < 1
+        ):
+            raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
+        self.params = EnvParams.from_kwargs(env_kwargs)
+        self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
+        self.n = self.core.n
+        self.arm_mode, self.terrain, self.terrain_seed = arm_mode, terrain, self.core.terrain_seed
+        self.max_episode_steps = int(max_episode_steps)
+        self.analysis_info = bool(analysis_info)
+        self.model = self.core.model
+        self.datas = self.core.datas
+        self.joint_names = list(self.core.joint_names)
+        self.observation_names = list(self.core.observation_names)
+        self.obs_dim, self.act_dim = self.core.obs_dim, self.core.act_dim
+        self.dt = self.params.control_dt_s
+        self.seed(seed)
+        self._obs = np.zeros((self.n, self.obs_dim))
+        self.terminated = np.zeros(self.n, dtype=bool)
+        self.truncated = np.zeros(self.n, dtype=bool)
+        self.episode_steps = np.zeros(self.n, dtype=np.int64)
+
+    def seed(self, seed: int | None) -> None:
+        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)``."""
+        children = np.random.SeedSequence(seed).spawn(self.n)
+        self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in children]
+
+    def _ids(self, ids: Sequence[int] | np.ndarray | None) -> np.ndarray:
+        if ids is None:
+            return np.arange(self.n)
+        arr = np.asarray(ids, dtype=np.int64).reshape(-1)
+        if arr.size and (arr.min() < 0 or arr.max() >= self.n):
+            raise ValueError(f"ids must lie in [0, {self.n - 1}], got {list(arr)}")
+        return arr
+
+    def reset(self, ids: Sequence[int] | np.ndarray | None = None) -> np.ndarray:
+        """Reset members ``ids`` (all when None); returns the full (n, obs_dim) observation array."""
+        idx = self._ids(ids)
+        for i in idx:
+            self.core.reset_member(int(i), self.rngs[i])
+        if idx.size:
+            self._obs[idx] = self.core.reset_obs(idx)
+        self.terminated[idx] = False
+        self.truncated[idx] = False
+        self.episode_steps[idx] = 0
+        return self._obs.copy()
+
+    def step(self, actions: np.ndarray):
+        """Step all running members with ``actions`` (n, act_dim) in [−1, 1].
+
+        Returns ``obs (n, obs_dim), reward (n,), terminated (n,), truncated (n,), infos`` where
+        ``infos`` maps each ``WalkerEnv`` info key to an array with leading dimension n
+        (``termination_reason`` is an array of str; frozen members keep their last values except the
+        reward terms, which are 0).
+        """
+        a = self.core.check_actions(actions, (self.n, self.act_dim))
+        running = np.nonzero(~(self.terminated | self.truncated))[0]
+        reward = np.zeros(self.n)
+        infos = self._empty_infos()
+        if running.size:
+            out = self.core.step(running, a[running])
+            self._obs[running] = out["obs"]
+            reward[running] = out["reward"]
+            self.terminated[running] = out["terminated"]
+            self.episode_steps[running] += 1
+            self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~out[
+                "terminated"
+            ]
+            for name, v in out["terms"].items():
+                infos[name][running] = v
+            for key in self._ARRAY_KEYS:
+                infos[key][running] = out[key]
+            infos["fell"][running] = out["fell"]
+            infos["termination_reason"][running] = np.array(TERMINATION_REASONS, dtype=object)[out["code"]]
+            infos["mujoco_warnings"][running] = out["warnings"]
+            if self.analysis_info:
+                infos["free_moment_nm"][running] = [self.core.free_moment_nm(int(i)) for i in running]
+                infos["angular_momentum_z"][running] = [self.core.angular_momentum_z(int(i)) for i in running]
+        self._last_infos = infos
+        return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
+
+    _ARRAY_KEYS = (
+        "torso_pos_m",
+        "torso_vel_mps",
+        "torso_euler_rad",
+        "joint_angle_rad",
+        "joint_velocity_radps",
+        "joint_torque_nm",
+        "joint_power_w",
+        "foot_contact",
+        "foot_force_n",
+    )
+
+    def _empty_infos(self) -> dict[str, np.ndarray]:
+        n, j = self.n, self.act_dim
+        prev = getattr(self, "_last_infos", None)
+        infos: dict[str, np.ndarray] = {name: np.zeros(n) for name in TERM_NAMES}
+        shapes = {
+            "torso_pos_m": 3,
+            "torso_vel_mps": 3,
+            "torso_euler_rad": 3,
+            "foot_contact": 2,
+            "foot_force_n": 2,
+        }
+        for key in self._ARRAY_KEYS:
+            width = shapes.get(key, j)
+            dtype = bool if key == "foot_contact" else float
+            infos[key] = prev[key].copy() if prev is not None else np.zeros((n, width), dtype=dtype)
+        infos["fell"] = prev["fell"].copy() if prev is not None else np.zeros(n, dtype=bool)
+        infos["termination_reason"] = (
+            prev["termination_reason"].copy() if prev is not None else np.full(n, "", dtype=object)
+        )
+        infos["mujoco_warnings"] = (
+            prev["mujoco_warnings"].copy() if prev is not None else np.zeros(n, dtype=np.int64)
+        )
+        if self.analysis_info:
+            for key in ("free_moment_nm", "angular_momentum_z"):
+                infos[key] = prev[key].copy() if prev is not None else np.zeros(n)
+        return infos

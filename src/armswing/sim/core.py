@@ -1,0 +1,405 @@
+"""Shared simulation core of ``WalkerEnv`` and ``BatchWalker``: one MjModel, n MjData, vectorised maths.
+
+Both front ends call the same ``WalkerCore`` methods, so observation, reward and termination are
+computed by the same code whether one robot or a population is simulated.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from armswing.sim import model as model_mod
+from armswing.sim import reward as reward_mod
+
+TERMINATION_REASONS = ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
+"""Index 0 = not terminated. ``fell_*`` set ``info["fell"]``."""
+FALL_CODES = (1, 2)
+
+
+@dataclass(frozen=True)
+class EnvParams:
+    """Every tunable of the walker (= config.yaml ``env:``); ``WalkerEnv`` documents each field."""
+
+    control_dt_s: float = 0.025
+    physics_dt_s: float = 0.005
+    action_mode: str = "setpoint"
+    torque_limit_nm: float = 100.0
+    setpoint_stiffness_nm_per_rad: float = 80.0
+    setpoint_damping_nms_per_rad: float = 1.0
+    power_penalty: str = "signed"
+    duration_reward: float = 0.025
+    duration_reward_weight: float = 1.0
+    forward_reward_weight: float = 2.0
+    lateral_penalty_weight: float = -5.0
+    vertical_penalty_weight: float = -10.0
+    power_penalty_weight: float = -0.0005
+    arm_antiphase_weight: float = 1.0
+    arm_symmetry_weight: float = -1.0
+    min_dz_m: float = -0.5
+    max_abs_x_m: float = 1.5
+    max_tilt_rad: float = 0.5236
+    no_progress_window_s: float = 2.0
+    no_progress_min_m: float = 0.5
+    track_length_m: float = 50.0
+    reset_noise_scale: float = 0.01
+    torso_world_damping: float = 0.0
+    terrain_rms_height_m: float = 0.02
+    terrain_correlation_length_m: float = 1.0
+    terrain_feature_density_per_m2: float = 0.2
+    terrain_feature_height_m: float = 0.03
+    terrain_feature_radius_m: float = 0.3
+    terrain_resolution_m: float = 0.05
+
+    @classmethod
+    def from_kwargs(cls, kwargs: dict) -> EnvParams:
+        """Build from keyword arguments; an unknown key raises ValueError naming it and the allowed keys."""
+        allowed = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(kwargs) - set(allowed))
+        if unknown:
+            raise ValueError(f"unknown env argument(s) {unknown}; allowed: {allowed}")
+        params = cls(**kwargs)
+        params.validate()
+        return params
+
+    def validate(self) -> None:
+        """Raise ValueError naming the first bad field."""
+        model_mod.check_choice("action_mode", self.action_mode, model_mod.ACTION_MODES)
+        model_mod.check_choice("power_penalty", self.power_penalty, reward_mod.POWER_PENALTIES)
+        for name in (
+            "control_dt_s",
+            "physics_dt_s",
+            "torque_limit_nm",
+            "track_length_m",
+            "max_abs_x_m",
+            "max_tilt_rad",
+        ):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.type == "float" and not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ValueError(f"{f.name} must be a finite number, got {value!r}")
+        ratio = self.control_dt_s / self.physics_dt_s
+        if abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(
+                f"control_dt_s ({self.control_dt_s}) must be a whole multiple of physics_dt_s ({self.physics_dt_s})"
+            )
+        for name in (
+            "reset_noise_scale",
+            "torso_world_damping",
+            "setpoint_stiffness_nm_per_rad",
+            "setpoint_damping_nms_per_rad",
+        ):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+
+    @property
+    def frame_skip(self) -> int:
+        """Physics steps per control step."""
+        return int(round(self.control_dt_s / self.physics_dt_s))
+
+    def model_kwargs(self) -> dict:
+        """Keyword arguments of ``model.build_mjcf`` taken from these parameters."""
+        keys = (
+            "physics_dt_s action_mode torque_limit_nm setpoint_stiffness_nm_per_rad setpoint_damping_nms_per_rad "
+            "torso_world_damping terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
+            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m"
+        ).split()
+        return {k: getattr(self, k) for k in keys}
+
+
+def check_terrain_seed(terrain_seed: object) -> int:
+    """terrain_seed must be a non-negative integer."""
+    if isinstance(terrain_seed, bool) or not isinstance(terrain_seed, (int, np.integer)) or terrain_seed < 0:
+        raise ValueError(f"terrain_seed must be an integer >= 0, got {terrain_seed!r}")
+    return int(terrain_seed)
+
+
+def observation_names(joint_names: tuple[str, ...]) -> list[str]:
+    """Name of every observation index (§3.3)."""
+    names = [
+        "contact_right",
+        "contact_left",
+        "q_x",
+        "q_y",
+        "q_z",
+        "w_x",
+        "w_y",
+        "w_z",
+        "x",
+        "dz",
+        "v_x",
+        "v_y",
+        "v_z",
+    ]
+    names += [f"angle_{j}" for j in joint_names]
+    names += [f"velocity_{j}" for j in joint_names]
+    names += [f"torque_prev_{j}" for j in joint_names]
+    return names
+
+
+def quat_to_euler(quat: np.ndarray) -> np.ndarray:
+    """(n, 4) unit quaternions (w, x, y, z) → (n, 3) angles (rad) about x, y, z.
+
+    Convention R = Rz(e_z)·Ry(e_y)·Rx(e_x); with the robot facing +y, e_x is the sagittal pitch
+    (negative = leaning forward), e_y the frontal roll, e_z the heading (yaw).
+    """
+    w, x, y, z = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
+    ex = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    ey = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    ez = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return np.stack([ex, ey, ez], axis=1)
+
+
+def termination_codes(
+    dz_m: np.ndarray,
+    euler_rad: np.ndarray,
+    x_m: np.ndarray,
+    y_m: np.ndarray,
+    no_progress: np.ndarray,
+    p: EnvParams,
+) -> np.ndarray:
+    """Index into ``TERMINATION_REASONS`` for each member; the first matching reason in order
+    track_end, fell_height, fell_tilt, out_of_corridor, no_progress wins."""
+    code = np.zeros(dz_m.shape[0], dtype=np.int64)
+    for reason, hit in reversed(
+        [
+            ("track_end", y_m >= p.track_length_m),
+            ("fell_height", dz_m < p.min_dz_m),
+            ("fell_tilt", np.abs(euler_rad).max(axis=1) > p.max_tilt_rad),
+            ("out_of_corridor", np.abs(x_m) > p.max_abs_x_m),
+            ("no_progress", no_progress),
+        ]
+    ):
+        code = np.where(hit, TERMINATION_REASONS.index(reason), code)
+    return code
+
+
+class WalkerCore:
+    """``n`` simulations of one model stepped in lockstep; numpy in, numpy out."""
+
+    def __init__(self, n: int, arm_mode: str, terrain: str, terrain_seed: int, params: EnvParams):
+        model_mod.check_choice("arm_mode", arm_mode, model_mod.ARM_MODES)
+        model_mod.check_choice("terrain", terrain, model_mod.TERRAINS)
+        self.terrain_seed = check_terrain_seed(terrain_seed)
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise ValueError(f"n must be an integer >= 1, got {n!r}")
+        self.n = int(n)
+        self.arm_mode = arm_mode
+        self.terrain = terrain
+        self.params = params
+        self.model = model_mod.load_model(arm_mode, terrain, self.terrain_seed, **params.model_kwargs())
+        self.index = model_mod.index_model(self.model, arm_mode)
+        self.datas = [mujoco.MjData(self.model) for _ in range(self.n)]
+        self.joint_names = self.index.joint_names
+        self.act_dim = len(self.joint_names)
+        self.observation_names = observation_names(self.joint_names)
+        self.obs_dim = len(self.observation_names)
+        lo, hi = self.index.joint_range_rad.T
+        if params.action_mode == "setpoint":  # a ∈ [−1, 1] ↦ θ0 ∈ [lo, hi]
+            self._ctrl_scale, self._ctrl_offset = (hi - lo) / 2.0, (hi + lo) / 2.0
+        else:  # a ↦ τ = a · torque_limit
+            self._ctrl_scale = np.full(self.act_dim, params.torque_limit_nm)
+            self._ctrl_offset = np.zeros(self.act_dim)
+        self.weights = {
+            f.name: getattr(params, f.name)
+            for f in dataclasses.fields(params)
+            if "reward" in f.name or "weight" in f.name
+        }
+        window = (
+            int(round(params.no_progress_window_s / params.control_dt_s))
+            if params.no_progress_window_s > 0
+            else 0
+        )
+        self.no_progress_window_steps = window
+        self._y_ring = np.zeros((self.n, max(window, 1)))
+        self.step_count = np.zeros(self.n, dtype=np.int64)
+        self.prev_torque = np.zeros((self.n, self.act_dim))
+        self.z0 = self.index.initial_torso_height_m
+        self._qa = self.index.qpos_adr
+        self._va = self.index.dof_adr
+
+    # --- reset ----------------------------------------------------------------------------------
+    def reset_member(self, i: int, rng: np.random.Generator) -> None:
+        """Standing pose plus uniform noise U(−s, s) on active joint angles and on all velocities."""
+        m, d, s = self.model, self.datas[i], self.params.reset_noise_scale
+        mujoco.mj_resetData(m, d)
+        qpos = self.index.initial_qpos.copy()
+        lo, hi = self.index.joint_range_rad.T
+        qpos[self._qa] = np.clip(qpos[self._qa] + rng.uniform(-s, s, self.act_dim), lo, hi)
+        d.qpos[:] = qpos
+        d.qvel[:] = rng.uniform(-s, s, m.nv)
+        mujoco.mj_forward(m, d)
+        self.step_count[i] = 0
+        self.prev_torque[i] = 0.0
+        self._y_ring[i, 0] = d.qpos[1]
+
+    # --- actions --------------------------------------------------------------------------------
+    def check_actions(self, actions: np.ndarray, expected_shape: tuple[int, ...]) -> np.ndarray:
+        """Validate shape and finiteness (ValueError naming ``action``); clip to [−1, 1]."""
+        a = np.asarray(actions, dtype=np.float64)
+        if a.shape != expected_shape:
+            raise ValueError(
+                f"action must have shape {expected_shape} (one value in [-1, 1] per joint {list(self.joint_names)}), got {a.shape}"
+            )
+        if not np.all(np.isfinite(a)):
+            raise ValueError("action must be finite (no NaN or inf); allowed values are in [-1, 1]")
+        return np.clip(a, -1.0, 1.0)
+
+    def action_to_ctrl(self, actions: np.ndarray) -> np.ndarray:
+        """(n, act_dim) actions in [−1, 1] → MuJoCo ctrl (set-point rad or torque N·m)."""
+        return self._ctrl_offset + actions * self._ctrl_scale
+
+    # --- stepping -------------------------------------------------------------------------------
+    def physics_step(self, ids: np.ndarray, ctrl: np.ndarray) -> None:
+        """Apply ``ctrl[k]`` to member ``ids[k]`` and advance it one control step."""
+        m, nstep = self.model, self.params.frame_skip
+        for k, i in enumerate(ids):
+            d = self.datas[i]
+            d.ctrl[:] = ctrl[k]
+            mujoco.mj_step(m, d, nstep=nstep)
+
+    def read_state(self, ids: np.ndarray) -> dict[str, np.ndarray]:
+        """Stack the raw state of members ``ids``."""
+        ds = [self.datas[i] for i in ids]
+        qpos = np.stack([d.qpos for d in ds])
+        qvel = np.stack([d.qvel for d in ds])
+        return {
+            "qpos": qpos,
+            "qvel": qvel,
+            "torque": np.stack([d.actuator_force for d in ds]),
+            "touch": np.stack([d.sensordata for d in ds])[:, self.index.touch_adr],
+            "warnings": np.array([sum(int(w.number) for w in d.warning) for d in ds]),
+        }
+
+    def observe(
+        self, state: dict[str, np.ndarray], prev_torque: np.ndarray
+    ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Observation (§3.3) and the derived quantities the reward and ``info`` use."""
+        qpos, qvel = state["qpos"], state["qvel"]
+        euler = quat_to_euler(qpos[:, 3:7])
+        contact = (state["touch"] > 0.0).astype(np.float64)
+        angle = qpos[:, self._qa]
+        velocity = qvel[:, self._va]
+        dz = qpos[:, 2] - self.z0
+        obs = np.concatenate(
+            [
+                contact,
+                euler,
+                qvel[:, 3:6],
+                qpos[:, 0:1],
+                dz[:, None],
+                qvel[:, 0:3],
+                angle,
+                velocity,
+                prev_torque,
+            ],
+            axis=1,
+        )
+        derived = {"euler": euler, "contact": contact, "angle": angle, "velocity": velocity, "dz": dz}
+        return obs, derived
+
+    def step(self, ids: np.ndarray, actions: np.ndarray) -> dict[str, np.ndarray]:
+        """Advance members ``ids`` by one control step with (len(ids), act_dim) checked actions."""
+        self.physics_step(ids, self.action_to_ctrl(actions))
+        state = self.read_state(ids)
+        torque = state["torque"]
+        obs, der = self.observe(state, torque)
+        self.prev_torque[ids] = torque
+        qpos, qvel = state["qpos"], state["qvel"]
+        # No-progress check over the last window (MATLAB example).
+        self.step_count[ids] += 1
+        count = self.step_count[ids]
+        window = self.no_progress_window_steps
+        if window > 0:
+            slot = count % window
+            y_old = self._y_ring[ids, slot]
+            no_progress = (count >= window) & (qpos[:, 1] - y_old < self.params.no_progress_min_m)
+            self._y_ring[ids, slot] = qpos[:, 1]
+        else:
+            no_progress = np.zeros(len(ids), dtype=bool)
+        code = termination_codes(der["dz"], der["euler"], qpos[:, 0], qpos[:, 1], no_progress, self.params)
+        fell = np.isin(code, FALL_CODES)
+        terms = reward_mod.reward_terms(
+            arm_mode=self.arm_mode,
+            weights=self.weights,
+            upright=~fell,
+            v_y_mps=qvel[:, 1],
+            x_m=qpos[:, 0],
+            v_z_mps=qvel[:, 2],
+            torque_nm=torque,
+            velocity_radps=der["velocity"],
+            joint_angle_rad=der["angle"],
+            power_penalty=self.params.power_penalty,
+        )
+        return {
+            "obs": obs,
+            "reward": reward_mod.total(terms),
+            "terminated": code > 0,
+            "code": code,
+            "fell": fell,
+            "terms": terms,
+            "torso_pos_m": qpos[:, 0:3],
+            "torso_vel_mps": qvel[:, 0:3],
+            "torso_euler_rad": der["euler"],
+            "joint_angle_rad": der["angle"],
+            "joint_velocity_radps": der["velocity"],
+            "joint_torque_nm": torque,
+            "joint_power_w": torque * der["velocity"],
+            "foot_contact": der["contact"].astype(bool),
+            "foot_force_n": state["touch"],
+            "warnings": state["warnings"],
+        }
+
+    def reset_obs(self, ids: np.ndarray) -> np.ndarray:
+        """Observation of freshly reset members (u_{t-1} = 0)."""
+        obs, _ = self.observe(self.read_state(ids), self.prev_torque[ids])
+        return obs
+
+    # --- analysis extras ------------------------------------------------------------------------
+    def free_moment_nm(self, i: int) -> float:
+        """Vertical free moment of the ground reaction on both feet (N·m), last physics substep.
+
+        Per foot: T_z = Σ_c [(r_c − r_cop) × f_c]_z + τ_c,z over that foot's contacts, with the centre
+        of pressure r_cop weighted by the vertical forces; the two feet are summed.
+        """
+        m, d = self.model, self.datas[i]
+        total = 0.0
+        f6 = np.zeros(6)
+        for geoms in self.index.foot_geom_ids:
+            points, forces, torques = [], [], []
+            for c in range(d.ncon):
+                con = d.contact[c]
+                g1, g2 = con.geom1, con.geom2
+                if g2 in geoms:
+                    sign = 1.0  # contact normal points from geom1 (ground) to geom2 (foot)
+                elif g1 in geoms:
+                    sign = -1.0
+                else:
+                    continue
+                mujoco.mj_contactForce(m, d, c, f6)
+                frame = con.frame.reshape(3, 3)
+                forces.append(sign * frame.T @ f6[:3])
+                torques.append(sign * frame.T @ f6[3:])
+                points.append(con.pos.copy())
+            if not forces:
+                continue
+            f, r, t = np.array(forces), np.array(points), np.array(torques)
+            fz = f[:, 2]
+            weights = fz / fz.sum() if fz.sum() > 1e-9 else np.full(len(fz), 1.0 / len(fz))
+            cop = weights @ r
+            rel = r - cop
+            total += float(np.sum(rel[:, 0] * f[:, 1] - rel[:, 1] * f[:, 0]) + t[:, 2].sum())
+        return total
+
+    def angular_momentum_z(self, i: int) -> float:
+        """Whole-body angular momentum about the vertical through the CoM (kg·m²/s), last substep."""
+        d = self.datas[i]
+        mujoco.mj_subtreeVel(self.model, d)
+        return float(d.subtree_angmom[self.index.torso_body_id, 2])
