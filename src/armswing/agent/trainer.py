@@ -1,0 +1,599 @@
+"""``armswing train``: the ES–SAC generation loop (§3.1–3.2, §4), resumable and seeded.
+
+One generation (``agent.algorithm: es_sac``, ``es.update_scheme: matlab``, the default):
+1. The population is the SAC actor θ_c (member 0, the gradient actor, acting stochastically) plus
+   N−1 perturbations θ_i = θ_c + ε_i (Eq 3.1) acting deterministically with their mean actions.
+2. All N members play ``es.evaluations_per_individual`` episodes each, in lockstep through one
+   ``BatchWalker`` (one batched actor call per control step); every transition enters the replay.
+3. ES step: fitness = mean episode return; the elites' weighted mix becomes the new θ_c, written
+   into the SAC actor (critics untouched, §3.2).
+4. SAC phase: ``es.train_epochs`` updates, each one mini-batch used for ``agent.epochs_per_update``
+   gradient steps (Table 4's "2 epochs per update"), so 50 × 2 = 100 gradient steps per generation.
+   They refine θ_c after the ES step (§3.2: "refine the actor parameters after the ES step").
+
+``es.update_scheme: cem_rl`` (the paper's literal "SAC updates each individual performs"): all N
+members are sampled around θ_c, the first ⌊N/2⌋ each receive the SAC phase (with a fresh actor
+optimizer, critics trained along) before evaluation, then the elites' mix becomes θ_c.
+``agent.algorithm: sac``: N stochastic copies of the SAC actor per generation (same episodes and
+env steps as the population), SAC phase, no ES step. ``es``: member 0 = θ_c deterministic, no
+gradient updates (the critics stay untrained; q0, α and losses are NaN).
+
+Observation normalisation (``running``): mean/variance over every observation collected so far
+(warm start included), frozen for a whole generation (rollouts and updates) and refreshed at the
+start of the next; stored with the policy.
+
+Returned policy: a hall of fame keeps the 3 individuals with the best single-episode fitness ever
+seen (with their observation statistics); at the end they and the final θ_c are re-evaluated
+deterministically, ⌊N/4⌋ episodes each, and the best mean return is saved as policy.pt.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import logging
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import torch
+
+from armswing.agent import es
+from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
+from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat_params, set_flat_params
+from armswing.agent.policy import OBS_EPS, normalize_obs, save_policy
+from armswing.agent.replay import ReplayBuffer
+from armswing.agent.sac import SACLearner
+
+MODES = ("normal", "anti_normal", "fixed")
+ALGORITHMS = ("es_sac", "sac", "es")
+UPDATE_SCHEMES = ("matlab", "cem_rl")
+HALL_OF_FAME_SIZE = 3
+CURVE_COLUMNS = (
+    "generation", "env_steps", "wall_s", "pop_return_mean", "pop_return_max", "elite_return_mean",
+    "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
+)
+STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch")
+
+log = logging.getLogger("armswing.train")
+
+EnvFactory = Callable[[int, int], object]  # (n environments, seed) -> a BatchWalker-like env
+
+
+def make_batch_walker(config: dict, mode: str) -> EnvFactory:
+    """Factory of flat-terrain ``BatchWalker``s for ``mode`` with the config's env keywords."""
+    from armswing.sim.batch import BatchWalker
+
+    def factory(n: int, seed: int):
+        return BatchWalker(
+            n, arm_mode=mode, terrain="flat", terrain_seed=0,
+            max_episode_steps=config["train"]["max_episode_steps"], seed=seed, **config["env"],
+        )
+
+    return factory
+
+
+# ------------------------------------------------------------------------------------ rollouts
+
+
+@dataclass
+class Rollout:
+    """One episode per environment, stored time-major: obs (T, n, obs_dim) etc.; lengths (n,)."""
+
+    obs: np.ndarray
+    actions: np.ndarray
+    rewards: np.ndarray
+    next_obs: np.ndarray
+    terminated: np.ndarray
+    lengths: np.ndarray
+
+    @property
+    def returns(self) -> np.ndarray:
+        t = np.arange(self.rewards.shape[0])[:, None]
+        return np.where(t < self.lengths[None, :], self.rewards, 0.0).sum(0)
+
+    def episode(self, j: int) -> tuple[np.ndarray, ...]:
+        n = self.lengths[j]
+        return (self.obs[:n, j], self.actions[:n, j], self.rewards[:n, j], self.next_obs[:n, j],
+                self.terminated[:n, j])
+
+
+def rollout(
+    env,
+    reset_seed: int,
+    max_steps: int,
+    act_dim: int,
+    actor: PopulationActor | None,
+    obs_mean: np.ndarray | None,
+    obs_var: np.ndarray | None,
+    stochastic: np.ndarray | None = None,
+    generator: torch.Generator | None = None,
+    random_rng: np.random.Generator | None = None,
+) -> Rollout:
+    """Run every environment of ``env`` for one episode in lockstep.
+
+    ``actor`` has one member per environment (None: uniform random actions from ``random_rng``).
+    Rows with ``stochastic[j]`` sample a ~ tanh(N(μ, σ²)) with ``generator``, the others act
+    tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
+    Environments that finished keep being stepped (lockstep) but their data is ignored.
+    """
+    obs = np.asarray(env.reset(seed=reset_seed), np.float32)
+    n, obs_dim = obs.shape
+    bufs = {
+        "obs": np.zeros((max_steps, n, obs_dim), np.float32),
+        "actions": np.zeros((max_steps, n, act_dim), np.float32),
+        "rewards": np.zeros((max_steps, n), np.float32),
+        "next_obs": np.zeros((max_steps, n, obs_dim), np.float32),
+        "terminated": np.zeros((max_steps, n), np.float32),
+    }
+    lengths = np.full(n, max_steps, np.int64)
+    alive = np.ones(n, bool)
+    state = actor.initial_state() if actor is not None else None
+    stochastic_t = torch.as_tensor(stochastic if stochastic is not None else np.zeros(n, bool))
+    any_stochastic = bool(stochastic_t.any())
+    for t in range(max_steps):
+        if actor is None:
+            actions = random_rng.uniform(-1.0, 1.0, (n, act_dim)).astype(np.float32)
+        else:
+            x = torch.from_numpy(normalize_obs(obs, obs_mean, obs_var))
+            mean, log_std, state = actor(x, state)
+            if any_stochastic:
+                noise = torch.randn(mean.shape, generator=generator)
+                mean = torch.where(stochastic_t[:, None], mean + log_std.exp() * noise, mean)
+            actions = torch.tanh(mean).numpy()
+        next_obs, reward, terminated, truncated, _ = env.step(actions)
+        bufs["obs"][t] = obs
+        bufs["actions"][t] = actions
+        bufs["rewards"][t] = reward
+        bufs["next_obs"][t] = next_obs
+        bufs["terminated"][t] = terminated
+        done = alive & (np.asarray(terminated) | np.asarray(truncated))
+        lengths[done] = t + 1
+        alive &= ~done
+        if not alive.any():
+            break
+        obs = np.asarray(next_obs, np.float32)
+    steps = int(lengths.max())
+    return Rollout(**{k: v[:steps] for k, v in bufs.items()}, lengths=lengths)
+
+
+# ------------------------------------------------------------------------------------ trainer
+
+
+def _seed_int(seq: np.random.SeedSequence) -> int:
+    return int(seq.generate_state(1, np.uint64)[0] % (2**63 - 1))
+
+
+class Trainer:
+    """State of one training run (mode × seed); ``run_generation`` advances it by one generation."""
+
+    def __init__(self, config: dict, mode: str, seed: int, env_factory: EnvFactory) -> None:
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+        agent, es_cfg, train = config["agent"], config["es"], config["train"]
+        if agent["algorithm"] not in ALGORITHMS:
+            raise ValueError(f"agent.algorithm must be one of {ALGORITHMS}, got {agent['algorithm']!r}")
+        if es_cfg["update_scheme"] not in UPDATE_SCHEMES:
+            raise ValueError(f"es.update_scheme must be one of {UPDATE_SCHEMES}, got {es_cfg['update_scheme']!r}")
+        self.config, self.mode, self.seed = config, mode, int(seed)
+        self.agent_cfg, self.es_cfg, self.train_cfg = agent, es_cfg, train
+        self.algorithm = agent["algorithm"]
+        self.n_members = es_cfg["population_size"]
+        self.evals = es_cfg["evaluations_per_individual"]
+        self.max_steps = train["max_episode_steps"]
+        self.generations = train["generations"]
+
+        streams = dict(zip(STREAMS, np.random.SeedSequence(self.seed).spawn(len(STREAMS)), strict=True))
+        self.env_rng = np.random.default_rng(streams["env"])
+        self.es_rng = np.random.default_rng(streams["es_noise"])
+        self.replay_rng = np.random.default_rng(streams["replay"])
+        self.rollout_gen = torch.Generator().manual_seed(_seed_int(streams["rollout_torch"]))
+        learner_gen = torch.Generator().manual_seed(_seed_int(streams["learner_torch"]))
+
+        self.env_factory = env_factory
+        self.env = env_factory(self.n_members * self.evals, _seed_int(streams["env"]))
+        obs0 = np.asarray(self.env.reset(seed=0))
+        self.obs_dim = obs0.shape[1]
+        self.act_dim = int(getattr(self.env, "act_dim", None) or self.env.action_space.shape[-1])
+
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(_seed_int(streams["torch_init"]))
+            self.actor = self._new_actor()
+            critic = TwinCritic(self.obs_dim, self.act_dim, agent["hidden_size"], agent["lstm_hidden_size"],
+                                agent["network"])
+        self.learner = None
+        if self.algorithm != "es":
+            self.learner = SACLearner(
+                self.actor, critic, gamma=agent["gamma"], polyak_tau=agent["polyak_tau"],
+                actor_lr=agent["actor_lr"], critic_lr=agent["critic_lr"], alpha_lr=agent["alpha_lr"],
+                grad_clip_norm=agent["grad_clip_norm"], weight_decay=agent["weight_decay"],
+                initial_alpha=agent["initial_alpha"],
+                target_entropy=agent["target_entropy_per_action"] * self.act_dim, generator=learner_gen,
+            )
+        self.scale = es.parameter_scale([p.detach().numpy() for p in self.actor.parameters()],
+                                        es_cfg["sigma_scale"])
+        # es needs no transitions, only observation statistics
+        capacity = agent["replay_size"] if self.learner is not None else self.max_steps
+        self.replay = ReplayBuffer(capacity, self.obs_dim, self.act_dim)
+        self.recurrent = agent["network"] == "lstm"
+        self.seq_len = agent["sequence_length"] if self.recurrent else 1
+        self.burn_in = agent["burn_in"] if self.recurrent else 0
+        self.next_generation = 0
+        self.env_steps = 0
+        self.wall_s = 0.0
+        self.curve: list[dict] = []
+        self.hall_of_fame: list[dict] = []
+        self.warm_started = False
+
+    def _new_actor(self) -> Actor:
+        a = self.agent_cfg
+        return Actor(self.obs_dim, self.act_dim, a["hidden_size"], a["lstm_hidden_size"], a["network"],
+                     a["log_std_min"], a["log_std_max"])
+
+    # ------------------------------------------------------------------ pieces
+    def obs_stats(self) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """The frozen normalisation for the coming generation (None, None when disabled)."""
+        if self.agent_cfg["obs_normalization"] == "none":
+            return None, None
+        return self.replay.obs_mean, self.replay.obs_var
+
+    def _store(self, roll: Rollout) -> None:
+        for j in range(roll.lengths.size):
+            ep = roll.episode(j)
+            if self.learner is not None:
+                self.replay.add_episode(*ep)
+            else:
+                self.replay.update_obs_stats(ep[0])
+        self.env_steps += int(roll.lengths.sum())
+
+    def warm_start(self) -> None:
+        """``agent.warm_start_steps`` uniform random-action steps into the replay (Table 4)."""
+        collected = 0
+        while collected < self.agent_cfg["warm_start_steps"]:
+            roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim, None,
+                           None, None, random_rng=self.env_rng)
+            self._store(roll)
+            collected += int(roll.lengths.sum())
+        self.warm_started = True
+
+    def _batch(self, obs_mean, obs_var) -> dict[str, torch.Tensor]:
+        b = self.replay.sample(self.agent_cfg["batch_size"], self.replay_rng, self.seq_len, self.burn_in)
+        return {
+            "obs_seq": torch.from_numpy(normalize_obs(b["obs_seq"], obs_mean, obs_var)),
+            "actions": torch.from_numpy(b["actions"]),
+            "rewards": torch.from_numpy(b["rewards"]),
+            "terminated": torch.from_numpy(b["terminated"]),
+            "mask": torch.from_numpy(b["mask"]),
+        }
+
+    def sac_phase(self, obs_mean, obs_var) -> list[dict]:
+        """``es.train_epochs`` mini-batches × ``agent.epochs_per_update`` gradient steps each."""
+        if self.learner is None or len(self.replay) < self.agent_cfg["batch_size"]:
+            return []
+        stats = []
+        for _ in range(self.es_cfg["train_epochs"]):
+            batch = self._batch(obs_mean, obs_var)
+            for _ in range(self.agent_cfg["epochs_per_update"]):
+                stats.append(self.learner.update(batch))
+        return stats
+
+    def sigma(self, generation: int) -> float:
+        e = self.es_cfg
+        return es.sigma_at(generation, self.generations, e["sigma_init"], e["sigma_final"], e["sigma_schedule"])
+
+    def evaluate(self, params: np.ndarray, stochastic: np.ndarray, obs_mean, obs_var) -> tuple[Rollout, np.ndarray]:
+        """Roll out every member (rows of ``params``) ``evaluations_per_individual`` times; fitness (N,)."""
+        rep = self.evals
+        pop = PopulationActor(self.actor, torch.from_numpy(np.repeat(params, rep, axis=0)))
+        roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim, pop,
+                       obs_mean, obs_var, np.repeat(stochastic, rep), self.rollout_gen)
+        return roll, roll.returns.reshape(-1, rep).mean(1)
+
+    # ------------------------------------------------------------------ one generation
+    def run_generation(self) -> dict:
+        g = self.next_generation
+        t0 = time.perf_counter()
+        obs_mean, obs_var = self.obs_stats()
+        n = self.n_members
+        centre = get_flat_params(self.actor).numpy()
+        sigma = self.sigma(g) if self.algorithm != "sac" else float("nan")
+        stochastic = np.zeros(n, bool)
+        updates: list[dict] = []
+        scheme = self.es_cfg["update_scheme"]
+
+        if self.algorithm == "sac":
+            params = np.repeat(centre[None], n, axis=0)
+            stochastic[:] = True
+        else:
+            params = np.concatenate([centre[None], es.sample_population(centre, sigma, self.scale, n - 1,
+                                                                        self.es_rng)])
+            if self.algorithm == "es_sac":
+                stochastic[0] = True
+                if scheme == "cem_rl":
+                    params[0] = es.sample_population(centre, sigma, self.scale, 1, self.es_rng)[0]
+                    for i in range(n // 2):  # the gradient half: SAC updates before evaluation
+                        set_flat_params(self.actor, torch.from_numpy(params[i]))
+                        self.learner.actor_opt = self.learner.new_actor_optimizer()
+                        updates += self.sac_phase(obs_mean, obs_var)
+                        params[i] = get_flat_params(self.actor).numpy()
+
+        roll, fitness = self.evaluate(params, stochastic, obs_mean, obs_var)
+        self._store(roll)
+
+        elite_idx = es.elite_indices(fitness, self.es_cfg["elite_fraction"])
+        if self.algorithm != "sac":  # ES step: the elites' weighted mix becomes θ_c
+            new_centre = es.weighted_mixing(params, fitness, self.es_cfg["elite_fraction"],
+                                            self.es_cfg["elite_weighting"])
+            set_flat_params(self.actor, torch.from_numpy(new_centre))
+        if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme == "matlab"):
+            updates += self.sac_phase(obs_mean, obs_var)
+
+        self._update_hall_of_fame(params, fitness, g, obs_mean, obs_var)
+        sac_return = float("nan")
+        if self.algorithm == "sac":
+            sac_return = float(fitness.mean())
+        elif self.algorithm == "es_sac":
+            sac_return = float(fitness[0])
+        q0 = float("nan")
+        if self.learner is not None and updates:
+            obs0 = roll.obs[0, :: self.evals][:1]  # member 0's first episode start
+            q0 = self.learner.q0(torch.from_numpy(normalize_obs(obs0, obs_mean, obs_var)))
+
+        def mean_of(key):
+            return float(np.mean([u[key] for u in updates])) if updates else float("nan")
+
+        self.wall_s += time.perf_counter() - t0
+        row = {
+            "generation": g, "env_steps": self.env_steps, "wall_s": self.wall_s,
+            "pop_return_mean": float(fitness.mean()), "pop_return_max": float(fitness.max()),
+            "elite_return_mean": float(fitness[elite_idx].mean()), "sac_return": sac_return, "q0": q0,
+            "alpha": self.learner.alpha if self.learner is not None else float("nan"),
+            "critic_loss": mean_of("critic_loss"), "actor_loss": mean_of("actor_loss"), "sigma": sigma,
+            "mean_episode_steps": float(roll.lengths.mean()),
+        }
+        self.curve.append(row)
+        self.next_generation = g + 1
+        return row
+
+    def _update_hall_of_fame(self, params, fitness, generation, obs_mean, obs_var) -> None:
+        b = int(np.argmax(fitness))
+        self.hall_of_fame.append({
+            "fitness": float(fitness[b]), "generation": generation, "member": b, "params": params[b].copy(),
+            "obs_mean": None if obs_mean is None else obs_mean.copy(),
+            "obs_var": None if obs_var is None else obs_var.copy(),
+        })
+        self.hall_of_fame.sort(key=lambda c: (-c["fitness"], c["generation"]))
+        del self.hall_of_fame[HALL_OF_FAME_SIZE:]
+
+    # ------------------------------------------------------------------ the returned policy
+    def select_returned_policy(self) -> tuple[Actor, dict]:
+        """Re-evaluate the hall of fame and the final θ_c deterministically; the best mean wins."""
+        obs_mean, obs_var = self.obs_stats()
+        final = {"fitness": float("nan"), "generation": self.next_generation - 1, "member": -1,
+                 "params": get_flat_params(self.actor).numpy(), "obs_mean": obs_mean, "obs_var": obs_var}
+        cands = [*self.hall_of_fame, final]
+        reps = max(1, self.n_members // 4)
+        env = self.env_factory(len(cands) * reps, int(self.env_rng.integers(2**31)))
+        params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
+        dim = self.obs_dim
+
+        def stat(key, fill):
+            return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
+                                       for c in cands]), reps, axis=0)
+
+        norm = self.agent_cfg["obs_normalization"] != "none"
+        roll = rollout(env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim,
+                       PopulationActor(self.actor, torch.from_numpy(params)),
+                       stat("obs_mean", 0.0) if norm else None, stat("obs_var", 1.0 - OBS_EPS) if norm else None)
+        scores = roll.returns.reshape(len(cands), reps).mean(1)
+        best = int(np.argmax(scores))
+        chosen = cands[best]
+        actor = self._new_actor()
+        set_flat_params(actor, torch.from_numpy(chosen["params"]))
+        info = {
+            "chosen": "final_centre" if chosen is final else "hall_of_fame",
+            "generation": int(chosen["generation"]), "member": int(chosen["member"]),
+            "training_fitness": chosen["fitness"], "reevaluation_return_mean": float(scores[best]),
+            "reevaluation_episodes": reps, "candidates_reevaluation_return": [float(s) for s in scores],
+        }
+        self.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
+        return actor, info
+
+    # ------------------------------------------------------------------ checkpoints
+    def state_dict(self) -> dict:
+        return {
+            "config": self.config, "mode": self.mode, "seed": self.seed,
+            "next_generation": self.next_generation, "env_steps": self.env_steps, "wall_s": self.wall_s,
+            "curve": copy.deepcopy(self.curve), "hall_of_fame": copy.deepcopy(self.hall_of_fame),
+            "warm_started": self.warm_started,
+            "actor": self.actor.state_dict(),
+            "learner": self.learner.state_dict() if self.learner is not None else None,
+            "es": {"scale": self.scale.copy()},
+            "replay": self.replay.state_dict(),
+            "rng": {
+                "env": self.env_rng.bit_generator.state, "es_noise": self.es_rng.bit_generator.state,
+                "replay": self.replay_rng.bit_generator.state, "rollout_torch": self.rollout_gen.get_state(),
+                "torch_global": torch.get_rng_state(),
+            },
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        for key, mine in (("config", self.config), ("mode", self.mode), ("seed", self.seed)):
+            if state[key] != mine:
+                raise ValueError(f"the checkpoint was written with a different {key}; delete the checkpoint "
+                                 "folder or pass another --checkpoint-dir")
+        self.next_generation, self.env_steps, self.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
+        self.curve, self.hall_of_fame = copy.deepcopy(state["curve"]), copy.deepcopy(state["hall_of_fame"])
+        self.warm_started = state["warm_started"]
+        self.actor.load_state_dict(state["actor"])
+        if self.learner is not None:
+            self.learner.load_state_dict(state["learner"])
+        self.scale = state["es"]["scale"].copy()
+        self.replay.load_state_dict(state["replay"])
+        rng = state["rng"]
+        self.env_rng.bit_generator.state = rng["env"]
+        self.es_rng.bit_generator.state = rng["es_noise"]
+        self.replay_rng.bit_generator.state = rng["replay"]
+        self.rollout_gen.set_state(rng["rollout_torch"])
+        torch.set_rng_state(rng["torch_global"])
+
+
+# ------------------------------------------------------------------------------------ outputs
+
+
+def _atomic_write(path: Path, write: Callable[[Path], None]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _git(*args: str) -> str | None:
+    try:
+        out = subprocess.run(["git", *args], cwd=Path(__file__).resolve().parent, capture_output=True, text=True,
+                             timeout=10, check=True)
+        return out.stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def provenance(config: dict, command: list[str]) -> dict:
+    """git SHA, dirty flag, package versions, the resolved config and the command."""
+    versions = {}
+    for pkg in ("armswing", "torch", "numpy", "mujoco", "gymnasium", "pandas", "pyarrow"):
+        try:
+            versions[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            versions[pkg] = None
+    status = _git("status", "--porcelain")
+    return {
+        "git_sha": _git("rev-parse", "HEAD"), "git_dirty": None if status is None else bool(status),
+        "python": platform.python_version(), "packages": versions, "config": config, "command": command,
+    }
+
+
+def curve_frame(rows: list[dict]) -> pd.DataFrame:
+    df = pd.DataFrame(rows, columns=list(CURVE_COLUMNS))
+    df = df.astype({c: "float64" for c in CURVE_COLUMNS if c not in ("generation", "env_steps")})
+    return df.astype({"generation": "int64", "env_steps": "int64"})
+
+
+def _setup_logging(log_path: Path | None, progress: bool) -> list[logging.Handler]:
+    handlers: list[logging.Handler] = []
+    if progress:
+        handlers.append(logging.StreamHandler(sys.stderr))
+    if log_path is not None:
+        Path(log_path).parent.mkdir(parents=True, exist_ok=True)
+        handlers.append(logging.FileHandler(log_path))
+    for h in handlers:
+        h.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
+        log.addHandler(h)
+    log.setLevel(logging.INFO)
+    log.propagate = False
+    return handlers
+
+
+def _progress_line(row: dict, generations: int, wall_session: float, done_session: int) -> str:
+    eta = (generations - row["generation"] - 1) * wall_session / max(done_session, 1)
+    return (f"gen {row['generation'] + 1}/{generations} | pop mean {row['pop_return_mean']:.3f} "
+            f"max {row['pop_return_max']:.3f} | sac {row['sac_return']:.3f} | sigma {row['sigma']:.4f} | "
+            f"steps {row['env_steps']} | ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}")
+
+
+def run_training(
+    config: dict,
+    mode: str,
+    seed: int,
+    out_dir: Path,
+    checkpoint_dir: Path | None = None,
+    log_path: Path | None = None,
+    progress: bool = True,
+    *,
+    env_factory: EnvFactory | None = None,
+    on_generation: Callable[[dict], None] | None = None,
+    command: list[str] | None = None,
+) -> pd.DataFrame:
+    """Train one run; write policy.pt, learning_curve.parquet, provenance.json into ``out_dir``.
+
+    Resumes from ``checkpoint_dir`` (default ``results/checkpoints/{mode}/seed{seed}``) when it
+    holds a checkpoint of the same config/mode/seed. ``env_factory(n, seed)`` replaces BatchWalker
+    (tests); ``on_generation(row)`` is called after each generation (and its checkpoint).
+    Returns the learning curve (one row per generation).
+    """
+    from armswing.config import validate_config
+
+    config = validate_config(config)
+    out_dir = Path(out_dir)
+    checkpoint_dir = Path(checkpoint_dir or Path("results/checkpoints") / mode / f"seed{seed}")
+    torch.set_num_threads(config["train"]["torch_threads"])
+    handlers = _setup_logging(log_path, progress)
+    try:
+        trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
+        state = load_checkpoint(checkpoint_dir)
+        if state is not None:
+            trainer.load_state_dict(state)
+            log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
+        if not trainer.warm_started:
+            trainer.warm_start()
+        every, total = config["train"]["checkpoint_every"], trainer.generations
+        t_session, done_session = time.perf_counter(), 0
+        while trainer.next_generation < total:
+            row = trainer.run_generation()
+            done_session += 1
+            if trainer.next_generation % every == 0 or trainer.next_generation == total:
+                save_checkpoint(checkpoint_dir, trainer.state_dict())
+            log.info(_progress_line(row, total, time.perf_counter() - t_session, done_session))
+            if on_generation is not None:
+                on_generation(row)
+        actor, info = trainer.select_returned_policy()
+        log.info(f"returned policy: {info['chosen']} (generation {info['generation']}), re-evaluated mean "
+                 f"return {info['reevaluation_return_mean']:.3f}")
+        curve = curve_frame(trainer.curve)
+        obs_mean, obs_var = trainer.returned_obs_stats
+        save_policy(out_dir / "policy.pt", actor, obs_mean, obs_var, mode, seed, config["env"], info)
+        _atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
+        prov = provenance(config, command or ["run_training", mode, str(seed)])
+        prov["returned_policy"] = info
+        _atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
+        return curve
+    finally:
+        for h in handlers:
+            log.removeHandler(h)
+            h.close()
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="armswing train", description=__doc__.split("\n")[0])
+    parser.add_argument("--config", required=True, type=Path)
+    parser.add_argument("--mode", required=True, choices=MODES)
+    parser.add_argument("--seed", required=True, type=int)
+    parser.add_argument("--out", required=True, type=Path, help="folder for policy.pt, learning_curve.parquet, provenance.json")
+    parser.add_argument("--checkpoint-dir", type=Path, default=None)
+    parser.add_argument("--log", type=Path, default=None)
+    args = parser.parse_args(argv)
+    from armswing.config import load_config
+
+    config = load_config(args.config)
+    command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
+    run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
+                 command=command)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
