@@ -1,0 +1,346 @@
+"""The self-contained HTML report: our Tables 6–8 beside the paper's, computed claim verdicts,
+the Collins 2009 comparison, figures (embedded PNG), provenance and deviations.
+
+``armswing report --config FILE --stats-dir DIR --figures-dir DIR --reported paper/reported.yaml
+--out FILE [--benchmarks-dir DIR] [--deviations FILE]``
+
+Every number comes from ``numbers.json`` (ours) or ``reported.yaml`` (the paper's); the template
+only formats them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import base64
+import csv
+import html
+import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+from importlib import metadata as importlib_metadata
+from pathlib import Path
+from typing import Any
+
+import jinja2
+import yaml
+
+MODES = ("normal", "anti_normal", "fixed")
+MODE_LABEL = {"normal": "Normal", "anti_normal": "Anti-normal", "fixed": "Fixed arms"}
+TABLE_METRICS = ("V_y", "abs_V_x", "dz", "abs_X", "abs_P", "abs_P_per_V_y", "abs_tau", "abs_tau_per_V_y")
+METRIC_LABEL = {
+    "V_y": "V<sub>y</sub> (m/s)", "abs_V_x": "|V<sub>x</sub>| (m/s)", "dz": "dz (m)", "abs_X": "|X| (m)",
+    "abs_P": "|P| (W)", "abs_P_per_V_y": "|P|/V<sub>y</sub> (J/m)", "abs_tau": "|τ| (N·m)",
+    "abs_tau_per_V_y": "|τ|/V<sub>y</sub> (N·m·s/m)", "W_step": "W<sub>step</sub> (J/step)",
+    "W_dist": "W<sub>dist</sub> (J/m)", "CoT": "CoT (–)", "average_reward": "average reward", "q0": "Q0",
+    "free_moment_peak": "peak free moment (N·m)", "free_moment_rms": "RMS free moment (N·m)",
+    "angmom_z_range": "range of L<sub>z</sub> (kg·m²/s)", "step_count": "steps", "cadence": "cadence (steps/min)",
+    "stride_length": "stride length (m)", "plateau_generation": "plateau generation",
+    "elite_reward": "elite reward",
+}
+PACKAGES = ("armswing", "numpy", "scipy", "pandas", "pyarrow", "matplotlib", "jinja2", "torch", "mujoco",
+            "gymnasium", "snakemake")
+FIGURES = (("fig3", "Figure 3 — learning, steady-state gait and energy economy (flat)"),
+           ("fig4", "Figure 4 — event-aligned phase portraits"),
+           ("fig_flat_vs_rough", "Beyond the paper — seed-level metrics, flat vs rough"))
+
+
+# ---------------------------------------------------------------------------- formatting
+def fmt(x: Any, digits: int = 4) -> str:
+    """A number with ``digits`` significant digits; '–' for missing/NaN."""
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "–"
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, int):
+        return str(x)
+    return f"{x:.{digits}g}"
+
+
+def rel_diff(ours: Any, paper: Any) -> float | None:
+    """(ours − paper) / |paper|; None when either is missing or the paper's value is 0."""
+    if ours is None or paper is None or not paper:
+        return None
+    if isinstance(ours, float) and not math.isfinite(ours):
+        return None
+    return (float(ours) - float(paper)) / abs(float(paper))
+
+
+def fmt_pct(x: float | None) -> str:
+    return "–" if x is None else f"{100 * x:+.1f} %"
+
+
+def fmt_p(p: Any) -> str:
+    if p is None or (isinstance(p, float) and not math.isfinite(p)):
+        return "–"
+    return f"{p:.2g}" if p < 0.001 else f"{p:.3f}"
+
+
+def markdown_to_html(text: str) -> str:
+    """A very small Markdown subset (headings, bullet lists, paragraphs, `code`), escaped."""
+    out, para, in_list = [], [], False
+
+    def inline(s: str) -> str:
+        s = html.escape(s)
+        s = re.sub(r"`([^`]+)`", r"<code>\1</code>", s)
+        return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
+
+    def flush():
+        nonlocal para
+        if para:
+            out.append(f"<p>{inline(' '.join(para))}</p>")
+            para = []
+
+    for line in text.splitlines():
+        m = re.match(r"^(#{1,6})\s+(.*)", line)
+        if m:
+            flush()
+            if in_list:
+                out.append("</ul>")
+                in_list = False
+            level = min(6, len(m.group(1)) + 2)
+            out.append(f"<h{level}>{inline(m.group(2))}</h{level}>")
+        elif re.match(r"^\s*[-*]\s+", line):
+            flush()
+            if not in_list:
+                out.append("<ul>")
+                in_list = True
+            item = re.sub(r"^\s*[-*]\s+", "", line)
+            out.append(f"<li>{inline(item)}</li>")
+        elif not line.strip():
+            flush()
+            if in_list:
+                out.append("</ul>")
+                in_list = False
+        else:
+            para.append(line.strip())
+    flush()
+    if in_list:
+        out.append("</ul>")
+    return "\n".join(out)
+
+
+# ------------------------------------------------------------------------------- content
+def _get(d: dict, *keys, default=None):
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return default
+        d = d[k]
+    return d
+
+
+def table6_rows(numbers: dict, reported: dict) -> list[dict[str, str]]:
+    rows = []
+    for mode in MODES:
+        ours = _get(numbers, "table6", mode)
+        if ours is None:
+            continue
+        paper = _get(reported, "table6", "rows", mode, default={})
+        row = {"mode": MODE_LABEL[mode]}
+        for q in ("average_reward", "q0"):
+            o, p = ours.get(q, {}), paper.get(q, {})
+            row[f"{q}_ours"] = f"{fmt(o.get('median'))} [{fmt(o.get('q1'))}–{fmt(o.get('q3'))}] (n = {o.get('n')})"
+            row[f"{q}_paper"] = f"{fmt(p.get('median'))} [{fmt(p.get('q1'))}–{fmt(p.get('q3'))}]" if p else "–"
+            row[f"{q}_diff"] = fmt_pct(rel_diff(o.get("median"), p.get("median")))
+        rows.append(row)
+    return rows
+
+
+def table6_tests(numbers: dict, reported: dict) -> list[dict[str, str]]:
+    rows = []
+    for t in numbers.get("tests", []):
+        if t["scope"] == "training" and t["metric"] in ("average_reward", "q0"):
+            paper = _get(reported, "table6", "tests", t["metric"], default={})
+            rows.append({"metric": METRIC_LABEL[t["metric"]], "p": fmt_p(t["p"]), "eta": fmt(t["eta2_H"], 3),
+                         "paper_p": fmt_p(paper.get("p")), "paper_eta": fmt(paper.get("eta2_H"), 3),
+                         "note": t.get("note") or ""})
+    return rows
+
+
+def table7_rows(numbers: dict, reported: dict) -> list[dict[str, Any]]:
+    rows = []
+    for mode in MODES:
+        ours = _get(numbers, "table7", mode)
+        if ours is None:
+            continue
+        paper = _get(reported, "table7", "rows", mode, default={})
+        cells = []
+        for m in TABLE_METRICS:
+            o = ours.get(m, {})
+            cells.append({"mean_sd": f"{fmt(o.get('mean'))} ± {fmt(o.get('sd'), 2)}",
+                          "median_iqr": f"{fmt(o.get('median'))} [{fmt(o.get('q1'), 3)}–{fmt(o.get('q3'), 3)}]",
+                          "paper": fmt(paper.get(m)), "diff": fmt_pct(rel_diff(o.get("mean"), paper.get(m)))})
+        rows.append({"mode": MODE_LABEL[mode], "n": ours.get("V_y", {}).get("n"),
+                     "n_fell": ours.get("V_y", {}).get("n_fell"), "cells": cells})
+    return rows
+
+
+def table8_rows(numbers: dict, reported: dict) -> list[dict[str, Any]]:
+    rows = []
+    for mode in MODES:
+        ours = _get(numbers, "table8", mode)
+        if ours is None:
+            continue
+        paper = _get(reported, "table8", "rows", mode, default={})
+        cells = []
+        for m in TABLE_METRICS:
+            o, p = ours.get(m, {}), paper.get(m, {}) or {}
+            cells.append({"ours": f"{fmt(o.get('median'))} [{fmt(o.get('iqr'), 2)}]",
+                          "paper": f"{fmt(p.get('median'))} [{fmt(p.get('iqr'), 2)}]" if p else "–",
+                          "diff": fmt_pct(rel_diff(o.get("median"), p.get("median")))})
+        rows.append({"mode": MODE_LABEL[mode], "n": ours.get("V_y", {}).get("n"),
+                     "n_fell": ours.get("V_y", {}).get("n_fell"),
+                     "n_rollouts": ours.get("V_y", {}).get("n_rollouts"), "cells": cells})
+    return rows
+
+
+def energy_rows(numbers: dict, reported: dict) -> list[dict[str, Any]]:
+    rows = []
+    for mode in MODES:
+        ours = _get(numbers, "table7", mode)
+        if ours is None:
+            continue
+        paper = _get(reported, "figure3_energy", "rows", mode, default={})
+        cells = [{"ours": f"{fmt(ours.get(m, {}).get('median'))} [{fmt(ours.get(m, {}).get('q1'), 3)}–"
+                          f"{fmt(ours.get(m, {}).get('q3'), 3)}]",
+                  "iqm": f"{fmt(ours.get(m, {}).get('iqm'))} ({fmt(ours.get(m, {}).get('ci_low'), 3)}–"
+                         f"{fmt(ours.get(m, {}).get('ci_high'), 3)})",
+                  "paper": fmt(paper.get(m)), "diff": fmt_pct(rel_diff(ours.get(m, {}).get("median"), paper.get(m)))}
+                 for m in ("W_step", "W_dist", "CoT")]
+        rows.append({"mode": MODE_LABEL[mode], "cells": cells})
+    return rows
+
+
+def beyond_rows(numbers: dict) -> list[dict[str, Any]]:
+    """IQM with bootstrap CI for every metric, flat and rough."""
+    rows = []
+    for table, scope in (("table7", "flat"), ("table8", "rough")):
+        for mode in MODES:
+            for metric, rec in (_get(numbers, table, mode) or {}).items():
+                rows.append({"scope": scope, "mode": MODE_LABEL[mode], "metric": METRIC_LABEL.get(metric, metric),
+                             "median": fmt(rec.get("median")), "iqm": fmt(rec.get("iqm")),
+                             "ci": f"{fmt(rec.get('ci_low'), 3)}–{fmt(rec.get('ci_high'), 3)}", "n": rec.get("n")})
+    return rows
+
+
+def test_rows(numbers: dict) -> list[dict[str, str]]:
+    return [{"scope": t["scope"], "metric": METRIC_LABEL.get(t["metric"], t["metric"]), "test": t["test"],
+             "groups": (t.get("groups") or "").replace("|", " vs "), "statistic": fmt(t.get("statistic")),
+             "p": fmt_p(t.get("p")), "p_adj": fmt_p(t.get("p_adjusted")), "eta": fmt(t.get("eta2_H"), 3),
+             "note": t.get("note") or ""} for t in numbers.get("tests", [])]
+
+
+def collins_rows(numbers: dict) -> list[dict[str, str]]:
+    return [{"comparison": c["comparison"], "metric": METRIC_LABEL.get(c["metric"], c["metric"]),
+             "human": f"+{c['collins_2009_pct']:.0f} %", "ours": "–" if c["ours_pct"] is None else f"{c['ours_pct']:+.1f} %",
+             "p": fmt_p(c.get("p_two_sided")), "same": "yes" if c.get("same_direction") else "no"}
+            for c in numbers.get("collins", [])]
+
+
+def embed_png(path: Path) -> str | None:
+    return f"data:image/png;base64,{base64.b64encode(path.read_bytes()).decode()}" if path.is_file() else None
+
+
+def read_benchmarks(bench_dir: Path | None) -> list[dict[str, str]]:
+    """Wall time per stage from Snakemake benchmark TSVs (``benchmarks/<rule>/<wildcards>.tsv``)."""
+    if bench_dir is None or not bench_dir.is_dir():
+        return []
+    rows = []
+    for tsv in sorted(bench_dir.rglob("*.tsv")):
+        with tsv.open() as fh:
+            recs = list(csv.DictReader(fh, delimiter="\t"))
+        if recs:
+            rel = tsv.relative_to(bench_dir)
+            rows.append({"rule": rel.parts[0] if len(rel.parts) > 1 else "", "job": str(rel.with_suffix("")),
+                         "s": recs[-1].get("s", ""), "hms": recs[-1].get("h:m:s", ""),
+                         "max_rss": recs[-1].get("max_rss", "")})
+    return rows
+
+
+def git_info(start: Path) -> dict[str, str]:
+    def run(*args):
+        try:
+            return subprocess.run(["git", *args], cwd=start, capture_output=True, text=True, timeout=10).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return ""
+    sha = run("rev-parse", "HEAD")
+    return {"sha": sha or "unknown", "dirty": "yes" if run("status", "--porcelain", "--untracked-files=no") else "no"}
+
+
+def package_versions() -> dict[str, str]:
+    out = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            out[name] = importlib_metadata.version(name)
+        except importlib_metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path,
+                  bench_dir: Path | None, deviations: Path | None) -> dict[str, Any]:
+    walk = numbers.get("walk", {})
+    prov = numbers.get("provenance", {}).get("metrics_metadata", {})
+    synthetic = bool(prov.get("synthetic"))
+    figures = [{"stem": s, "title": t, "src": embed_png(figures_dir / f"{s}.png")} for s, t in FIGURES]
+    dev_html = markdown_to_html(deviations.read_text()) if deviations and deviations.is_file() else ""
+    return {
+        "walk": walk, "synthetic": synthetic, "claim_counts": numbers.get("claim_counts", {}),
+        "claims": [{**c, "p_fmt": fmt_p(c.get("p"))} for c in numbers.get("claims", [])],
+        "table6": table6_rows(numbers, reported), "table6_tests": table6_tests(numbers, reported),
+        "table7": table7_rows(numbers, reported), "table8": table8_rows(numbers, reported),
+        "energy": energy_rows(numbers, reported), "beyond": beyond_rows(numbers), "tests": test_rows(numbers),
+        "collins": collins_rows(numbers), "collins_caveat": _get(reported, "collins_2009", "caveat", default=""),
+        "metric_headers": [METRIC_LABEL[m] for m in TABLE_METRICS], "figures": figures,
+        "config_yaml": yaml.safe_dump(config, sort_keys=False), "git": git_info(Path.cwd()),
+        "versions": package_versions(), "benchmarks": read_benchmarks(bench_dir), "deviations_html": dev_html,
+        "options": numbers.get("options", {}), "final_window_fraction": numbers.get("final_window_fraction"),
+        "reward_column": numbers.get("reward_column"), "mass_kg": prov.get("total_mass_kg"),
+        "skip_s": prov.get("steady_state_skip_s"),
+    }
+
+
+def render(context: dict[str, Any]) -> str:
+    env = jinja2.Environment(loader=jinja2.PackageLoader("armswing.report", "templates"),
+                             autoescape=jinja2.select_autoescape(["html", "j2"]), undefined=jinja2.StrictUndefined)
+    return env.get_template("index.html.j2").render(**context)
+
+
+def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path: Path, out: Path,
+                 bench_dir: Path | None = None, deviations: Path | None = None) -> Path:
+    numbers = json.loads((stats_dir / "numbers.json").read_text())
+    if not reported_path.is_file():
+        raise ValueError(f"--reported {str(reported_path)!r} does not exist")
+    reported = yaml.safe_load(reported_path.read_text())
+    text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, out)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    from armswing.config import load_config
+
+    parser = argparse.ArgumentParser(prog="armswing report", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", required=True)
+    parser.add_argument("--stats-dir", required=True)
+    parser.add_argument("--figures-dir", required=True)
+    parser.add_argument("--reported", required=True)
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--benchmarks-dir", default=None, help="Snakemake benchmark TSVs (optional)")
+    parser.add_argument("--deviations", default=None, help="paper/DEVIATIONS.md to render (optional)")
+    args = parser.parse_args(argv)
+    config = load_config(args.config)
+    deviations = Path(args.deviations) if args.deviations else None
+    if deviations is None and Path("paper/DEVIATIONS.md").is_file():
+        deviations = Path("paper/DEVIATIONS.md")
+    out = build_report(config, Path(args.stats_dir), Path(args.figures_dir), Path(args.reported), Path(args.out),
+                       Path(args.benchmarks_dir) if args.benchmarks_dir else None, deviations)
+    print(f"armswing report: wrote {out}", file=sys.stderr)
+    return 0
