@@ -26,8 +26,8 @@ def tiny_config() -> dict:
     )
     config["es"].update(population_size=4, train_epochs=1)
     config["train"].update(generations=50, max_episode_steps=20, checkpoint_every=1)
-    # 3 generations: the SAC actor first joins the population after generation 1, so with fewer the
-    # objective would not depend on the tuned hyperparameters at all
+    # 3 generations: here the first SAC update follows generation 1 (the replay must hold a batch)
+    # and changes generation 2's population; with fewer, the objective would not depend on λ
     config["tune"].update(n_trials=2, n_startup_trials=2, sampler_seed=0, generations=3)
     return validate_config(config)
 
