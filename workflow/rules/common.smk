@@ -54,7 +54,7 @@ def write_resolved_config(cfg, directory):
     text = (
         "# Resolved armswing config written by the Snakefile (config.yaml + --configfile + --config,\n"
         "# defaults filled from the schema). Do not edit: edit config.yaml or pass --configfile.\n"
-        + yaml.safe_dump(cfg, sort_keys=False)
+        + yaml.safe_dump(cfg, sort_keys=True)
     )
     path = os.path.join(directory, hashlib.sha256(text.encode()).hexdigest()[:12] + ".yaml")
     if not os.path.exists(path):
@@ -92,9 +92,27 @@ def terrain_seed(terrain):
     return config["terrain_seeds"][k]
 
 
+def canonical(value):
+    """`value` with every mapping's keys sorted, recursively.
+
+    Snakemake compares params by repr(), which follows dict order; the order of a merged config
+    depends on which file set a key, so params must be canonical to rerun only on real changes.
+    """
+    if isinstance(value, dict):
+        return {key: canonical(value[key]) for key in sorted(value)}
+    if isinstance(value, list):
+        return [canonical(item) for item in value]
+    return value
+
+
+def sections(*keys):
+    """The named config sections in canonical form: a rule's config rerun trigger (`params:`)."""
+    return canonical({key: config[key] for key in keys})
+
+
 def train_sections():
     """The config sections that determine a training run (its rerun trigger)."""
-    return {key: config[key] for key in ("env", "agent", "es", "train")}
+    return sections("env", "agent", "es", "train")
 
 
 def train_checkpoint_dir(wildcards):

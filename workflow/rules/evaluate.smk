@@ -9,8 +9,7 @@ rule evaluate:
     output:
         f"{EVAL_DIR}/{{mode}}/seed{{seed}}/{{terrain}}.parquet",
     params:
-        env=config["env"],
-        evaluate=config["evaluate"],
+        sections=sections("env", "evaluate"),
         terrain_seed=lambda wildcards: terrain_seed(wildcards.terrain),
     log:
         "logs/evaluate/{mode}/seed{seed}/{terrain}.log",

@@ -9,7 +9,7 @@ rule metrics:
     output:
         **METRICS_OUTPUTS,
     params:
-        metrics=config["metrics"],
+        sections=sections("metrics"),
         out_dir=lambda wildcards, output: parent_dir(output.gait_metrics),
     log:
         "logs/metrics/metrics.log",

@@ -12,7 +12,7 @@ rule report:
         REPORT_OUTPUT,
     params:
         # the report shows the configuration it was built from
-        config={key: value for key, value in config.items() if key != "tune"},
+        sections=sections(*(key for key in config if key != "tune")),
         stats_dir=lambda wildcards, input: parent_dir(input.table6),
         figures_dir=lambda wildcards, input: parent_dir(input.fig3_png),
     log:

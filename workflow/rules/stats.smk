@@ -8,7 +8,7 @@ rule stats:
     output:
         **STATS_OUTPUTS,
     params:
-        stats=config["stats"],
+        sections=sections("stats"),
         metrics_dir=lambda wildcards, input: parent_dir(input.gait_metrics),
         out_dir=lambda wildcards, output: parent_dir(output.table6),
     log:

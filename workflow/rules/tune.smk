@@ -11,7 +11,7 @@ rule tune:
         best=f"{TUNE_DIR}/best.yaml",
         convergence=f"{TUNE_DIR}/convergence.png",
     params:
-        sections={key: config[key] for key in ("env", "agent", "es", "train", "tune")},
+        sections=sections("env", "agent", "es", "train", "tune"),
         out_dir=lambda wildcards, output: parent_dir(output.trials),
     log:
         "logs/tune/tune.log",
@@ -34,8 +34,7 @@ rule walk_check:
         table=f"{WALK_CHECK_DIR}/walk_check.csv",
         summary=f"{WALK_CHECK_DIR}/summary.json",
     params:
-        env=config["env"],
-        terrain_seeds=config["terrain_seeds"],
+        sections=sections("env", "terrain_seeds"),
         train_dir=lambda wildcards, input: parent_dir(input.policies[0], levels=3),
         out_dir=lambda wildcards, output: parent_dir(output.table),
     log:

@@ -1,0 +1,125 @@
+"""The config contract: the schema's defaults are config.yaml, the shipped configs validate, and a
+bad config is rejected by `armswing validate-config` with a message naming the key."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+import yaml
+
+from armswing.config import ConfigError, load_config, load_schema, main, validate_config
+
+REPO = Path(__file__).resolve().parents[1]
+SHIPPED = ["config.yaml", "workflow/configs/paper.yaml", "workflow/configs/smoke.yaml"]
+
+
+def _leaves(schema: dict, prefix: str = "") -> dict[str, dict]:
+    out = {}
+    for key, sub in schema["properties"].items():
+        if sub.get("type") == "object":
+            out.update(_leaves(sub, f"{prefix}{key}."))
+        else:
+            out[prefix + key] = sub
+    return out
+
+
+def _flatten(config: dict, prefix: str = "") -> dict:
+    out = {}
+    for key, value in config.items():
+        if isinstance(value, dict):
+            out.update(_flatten(value, f"{prefix}{key}."))
+        else:
+            out[prefix + key] = value
+    return out
+
+
+def test_schema_has_exactly_the_keys_of_config_yaml_with_its_values_as_defaults():
+    leaves = _leaves(load_schema())
+    config = _flatten(yaml.safe_load((REPO / "config.yaml").read_text()))
+    assert sorted(leaves) == sorted(config)
+    for key, value in config.items():
+        assert leaves[key]["default"] == value and type(leaves[key]["default"]) is type(value), key
+
+
+def test_every_object_in_the_schema_forbids_unknown_keys():
+    def objects(schema):
+        if schema.get("type") == "object":
+            yield schema
+            for sub in schema.get("properties", {}).values():
+                yield from objects(sub)
+
+    assert all(obj.get("additionalProperties") is False for obj in objects(load_schema()))
+
+
+def test_an_empty_config_is_filled_with_config_yaml():
+    assert validate_config({}) == yaml.safe_load((REPO / "config.yaml").read_text())
+
+
+@pytest.mark.parametrize("path", SHIPPED)
+def test_shipped_configs_validate(path):
+    config = load_config(REPO / path)
+    assert set(config["modes"]) <= {"normal", "anti_normal", "fixed"}
+
+
+def test_paper_config_is_the_papers_setting():
+    config = load_config(REPO / "workflow/configs/paper.yaml")
+    assert config["agent"]["network"] == "lstm"
+    assert config["train"]["generations"] == 750  # §4
+    # 60 s episodes at the 0.025 s control step (Table 4)
+    assert config["train"]["max_episode_steps"] == round(60.0 / config["env"]["control_dt_s"]) == 2400
+    assert (config["es"]["population_size"], config["es"]["elite_fraction"]) == (24, 0.5)  # §4: 12 elites
+    assert config["seeds"] == [0, 1, 2, 3, 4]
+
+
+def test_workflow_schema_is_the_package_schema():
+    link = REPO / "workflow/schemas/config.schema.yaml"
+    assert link.is_symlink()
+    assert link.resolve() == (REPO / "src/armswing/schemas/config.schema.yaml").resolve()
+
+
+def test_conda_environment_pins_the_same_versions_as_requirements():
+    def pins(lines):
+        return sorted(line.strip().lstrip("- ").strip() for line in lines if re.search(r"^[\s-]*[A-Za-z0-9_.-]+==", line))
+
+    requirements = pins((REPO / "envs/requirements.txt").read_text().splitlines())
+    env = yaml.safe_load((REPO / "envs/environment.yaml").read_text())
+    (pip,) = [dep for dep in env["dependencies"] if isinstance(dep, dict)]
+    assert "python=3.11" in env["dependencies"]
+    assert sorted(pip["pip"]) == requirements
+    assert "torch==2.13.0" in requirements
+
+
+BAD = [
+    ({"modes": ["normal", "sideways"]}, "modes.1", "sideways"),
+    ({"seeds": [0, -1]}, "seeds.1", "minimum of 0"),
+    ({"agent": {"netwrok": "lstm"}}, "agent", "netwrok"),
+    ({"train": {"generations": "ten"}}, "train.generations", "integer"),
+    ({"env": {"action_mode": "velocity"}}, "env.action_mode", "setpoint"),
+    ({"stats": {"confidence_level": 1.5}}, "stats.confidence_level", "1.5"),
+    ({"evaluate": {"deterministic": "yes"}}, "evaluate.deterministic", "boolean"),
+]
+
+
+@pytest.mark.parametrize(("config", "key", "detail"), BAD, ids=[b[1] for b in BAD])
+def test_bad_config_is_rejected_naming_the_key(config, key, detail):
+    with pytest.raises(ConfigError) as err:
+        validate_config(config)
+    assert f"config key {key}:" in str(err.value)
+    assert detail in str(err.value)
+
+
+@pytest.mark.parametrize(("config", "key", "detail"), BAD, ids=[b[1] for b in BAD])
+def test_validate_config_cli_exits_2_naming_the_key(tmp_path, capsys, config, key, detail):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(config))
+    with pytest.raises(SystemExit) as exit_:
+        main(["--config", str(path)])
+    assert exit_.value.code == 2
+    assert f"config key {key}:" in capsys.readouterr().err
+
+
+def test_validate_config_cli_accepts_config_yaml(capsys):
+    assert main(["--config", str(REPO / "config.yaml")]) == 0
+    assert "valid" in capsys.readouterr().out

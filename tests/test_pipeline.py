@@ -1,0 +1,236 @@
+"""The Snakemake workflow as users run it: what a dry run plans, what reruns after a change, and
+that a bad config stops everything before any job with a message naming the key.
+
+Every Snakemake call runs with ``--directory`` in a temporary folder, so nothing is written into
+the repository's results/. The rerun tests work on a copy of the workflow whose outputs are empty
+files created in dependency order and registered with ``snakemake --touch``; no stage CLI runs.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+STAGE_ORDER = ["train", "evaluate", "metrics", "stats", "figures", "report"]
+#: files of the repository that rules declare as inputs (the code of the cheap stages, paper data)
+DECLARED_SOURCES = [
+    "src/armswing/analysis/metrics.py",
+    "src/armswing/analysis/stats.py",
+    "src/armswing/figures/paper_figures.py",
+    "src/armswing/report/build.py",
+    "src/armswing/agent/tune.py",
+    "src/armswing/analysis/walk_check.py",
+    "paper/reported.yaml",
+]
+FULL_RUN = {"train": 15, "evaluate": 90, "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
+
+
+def snakemake(*args: str, snakefile_dir: Path = REPO, workdir: Path, check: bool = True) -> subprocess.CompletedProcess:
+    """Run Snakemake on the Snakefile in `snakefile_dir` with `workdir` as its working directory."""
+    cmd = [SNAKEMAKE, "--snakefile", str(snakefile_dir / "Snakefile"), "--directory", str(workdir), *args]
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    proc = subprocess.run(cmd, cwd=snakefile_dir, capture_output=True, text=True, env=env)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """Parse the first 'Job stats' table of Snakemake's output into {rule: count} (without 'total')."""
+    if "Nothing to be done" in output:
+        return {}
+    block = output.split("Job stats:", 1)[1]
+    counts: dict[str, int] = {}
+    for line in block.splitlines()[3:]:
+        match = re.fullmatch(r"(\w+)\s+(\d+)", line.strip())
+        if not match:
+            break
+        if match[1] != "total":
+            counts[match[1]] = int(match[2])
+    return counts
+
+
+def planned(*args: str, **kwargs) -> dict[str, int]:
+    proc = snakemake("--dry-run", "--quiet", "rules", *args, **kwargs)
+    return job_counts(proc.stdout + proc.stderr)
+
+
+# ---------------------------------------------------------------------------- plans of the real workflow
+
+
+def test_declared_source_files_exist():
+    missing = [path for path in DECLARED_SOURCES if not (REPO / path).is_file()]
+    assert missing == []
+
+
+def test_default_config_plans_every_output_of_the_paper(tmp_path):
+    assert planned(workdir=tmp_path) == FULL_RUN
+
+
+def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(tmp_path):
+    counts = planned("--configfile", str(REPO / "workflow/configs/smoke.yaml"), workdir=tmp_path)
+    # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1
+    assert counts == {**FULL_RUN, "train": 6, "evaluate": 18}
+
+
+def test_slurm_profile_plans_the_paper_run_without_a_cluster(tmp_path):
+    counts = planned(
+        "--profile", str(REPO / "workflow/profiles/slurm"),
+        "--configfile", str(REPO / "workflow/configs/paper.yaml"),
+        workdir=tmp_path,
+    )
+    assert counts == FULL_RUN
+
+
+def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outputs(tmp_path):
+    proc = snakemake("--dry-run", "--printshellcmds", "results/train/normal/seed3/policy.pt", workdir=tmp_path)
+    (command,) = [line for line in proc.stdout.splitlines() if line.startswith("armswing train")]
+    assert re.fullmatch(
+        r"armswing train --config results/config/[0-9a-f]{12}\.yaml --mode normal --seed 3"
+        r" --out results/train/normal/seed3 --checkpoint-dir results/checkpoints/normal/seed3/[0-9a-f]{12}"
+        r" > logs/train/normal/seed3\.log 2>&1",
+        command,
+    ), command
+
+
+def test_resolved_config_holds_the_merged_config(tmp_path):
+    import yaml
+
+    planned("--configfile", str(REPO / "workflow/configs/smoke.yaml"), workdir=tmp_path)
+    (resolved,) = (tmp_path / "results/config").glob("*.yaml")
+    config = yaml.safe_load(resolved.read_text())
+    assert config["seeds"] == [0, 1]  # from smoke.yaml
+    assert config["es"]["population_size"] == 4  # from smoke.yaml
+    assert config["es"]["sigma_init"] == 0.25  # from config.yaml, merged under smoke.yaml
+
+
+# ---------------------------------------------------------------------------- what reruns after a change
+
+
+@pytest.fixture(scope="module")
+def finished_workflow(tmp_path_factory):
+    """A copy of the workflow whose every default output exists and is recorded as up to date."""
+    root = tmp_path_factory.mktemp("workflow")
+    for name in ["Snakefile", "config.yaml", "workflow"]:
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, root / name, symlinks=True)
+        else:
+            shutil.copy(src, root / name)
+    shutil.copytree(REPO / "src/armswing/schemas", root / "src/armswing/schemas")
+    for path in DECLARED_SOURCES + ["src/armswing/report/templates/index.html.j2"]:
+        target = root / path
+        target.parent.mkdir(parents=True, exist_ok=True)
+        if (REPO / path).is_file():
+            shutil.copy(REPO / path, target)
+        else:
+            target.write_text(f"placeholder for {path}\n")
+    # --touch on missing outputs records every job's metadata (params, code, input checksums) ...
+    snakemake("--cores", "1", "--touch", snakefile_dir=root, workdir=root)
+    # ... then every output is created in dependency order, and registered once more
+    summary = snakemake("--summary", snakefile_dir=root, workdir=root).stdout
+    rows = [line.split("\t") for line in summary.splitlines()[1:] if "\t" in line]
+    start = time.time() - 3600
+    for rank, stage in enumerate(STAGE_ORDER):
+        for output, _date, rule, *_ in rows:
+            if rule == stage:
+                path = root / output
+                path.parent.mkdir(parents=True, exist_ok=True)
+                path.write_text("")
+                os.utime(path, (start + 60 * rank, start + 60 * rank))
+    snakemake("--cores", "1", "--touch", snakefile_dir=root, workdir=root)
+    return root
+
+
+def plan_after(root: Path, *args: str) -> dict[str, int]:
+    return planned(*args, snakefile_dir=root, workdir=root)
+
+
+def edited(path: Path):
+    """Context manager: append a comment to `path`, restore the original content afterwards."""
+
+    class _Edit:
+        def __enter__(self):
+            self.text = path.read_text()
+            path.write_text(self.text + "\n# edited by a test\n")
+
+        def __exit__(self, *exc):
+            path.write_text(self.text)
+
+    return _Edit()
+
+
+def test_finished_workflow_plans_nothing(finished_workflow):
+    assert plan_after(finished_workflow) == {}
+
+
+def test_editing_the_report_template_reruns_only_the_report(finished_workflow):
+    with edited(finished_workflow / "src/armswing/report/templates/index.html.j2"):
+        assert plan_after(finished_workflow) == {"report": 1, "all": 1}
+    assert plan_after(finished_workflow) == {}
+
+
+def test_editing_the_figure_code_reruns_only_figures_and_report(finished_workflow):
+    with edited(finished_workflow / "src/armswing/figures/paper_figures.py"):
+        assert plan_after(finished_workflow) == {"figures": 1, "report": 1, "all": 1}
+
+
+def test_changing_a_stats_key_reruns_only_stats_figures_report(finished_workflow, tmp_path):
+    override = tmp_path / "override.yaml"
+    override.write_text("stats:\n  alpha: 0.01\n")
+    assert plan_after(finished_workflow, "--configfile", str(override)) == {
+        "stats": 1, "figures": 1, "report": 1, "all": 1,
+    }
+
+
+def test_changing_a_reward_weight_reruns_training_and_everything_downstream(finished_workflow, tmp_path):
+    override = tmp_path / "override.yaml"
+    override.write_text("env:\n  forward_reward_weight: 3.0\n")
+    assert plan_after(finished_workflow, "--configfile", str(override)) == FULL_RUN
+
+
+def test_restating_default_values_in_another_order_reruns_nothing(finished_workflow, tmp_path):
+    override = tmp_path / "override.yaml"
+    override.write_text("env:\n  terrain_resolution_m: 0.05\n  forward_reward_weight: 2.0\nstats:\n  alpha: 0.05\n")
+    assert plan_after(finished_workflow, "--configfile", str(override)) == {}
+
+
+def test_forcerun_one_rule_reruns_it_and_its_dependents(finished_workflow):
+    assert plan_after(finished_workflow, "--forcerun", "metrics") == {
+        "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
+    }
+
+
+# ---------------------------------------------------------------------------- bad configs
+
+
+BAD_CONFIGS = [
+    ("modes: [normal, sideways]\n", "modes", "sideways"),
+    ("seeds: [0, -1]\n", "seeds", "-1"),
+    ("agent:\n  netwrok: lstm\n", "agent", "netwrok"),
+    ("train:\n  generations: ten\n", "generations", "ten"),
+    ("stats:\n  pairwise_correction: sidak\n", "pairwise_correction", "sidak"),
+]
+
+
+@pytest.mark.parametrize(("text", "key", "value"), BAD_CONFIGS, ids=[b[1] for b in BAD_CONFIGS])
+def test_snakemake_rejects_a_bad_config_naming_the_key_and_leaves_nothing_behind(tmp_path, text, key, value):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    workdir = tmp_path / "work"
+    workdir.mkdir()
+    proc = snakemake("--dry-run", "--configfile", str(bad), workdir=workdir, check=False)
+    message = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "Error validating config file" in message
+    assert key in message and value in message
+    assert not (workdir / "results").exists()
