@@ -24,9 +24,10 @@ class PointMassBatchEnv:
         obs[:, 0], obs[:, 1], obs[:, 2] = self.x, self.v, self.x * self.v
         return obs
 
-    def reset(self, ids=None, seed: int | None = None) -> np.ndarray:
-        if seed is not None:
-            self.rng = np.random.default_rng(seed)
+    def seed(self, seed: int | None) -> None:
+        self.rng = np.random.default_rng(seed)
+
+    def reset(self, ids=None) -> np.ndarray:
         ids = np.arange(self.n) if ids is None else np.asarray(ids)
         self.x[ids] = self.rng.uniform(-0.5, 0.5, ids.size)
         self.v[ids] = 0.0

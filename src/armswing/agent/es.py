@@ -49,7 +49,7 @@ def parameter_scale(tensors: list[np.ndarray], mode: str) -> np.ndarray:
         return np.ones(sum(t.size for t in tensors), np.float32)
     stds = [float(np.std(t)) for t in tensors]
     fallback = float(np.mean([s for s in stds if s > 0.0])) if any(s > 0.0 for s in stds) else 1.0
-    return np.concatenate([np.full(t.size, s if s > 0.0 else fallback, np.float32) for t, s in zip(tensors, stds)])
+    return np.concatenate([np.full(t.size, s if s > 0.0 else fallback, np.float32) for t, s in zip(tensors, stds, strict=True)])
 
 
 def sample_population(

@@ -108,6 +108,12 @@ class Rollout:
                 self.terminated[:n, j])
 
 
+def reset_env(env, seed: int) -> np.ndarray:
+    """Re-seed every member's reset noise (``BatchWalker.seed``), then reset all; obs (n, obs_dim)."""
+    env.seed(int(seed))
+    return np.asarray(env.reset(), np.float32)
+
+
 def rollout(
     env,
     reset_seed: int,
@@ -127,7 +133,7 @@ def rollout(
     tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
     Environments that finished keep being stepped (lockstep) but their data is ignored.
     """
-    obs = np.asarray(env.reset(seed=reset_seed), np.float32)
+    obs = reset_env(env, reset_seed)
     n, obs_dim = obs.shape
     bufs = {
         "obs": np.zeros((max_steps, n, obs_dim), np.float32),
@@ -202,9 +208,9 @@ class Trainer:
 
         self.env_factory = env_factory
         self.env = env_factory(self.n_members * self.evals, _seed_int(streams["env"]))
-        obs0 = np.asarray(self.env.reset(seed=0))
+        obs0 = reset_env(self.env, 0)
         self.obs_dim = obs0.shape[1]
-        self.act_dim = int(getattr(self.env, "act_dim", None) or self.env.action_space.shape[-1])
+        self.act_dim = int(self.env.act_dim)
 
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(_seed_int(streams["torch_init"]))

@@ -1,0 +1,124 @@
+"""`armswing train`: every algorithm × network for two generations, determinism, resume == uninterrupted."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from agent_stub_env import stub_factory
+from armswing.agent.policy import load_policy
+from armswing.agent.trainer import CURVE_COLUMNS, main, run_training
+from armswing.config import validate_config
+
+
+def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides):
+    return validate_config({
+        "agent": {"algorithm": algorithm, "network": network, "hidden_size": 8, "lstm_hidden_size": 8,
+                  "sequence_length": 4, "burn_in": 2, "batch_size": 16, "warm_start_steps": 32,
+                  "replay_size": 5000},
+        "es": {"population_size": 4, "train_epochs": 2, **es_overrides},
+        "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1},
+    })
+
+
+def train(tmp_path, name, config, seed=0, **kw):
+    return run_training(config, "normal", seed, tmp_path / name, tmp_path / f"ck_{name}", progress=False,
+                        env_factory=stub_factory, **kw)
+
+
+def curves_equal(a, b):
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(a[cols], b[cols])
+
+
+@pytest.mark.parametrize("network", ["mlp", "lstm"])
+@pytest.mark.parametrize("algorithm", ["es_sac", "sac", "es"])
+def test_two_generations_each_algorithm_and_network(tmp_path, algorithm, network):
+    curve = train(tmp_path, "run", tiny_config(algorithm, network))
+    assert list(curve.columns) == list(CURVE_COLUMNS) and list(curve["generation"]) == [0, 1]
+    assert curve["env_steps"].is_monotonic_increasing and curve["env_steps"].iloc[0] >= 32 + 4
+    assert curve["mean_episode_steps"].between(1, 20).all()
+    assert np.all(curve["pop_return_max"] >= curve["elite_return_mean"])
+    assert np.all(curve["elite_return_mean"] >= curve["pop_return_mean"] - 1e-9)
+    learns = algorithm != "es"
+    for col in ("q0", "alpha", "critic_loss", "actor_loss"):
+        assert curve[col].notna().all() == learns, col
+    assert curve["sigma"].notna().all() == (algorithm != "sac")
+    out = tmp_path / "run"
+    assert pd.read_parquet(out / "learning_curve.parquet").shape == (2, len(CURVE_COLUMNS))
+    policy = load_policy(out / "policy.pt")
+    assert policy.meta["network"] == network and policy.obs_dim == 4 and policy.act_dim == 2
+    assert np.all(np.abs(policy.act(np.zeros(4))) <= 1.0)
+    prov = json.loads((out / "provenance.json").read_text())
+    assert {"git_sha", "git_dirty", "packages", "config", "command"} <= set(prov)
+    assert prov["config"]["agent"]["algorithm"] == algorithm
+
+
+def test_sigma_follows_schedule_and_cem_rl_scheme_runs(tmp_path):
+    curve = train(tmp_path, "cem", tiny_config(generations=3, update_scheme="cem_rl"))
+    assert np.allclose(curve["sigma"], [0.25, np.sqrt(0.25 * 0.02), 0.02])
+    assert curve["critic_loss"].notna().all()
+
+
+@pytest.mark.parametrize("network", ["mlp", "lstm"])
+def test_same_seed_same_curve_other_seed_other_curve(tmp_path, network):
+    a = train(tmp_path, "a", tiny_config(network=network))
+    b = train(tmp_path, "b", tiny_config(network=network))
+    curves_equal(a, b)
+    c = train(tmp_path, "c", tiny_config(network=network), seed=1)
+    assert not np.allclose(a["pop_return_mean"], c["pop_return_mean"])
+
+
+class Killed(RuntimeError):
+    pass
+
+
+@pytest.mark.parametrize("network", ["mlp", "lstm"])
+def test_resume_after_kill_equals_uninterrupted(tmp_path, network):
+    config = tiny_config(network=network, generations=4)
+    full = train(tmp_path, "full", config)
+
+    def kill_after_second(row):
+        if row["generation"] == 1:
+            raise Killed
+
+    with pytest.raises(Killed):
+        train(tmp_path, "resumed", config, on_generation=kill_after_second)
+    assert not (tmp_path / "resumed" / "learning_curve.parquet").exists()  # outputs only at the end
+    resumed = train(tmp_path, "resumed", config)
+    curves_equal(full, resumed)
+    p_full, p_res = load_policy(tmp_path / "full" / "policy.pt"), load_policy(tmp_path / "resumed" / "policy.pt")
+    for k, v in p_full.actor.state_dict().items():
+        assert np.array_equal(v.numpy(), p_res.actor.state_dict()[k].numpy())
+
+
+def test_resume_refuses_a_different_config(tmp_path):
+    train(tmp_path, "x", tiny_config())
+    with pytest.raises(ValueError, match="different config"):
+        run_training(tiny_config(population_size=6), "normal", 0, tmp_path / "y", tmp_path / "ck_x",
+                     progress=False, env_factory=stub_factory)
+
+
+def test_bad_mode_raises(tmp_path):
+    with pytest.raises(ValueError, match="mode"):
+        run_training(tiny_config(), "walking", 0, tmp_path, tmp_path / "ck", progress=False,
+                     env_factory=stub_factory)
+
+
+def test_cli_with_batch_walker(tmp_path):
+    """The real environment end to end through ``armswing train`` (tiny sizes, 2 generations)."""
+    pytest.importorskip("armswing.sim.batch")
+    config = {"agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32},
+              "es": {"population_size": 4, "train_epochs": 1},
+              "train": {"generations": 2, "max_episode_steps": 10, "checkpoint_every": 1}}
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(config))
+    log = tmp_path / "train.log"
+    rc = main(["--config", str(tmp_path / "c.yaml"), "--mode", "fixed", "--seed", "0", "--out",
+               str(tmp_path / "out"), "--checkpoint-dir", str(tmp_path / "ck"), "--log", str(log)])
+    assert rc == 0
+    policy = load_policy(tmp_path / "out" / "policy.pt")
+    assert policy.obs_dim == 31 and policy.act_dim == 6 and policy.arm_mode == "fixed"
+    assert "gen 2/2" in log.read_text()
+    assert (tmp_path / "ck" / "checkpoint.pt").is_file()
