@@ -9,6 +9,8 @@ import numpy as np
 from armswing.sim.core import TERMINATION_REASONS, EnvParams, WalkerCore
 from armswing.sim.reward import TERM_NAMES
 
+_REASONS = np.array(TERMINATION_REASONS, dtype=object)
+
 
 class BatchWalker:
     """n independent copies of ``WalkerEnv`` (same model, same observation/reward/termination code).
@@ -18,7 +20,6 @@ class BatchWalker:
         arm_mode, terrain, terrain_seed: as ``WalkerEnv``.
         max_episode_steps: a member is truncated after this many steps (≥ 1).
         seed: member i's reset noise comes from ``Generator(PCG64(SeedSequence(seed).spawn(n)[i]))``.
-        analysis_info: also compute ``free_moment_nm`` and ``angular_momentum_z`` (slower; off for ES).
         **env_kwargs: every other ``WalkerEnv`` argument (config.yaml ``env:``).
 
     Members never reset themselves: once terminated or truncated a member is frozen (not simulated;
@@ -33,7 +34,6 @@ class BatchWalker:
         terrain_seed: int = 0,
         max_episode_steps: int = 2400,
         seed: int | None = None,
-        analysis_info: bool = False,
         **env_kwargs,
     ):
         if (
@@ -47,7 +47,6 @@ class BatchWalker:
         self.n = self.core.n
         self.arm_mode, self.terrain, self.terrain_seed = arm_mode, terrain, self.core.terrain_seed
         self.max_episode_steps = int(max_episode_steps)
-        self.analysis_info = bool(analysis_info)
         self.model = self.core.model
         self.datas = self.core.datas
         self.joint_names = list(self.core.joint_names)
@@ -111,13 +110,13 @@ class BatchWalker:
             for key in self._ARRAY_KEYS:
                 infos[key][running] = out[key]
             infos["fell"][running] = out["fell"]
-            infos["termination_reason"][running] = np.array(TERMINATION_REASONS, dtype=object)[out["code"]]
-            infos["mujoco_warnings"][running] = out["warnings"]
-            if self.analysis_info:
-                infos["free_moment_nm"][running] = [self.core.free_moment_nm(int(i)) for i in running]
-                infos["angular_momentum_z"][running] = [self.core.angular_momentum_z(int(i)) for i in running]
+            infos["termination_reason"][running] = _REASONS[out["code"]]
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
+
+    def warning_counts(self) -> np.ndarray:
+        """(n,) MuJoCo warning counters of each member since its last reset (0 = healthy)."""
+        return self.core.warning_counts()
 
     _ARRAY_KEYS = (
         "torso_pos_m",
@@ -129,6 +128,8 @@ class BatchWalker:
         "joint_power_w",
         "foot_contact",
         "foot_force_n",
+        "free_moment_nm",
+        "angular_momentum_z",
     )
 
     def _empty_infos(self) -> dict[str, np.ndarray]:
@@ -141,19 +142,16 @@ class BatchWalker:
             "torso_euler_rad": 3,
             "foot_contact": 2,
             "foot_force_n": 2,
+            "free_moment_nm": 0,
+            "angular_momentum_z": 0,
         }
         for key in self._ARRAY_KEYS:
             width = shapes.get(key, j)
             dtype = bool if key == "foot_contact" else float
-            infos[key] = prev[key].copy() if prev is not None else np.zeros((n, width), dtype=dtype)
+            shape = (n, width) if width else (n,)
+            infos[key] = prev[key].copy() if prev is not None else np.zeros(shape, dtype=dtype)
         infos["fell"] = prev["fell"].copy() if prev is not None else np.zeros(n, dtype=bool)
         infos["termination_reason"] = (
             prev["termination_reason"].copy() if prev is not None else np.full(n, "", dtype=object)
         )
-        infos["mujoco_warnings"] = (
-            prev["mujoco_warnings"].copy() if prev is not None else np.zeros(n, dtype=np.int64)
-        )
-        if self.analysis_info:
-            for key in ("free_moment_nm", "angular_momentum_z"):
-                infos[key] = prev[key].copy() if prev is not None else np.zeros(n)
         return infos

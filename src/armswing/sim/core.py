@@ -181,6 +181,27 @@ def termination_codes(
     return code
 
 
+def free_moment_from_wrench(
+    torque_nm: np.ndarray, force_n: np.ndarray, ref_point_m: np.ndarray, ground_z_m: np.ndarray
+) -> np.ndarray:
+    """Vertical free moment (N·m) of a foot's ground-reaction wrench, about its centre of pressure.
+
+    The wrench (``torque_nm`` about ``ref_point_m``, ``force_n``; last axis 3) is moved to the point Q
+    on the plane z = ``ground_z_m`` where its horizontal moment vanishes (the centre of pressure):
+    M_Q = M_P + (P − Q) × F with M_Q,x = M_Q,y = 0, and T_z = M_Q,z. Feet carrying less than 1 N of
+    vertical force give 0. On flat ground this equals Σ_c [(r_c − r_cop) × f_c]_z over the contacts.
+    """
+    tx, ty, tz = torque_nm[..., 0], torque_nm[..., 1], torque_nm[..., 2]
+    fx, fy, fz = force_n[..., 0], force_n[..., 1], force_n[..., 2]
+    px, py, pz = ref_point_m[..., 0], ref_point_m[..., 1], ref_point_m[..., 2]
+    loaded = fz > 1.0
+    safe_fz = np.where(loaded, fz, 1.0)
+    height = pz - ground_z_m
+    qx = px - (ty + height * fx) / safe_fz
+    qy = py + (tx - height * fy) / safe_fz
+    return np.where(loaded, tz + (px - qx) * fy - (py - qy) * fx, 0.0)
+
+
 class WalkerCore:
     """``n`` simulations of one model stepped in lockstep; numpy in, numpy out."""
 
@@ -222,8 +243,38 @@ class WalkerCore:
         self.step_count = np.zeros(self.n, dtype=np.int64)
         self.prev_torque = np.zeros((self.n, self.act_dim))
         self.z0 = self.index.initial_torso_height_m
-        self._qa = self.index.qpos_adr
-        self._va = self.index.dof_adr
+        self._layout()
+
+    def _layout(self) -> None:
+        """Columns of the per-member state row: qpos | qvel | actuator_force | touch | prev_torque."""
+        m, j = self.model, self.act_dim
+        self._c_qpos = 0
+        self._c_qvel = m.nq
+        self._c_force = m.nq + m.nv
+        self._c_sensor = self._c_force + m.nu
+        self._c_prev = self._c_sensor + m.nsensordata
+        self._width = self._c_prev + j
+        touch = self._c_sensor + self.index.touch_adr
+        qa = self._c_qpos + self.index.qpos_adr
+        va = self._c_qvel + self.index.dof_adr
+        self._col_angle, self._col_velocity, self._col_touch = qa, va, touch
+        qv = self._c_qvel
+        # Observation columns gathered from the state row; Euler angles, contacts and dz are filled after.
+        self._gather = np.concatenate(
+            [
+                touch,
+                [3, 4, 5],
+                [qv + 3, qv + 4, qv + 5],
+                [0, 2],
+                [qv, qv + 1, qv + 2],
+                qa,
+                va,
+                self._c_prev + np.arange(j),
+            ]
+        ).astype(np.int64)
+        self._sole_geoms = np.concatenate(self.index.foot_geom_ids)
+        self._n_sphere = len(self.index.foot_geom_ids[0])
+        self._foot_bodies = np.asarray(self.index.foot_body_ids)
 
     # --- reset ----------------------------------------------------------------------------------
     def reset_member(self, i: int, rng: np.random.Generator) -> None:
@@ -232,7 +283,8 @@ class WalkerCore:
         mujoco.mj_resetData(m, d)
         qpos = self.index.initial_qpos.copy()
         lo, hi = self.index.joint_range_rad.T
-        qpos[self._qa] = np.clip(qpos[self._qa] + rng.uniform(-s, s, self.act_dim), lo, hi)
+        qa = self.index.qpos_adr
+        qpos[qa] = np.clip(qpos[qa] + rng.uniform(-s, s, self.act_dim), lo, hi)
         d.qpos[:] = qpos
         d.qvel[:] = rng.uniform(-s, s, m.nv)
         mujoco.mj_forward(m, d)
@@ -246,9 +298,10 @@ class WalkerCore:
         a = np.asarray(actions, dtype=np.float64)
         if a.shape != expected_shape:
             raise ValueError(
-                f"action must have shape {expected_shape} (one value in [-1, 1] per joint {list(self.joint_names)}), got {a.shape}"
+                f"action must have shape {expected_shape} (one value in [-1, 1] per joint "
+                f"{list(self.joint_names)}), got {a.shape}"
             )
-        if not np.all(np.isfinite(a)):
+        if not np.isfinite(a).all():
             raise ValueError("action must be finite (no NaN or inf); allowed values are in [-1, 1]")
         return np.clip(a, -1.0, 1.0)
 
@@ -265,79 +318,66 @@ class WalkerCore:
             d.ctrl[:] = ctrl[k]
             mujoco.mj_step(m, d, nstep=nstep)
 
-    def read_state(self, ids: np.ndarray) -> dict[str, np.ndarray]:
-        """Stack the raw state of members ``ids``."""
-        ds = [self.datas[i] for i in ids]
-        qpos = np.stack([d.qpos for d in ds])
-        qvel = np.stack([d.qvel for d in ds])
-        return {
-            "qpos": qpos,
-            "qvel": qvel,
-            "torque": np.stack([d.actuator_force for d in ds]),
-            "touch": np.stack([d.sensordata for d in ds])[:, self.index.touch_adr],
-            "warnings": np.array([sum(int(w.number) for w in d.warning) for d in ds]),
-        }
+    def read_state(self, ids: np.ndarray) -> np.ndarray:
+        """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque."""
+        rows = np.empty((len(ids), self._width))
+        a, b, c, e = self._c_qvel, self._c_force, self._c_sensor, self._c_prev
+        for k, i in enumerate(ids):
+            d = self.datas[i]
+            row = rows[k]
+            row[:a] = d.qpos
+            row[a:b] = d.qvel
+            row[b:c] = d.actuator_force
+            row[c:e] = d.sensordata
+        rows[:, e:] = self.prev_torque[ids]
+        return rows
 
-    def observe(
-        self, state: dict[str, np.ndarray], prev_torque: np.ndarray
-    ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """Observation (§3.3) and the derived quantities the reward and ``info`` use."""
-        qpos, qvel = state["qpos"], state["qvel"]
-        euler = quat_to_euler(qpos[:, 3:7])
-        contact = (state["touch"] > 0.0).astype(np.float64)
-        angle = qpos[:, self._qa]
-        velocity = qvel[:, self._va]
-        dz = qpos[:, 2] - self.z0
-        obs = np.concatenate(
-            [
-                contact,
-                euler,
-                qvel[:, 3:6],
-                qpos[:, 0:1],
-                dz[:, None],
-                qvel[:, 0:3],
-                angle,
-                velocity,
-                prev_torque,
-            ],
-            axis=1,
-        )
-        derived = {"euler": euler, "contact": contact, "angle": angle, "velocity": velocity, "dz": dz}
-        return obs, derived
+    def observe(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Observation (§3.3) from state rows, and the torso Euler angles."""
+        obs = rows[:, self._gather]
+        euler = quat_to_euler(rows[:, 3:7])
+        obs[:, 0:2] = obs[:, 0:2] > 0.0
+        obs[:, 2:5] = euler
+        obs[:, 9] -= self.z0
+        return obs, euler
 
     def step(self, ids: np.ndarray, actions: np.ndarray) -> dict[str, np.ndarray]:
         """Advance members ``ids`` by one control step with (len(ids), act_dim) checked actions."""
         self.physics_step(ids, self.action_to_ctrl(actions))
-        state = self.read_state(ids)
-        torque = state["torque"]
-        obs, der = self.observe(state, torque)
+        rows = self.read_state(ids)
+        torque = rows[:, self._c_force : self._c_force + self.act_dim]
+        rows[:, self._c_prev :] = torque  # u_{t-1} of the next observation = torque applied now
         self.prev_torque[ids] = torque
-        qpos, qvel = state["qpos"], state["qvel"]
+        obs, euler = self.observe(rows)
+        x, y, z = rows[:, 0], rows[:, 1], rows[:, 2]
+        qv = self._c_qvel
+        angle = rows[:, self._col_angle]
+        velocity = rows[:, self._col_velocity]
         # No-progress check over the last window (MATLAB example).
         self.step_count[ids] += 1
         count = self.step_count[ids]
         window = self.no_progress_window_steps
         if window > 0:
             slot = count % window
-            y_old = self._y_ring[ids, slot]
-            no_progress = (count >= window) & (qpos[:, 1] - y_old < self.params.no_progress_min_m)
-            self._y_ring[ids, slot] = qpos[:, 1]
+            no_progress = (count >= window) & (y - self._y_ring[ids, slot] < self.params.no_progress_min_m)
+            self._y_ring[ids, slot] = y
         else:
             no_progress = np.zeros(len(ids), dtype=bool)
-        code = termination_codes(der["dz"], der["euler"], qpos[:, 0], qpos[:, 1], no_progress, self.params)
-        fell = np.isin(code, FALL_CODES)
+        code = termination_codes(z - self.z0, euler, x, y, no_progress, self.params)
+        fell = (code == FALL_CODES[0]) | (code == FALL_CODES[1])
         terms = reward_mod.reward_terms(
             arm_mode=self.arm_mode,
             weights=self.weights,
             upright=~fell,
-            v_y_mps=qvel[:, 1],
-            x_m=qpos[:, 0],
-            v_z_mps=qvel[:, 2],
+            v_y_mps=rows[:, qv + 1],
+            x_m=x,
+            v_z_mps=rows[:, qv + 2],
             torque_nm=torque,
-            velocity_radps=der["velocity"],
-            joint_angle_rad=der["angle"],
+            velocity_radps=velocity,
+            joint_angle_rad=angle,
             power_penalty=self.params.power_penalty,
         )
+        free_moment, angmom = self.analysis(ids)
         return {
             "obs": obs,
             "reward": reward_mod.total(terms),
@@ -345,41 +385,74 @@ class WalkerCore:
             "code": code,
             "fell": fell,
             "terms": terms,
-            "torso_pos_m": qpos[:, 0:3],
-            "torso_vel_mps": qvel[:, 0:3],
-            "torso_euler_rad": der["euler"],
-            "joint_angle_rad": der["angle"],
-            "joint_velocity_radps": der["velocity"],
+            "torso_pos_m": rows[:, 0:3],
+            "torso_vel_mps": rows[:, qv : qv + 3],
+            "torso_euler_rad": euler,
+            "joint_angle_rad": angle,
+            "joint_velocity_radps": velocity,
             "joint_torque_nm": torque,
-            "joint_power_w": torque * der["velocity"],
-            "foot_contact": der["contact"].astype(bool),
-            "foot_force_n": state["touch"],
-            "warnings": state["warnings"],
+            "joint_power_w": torque * velocity,
+            "foot_contact": obs[:, 0:2] > 0.0,
+            "foot_force_n": rows[:, self._col_touch],
+            "free_moment_nm": free_moment,
+            "angular_momentum_z": angmom,
         }
 
     def reset_obs(self, ids: np.ndarray) -> np.ndarray:
         """Observation of freshly reset members (u_{t-1} = 0)."""
-        obs, _ = self.observe(self.read_state(ids), self.prev_torque[ids])
-        return obs
+        return self.observe(self.read_state(ids))[0]
+
+    def warning_counts(self, ids: np.ndarray | None = None) -> np.ndarray:
+        """MuJoCo warning counters (summed over kinds) of each member since its last reset."""
+        ids = np.arange(self.n) if ids is None else ids
+        return np.array([int(self.datas[i].warning.number.sum()) for i in ids])
 
     # --- analysis extras ------------------------------------------------------------------------
-    def free_moment_nm(self, i: int) -> float:
-        """Vertical free moment of the ground reaction on both feet (N·m), last physics substep.
+    def analysis(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Free moment (N·m) and whole-body vertical angular momentum (kg·m²/s) per member.
 
-        Per foot: T_z = Σ_c [(r_c − r_cop) × f_c]_z + τ_c,z over that foot's contacts, with the centre
-        of pressure r_cop weighted by the vertical forces; the two feet are summed.
+        Both from the last physics substep: ``mj_rnePostConstraint`` gives each foot's contact
+        wrench (``cfrc_ext``, about the robot's CoM ``subtree_com[torso]``), reduced to the vertical
+        free moment about its centre of pressure on the plane through the foot's sole
+        (``free_moment_from_wrench``), summed over the feet; ``mj_subtreeVel`` gives the angular
+        momentum about the CoM (``subtree_angmom[torso]``, z component).
+        """
+        m, k = self.model, len(ids)
+        torso, feet = self.index.torso_body_id, self._foot_bodies
+        wrench = np.empty((k, 2, 6))
+        com = np.empty((k, 3))
+        sole = np.empty((k, len(self._sole_geoms)))
+        angmom = np.empty(k)
+        for row, i in enumerate(ids):
+            d = self.datas[i]
+            mujoco.mj_rnePostConstraint(m, d)
+            mujoco.mj_subtreeVel(m, d)
+            wrench[row] = d.cfrc_ext[feet]
+            com[row] = d.subtree_com[torso]
+            sole[row] = d.geom_xpos[self._sole_geoms, 2]
+            angmom[row] = d.subtree_angmom[torso, 2]
+        ground = sole.reshape(k, 2, self._n_sphere).min(axis=2) - model_mod.FOOT_SPHERE_RADIUS_M
+        free = free_moment_from_wrench(wrench[..., :3], wrench[..., 3:], com[:, None, :], ground)
+        return free.sum(axis=1), angmom
+
+    def free_moment_from_contacts(self, i: int) -> float:
+        """Reference implementation of the free moment from the individual contacts (slow; for tests).
+
+        Per foot: T_z = Σ_c [(r_c − r_cop) × f_c]_z + τ_c,z with r_cop weighted by the vertical forces.
         """
         m, d = self.model, self.datas[i]
+        side = np.full(m.ngeom, -1)
+        for foot, geoms in enumerate(self.index.foot_geom_ids):
+            side[geoms] = foot
         total = 0.0
         f6 = np.zeros(6)
-        for geoms in self.index.foot_geom_ids:
-            points, forces, torques = [], [], []
+        for foot in (0, 1):
+            forces, torques, points = [], [], []
             for c in range(d.ncon):
                 con = d.contact[c]
-                g1, g2 = con.geom1, con.geom2
-                if g2 in geoms:
-                    sign = 1.0  # contact normal points from geom1 (ground) to geom2 (foot)
-                elif g1 in geoms:
+                if side[con.geom2] == foot:
+                    sign = 1.0  # the normal points from geom1 (ground) to geom2 (the foot)
+                elif side[con.geom1] == foot:
                     sign = -1.0
                 else:
                     continue
@@ -391,15 +464,8 @@ class WalkerCore:
             if not forces:
                 continue
             f, r, t = np.array(forces), np.array(points), np.array(torques)
-            fz = f[:, 2]
-            weights = fz / fz.sum() if fz.sum() > 1e-9 else np.full(len(fz), 1.0 / len(fz))
-            cop = weights @ r
-            rel = r - cop
+            if f[:, 2].sum() <= 1.0:
+                continue
+            rel = r - (f[:, 2] / f[:, 2].sum()) @ r
             total += float(np.sum(rel[:, 0] * f[:, 1] - rel[:, 1] * f[:, 0]) + t[:, 2].sum())
         return total
-
-    def angular_momentum_z(self, i: int) -> float:
-        """Whole-body angular momentum about the vertical through the CoM (kg·m²/s), last substep."""
-        d = self.datas[i]
-        mujoco.mj_subtreeVel(self.model, d)
-        return float(d.subtree_angmom[self.index.torso_body_id, 2])

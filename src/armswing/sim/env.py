@@ -193,9 +193,9 @@ class WalkerEnv(gym.Env):
             "foot_contact",
             "foot_force_n",
         ):
-            info[key] = out[key][0].copy()
-        info["free_moment_nm"] = self.core.free_moment_nm(0)
-        info["angular_momentum_z"] = self.core.angular_momentum_z(0)
+            info[key] = out[key][0]
+        info["free_moment_nm"] = float(out["free_moment_nm"][0])
+        info["angular_momentum_z"] = float(out["angular_momentum_z"][0])
         info["fell"] = bool(out["fell"][0])
         info["termination_reason"] = TERMINATION_REASONS[code]
         return out["obs"][0], float(out["reward"][0]), code > 0, False, info
