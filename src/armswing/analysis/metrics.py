@@ -12,7 +12,8 @@ the steady-state window ``t_s >= metrics.steady_state_skip_s``:
   reset (deviation A4);
 * |P| = mean over steps of Σ_j |τ_j θ̇_j|; |τ| = mean of Σ_j |τ_j|; |P|/V_y and |τ|/V_y;
 * E = ∫|P| dt (trapezoid over the window), Δy = y(end) − y(start) of the window;
-  W_step = E / steps, W_dist = E / Δy, CoT = E / (m g Δy).
+  W_dist = E / Δy, CoT = E / (m g Δy); W_step = mean ∫|P| dt between consecutive heel strikes of
+  either foot (heel strike = rising edge of a foot's contact, found on the whole rollout).
 """
 
 from __future__ import annotations
@@ -107,21 +108,31 @@ def rollout_metrics(df: pd.DataFrame, meta: dict[str, Any], skip_s: float) -> di
     out["abs_tau_per_V_y"] = _ratio(out["abs_tau"], out["V_y"])
     work_j = float(np.trapezoid(p_abs, t))
     dy = float(win["y_m"].iloc[-1] - win["y_m"].iloc[0])
-    right = heel_strikes(win["contact_right"].to_numpy())
-    left = heel_strikes(win["contact_left"].to_numpy())
-    steps = len(right) + len(left)
-    out["step_count"] = float(steps)
-    out["W_step"] = _ratio(work_j, steps)
+    right, left = window_strikes(df, "contact_right", skip_s), window_strikes(df, "contact_left", skip_s)
+    strikes = np.union1d(right, left)
+    t_all, y_all = df["t_s"].to_numpy(), df["y_m"].to_numpy()
+    out["step_count"] = float(len(strikes))
     out["W_dist"] = _ratio(work_j, dy)
     out["CoT"] = cost_of_transport(work_j, float(meta["total_mass_kg"]), dy)
-    out["cadence"] = _ratio(steps * 60.0, out["window_s"])
+    if len(strikes) >= 2:
+        p_all = total_abs_power_w(df, joints)
+        step_work = [np.trapezoid(p_all[a:b + 1], t_all[a:b + 1]) for a, b in zip(strikes[:-1], strikes[1:],
+                                                                                  strict=True)]
+        out["W_step"] = float(np.mean(step_work))
+        out["cadence"] = float(60.0 * (len(strikes) - 1) / (t_all[strikes[-1]] - t_all[strikes[0]]))
     if len(right) >= 2:
-        out["stride_length"] = float(np.diff(win["y_m"].to_numpy()[right]).mean())
+        out["stride_length"] = float(np.diff(y_all[right]).mean())
     fm = win["free_moment_nm"].to_numpy()
     out["free_moment_peak"] = float(np.abs(fm).max())
     out["free_moment_rms"] = float(np.sqrt(np.mean(fm**2)))
     out["angmom_z_range"] = float(np.ptp(win["angmom_z"].to_numpy()))
     return out
+
+
+def window_strikes(df: pd.DataFrame, contact_column: str, skip_s: float) -> np.ndarray:
+    """Row indices of a foot's heel strikes (found on the whole rollout) inside the window."""
+    hs = heel_strikes(df[contact_column].to_numpy())
+    return hs[window_mask(df["t_s"].to_numpy()[hs], skip_s)] if len(hs) else hs
 
 
 def _per_row_quantities(df: pd.DataFrame, meta: dict[str, Any]) -> dict[str, np.ndarray]:
@@ -139,8 +150,7 @@ def _per_row_quantities(df: pd.DataFrame, meta: dict[str, Any]) -> dict[str, np.
 def right_strides(df: pd.DataFrame, skip_s: float) -> list[tuple[int, int]]:
     """(start, end) row indices of complete right-foot strides (heel strike to next heel strike)
     that start inside the steady-state window."""
-    hs = heel_strikes(df["contact_right"].to_numpy())
-    hs = hs[window_mask(df["t_s"].to_numpy()[hs], skip_s)] if len(hs) else hs
+    hs = window_strikes(df, "contact_right", skip_s)
     return list(zip(hs[:-1].tolist(), hs[1:].tolist(), strict=True))
 
 
