@@ -93,7 +93,8 @@ def test_slurm_profile_plans_the_paper_run_without_a_cluster(tmp_path):
 
 def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outputs(tmp_path):
     proc = snakemake("--dry-run", "--printshellcmds", "results/train/normal/seed3/policy.pt", workdir=tmp_path)
-    (command,) = [line for line in proc.stdout.splitlines() if line.startswith("armswing train")]
+    lines = (proc.stdout + proc.stderr).splitlines()
+    (command,) = [line.removeprefix("Shell command: ") for line in lines if "armswing train" in line]
     assert re.fullmatch(
         r"armswing train --config results/config/[0-9a-f]{12}\.yaml --mode normal --seed 3"
         r" --out results/train/normal/seed3 --checkpoint-dir results/checkpoints/normal/seed3/[0-9a-f]{12}"

@@ -5,10 +5,11 @@ validated against workflow/schemas/config.schema.yaml before any job is planned;
 filled from the schema's defaults. The resolved config is then written to
 results/config/<content hash>.yaml (RESOLVED_CONFIG) and every stage CLI reads that file with
 --config, so the CLIs see exactly what Snakemake sees, and a dry run with another config never
-changes the file that a running workflow's jobs read. RESOLVED_CONFIG is deliberately neither an
-input nor a param (its name changes with any key, which would rerun every job); shell commands
-name the global {RESOLVED_CONFIG}. Each rule instead lists the config sections it uses in
-`params:`, so Snakemake's `params` rerun trigger reruns exactly the affected jobs.
+changes the file that a running workflow's jobs read. Its name changes with any key, so it must not
+be a rerun trigger: rules pass it as `params: config_file=resolved_config`, a function of the
+output, which Snakemake treats as derived and leaves out of the `params` trigger. Each rule lists
+the config sections it uses as `params: sections=...`; those are its rerun trigger, so a changed
+reward weight reruns training and everything after it, and a changed stats key only stats onward.
 """
 
 import hashlib
@@ -67,6 +68,11 @@ def write_resolved_config(cfg, directory):
 
 
 RESOLVED_CONFIG = write_resolved_config(config, f"{RESULTS}/config")
+
+
+def resolved_config(wildcards, output):
+    """The resolved config file for `--config` (a derived param: not a rerun trigger, see above)."""
+    return RESOLVED_CONFIG
 
 
 def source(path):

@@ -9,6 +9,7 @@ rule evaluate:
     output:
         f"{EVAL_DIR}/{{mode}}/seed{{seed}}/{{terrain}}.parquet",
     params:
+        config_file=resolved_config,
         sections=sections("env", "evaluate"),
         terrain_seed=lambda wildcards: terrain_seed(wildcards.terrain),
     log:
@@ -20,5 +21,5 @@ rule evaluate:
         runtime=60,
         mem_mb=2000,
     shell:
-        "armswing evaluate --config {RESOLVED_CONFIG} --policy {input.policy} --mode {wildcards.mode}"
+        "armswing evaluate --config {params.config_file} --policy {input.policy} --mode {wildcards.mode}"
         " --terrain {wildcards.terrain} --out {output} > {log} 2>&1"

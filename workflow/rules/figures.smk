@@ -9,6 +9,7 @@ rule figures:
     output:
         **FIGURES_OUTPUTS,
     params:
+        config_file=resolved_config,
         modes=MODES,
         metrics_dir=lambda wildcards, input: parent_dir(input.gait_metrics),
         stats_dir=lambda wildcards, input: parent_dir(input.table6),
@@ -22,5 +23,5 @@ rule figures:
         runtime=30,
         mem_mb=4000,
     shell:
-        "armswing figures --config {RESOLVED_CONFIG} --metrics-dir {params.metrics_dir}"
+        "armswing figures --config {params.config_file} --metrics-dir {params.metrics_dir}"
         " --stats-dir {params.stats_dir} --out-dir {params.out_dir} > {log} 2>&1"

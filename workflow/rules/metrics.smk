@@ -9,6 +9,7 @@ rule metrics:
     output:
         **METRICS_OUTPUTS,
     params:
+        config_file=resolved_config,
         sections=sections("metrics"),
         out_dir=lambda wildcards, output: parent_dir(output.gait_metrics),
     log:
@@ -20,5 +21,5 @@ rule metrics:
         runtime=60,
         mem_mb=8000,
     shell:
-        "armswing metrics --config {RESOLVED_CONFIG} --eval {input.evals} --curves {input.curves}"
+        "armswing metrics --config {params.config_file} --eval {input.evals} --curves {input.curves}"
         " --out-dir {params.out_dir} > {log} 2>&1"

@@ -11,6 +11,7 @@ rule report:
     output:
         REPORT_OUTPUT,
     params:
+        config_file=resolved_config,
         # the report shows the configuration it was built from
         sections=sections(*(key for key in config if key != "tune")),
         stats_dir=lambda wildcards, input: parent_dir(input.table6),
@@ -24,5 +25,5 @@ rule report:
         runtime=15,
         mem_mb=2000,
     shell:
-        "armswing report --config {RESOLVED_CONFIG} --stats-dir {params.stats_dir}"
+        "armswing report --config {params.config_file} --stats-dir {params.stats_dir}"
         " --figures-dir {params.figures_dir} --reported {input.reported} --out {output} > {log} 2>&1"

@@ -8,6 +8,7 @@ rule stats:
     output:
         **STATS_OUTPUTS,
     params:
+        config_file=resolved_config,
         sections=sections("stats"),
         metrics_dir=lambda wildcards, input: parent_dir(input.gait_metrics),
         out_dir=lambda wildcards, output: parent_dir(output.table6),
@@ -20,5 +21,5 @@ rule stats:
         runtime=30,
         mem_mb=4000,
     shell:
-        "armswing stats --config {RESOLVED_CONFIG} --metrics-dir {params.metrics_dir}"
+        "armswing stats --config {params.config_file} --metrics-dir {params.metrics_dir}"
         " --out-dir {params.out_dir} > {log} 2>&1"

@@ -12,6 +12,7 @@ rule train:
         learning_curve=f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/learning_curve.parquet",
         provenance=f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/provenance.json",
     params:
+        config_file=resolved_config,
         out_dir=lambda wildcards, output: parent_dir(output.policy),
         checkpoint_dir=train_checkpoint_dir,
         sections=train_sections(),
@@ -26,5 +27,5 @@ rule train:
         mem_mb=4000,
         gpu=0,
     shell:
-        "armswing train --config {RESOLVED_CONFIG} --mode {wildcards.mode} --seed {wildcards.seed}"
+        "armswing train --config {params.config_file} --mode {wildcards.mode} --seed {wildcards.seed}"
         " --out {params.out_dir} --checkpoint-dir {params.checkpoint_dir} > {log} 2>&1"

@@ -11,6 +11,7 @@ rule tune:
         best=f"{TUNE_DIR}/best.yaml",
         convergence=f"{TUNE_DIR}/convergence.png",
     params:
+        config_file=resolved_config,
         sections=sections("env", "agent", "es", "train", "tune"),
         out_dir=lambda wildcards, output: parent_dir(output.trials),
     log:
@@ -23,7 +24,7 @@ rule tune:
         mem_mb=4000,
         gpu=0,
     shell:
-        "armswing tune --config {RESOLVED_CONFIG} --out-dir {params.out_dir} > {log} 2>&1"
+        "armswing tune --config {params.config_file} --out-dir {params.out_dir} > {log} 2>&1"
 
 
 rule walk_check:
@@ -34,6 +35,7 @@ rule walk_check:
         table=f"{WALK_CHECK_DIR}/walk_check.csv",
         summary=f"{WALK_CHECK_DIR}/summary.json",
     params:
+        config_file=resolved_config,
         sections=sections("env", "terrain_seeds"),
         train_dir=lambda wildcards, input: parent_dir(input.policies[0], levels=3),
         out_dir=lambda wildcards, output: parent_dir(output.table),
@@ -46,5 +48,5 @@ rule walk_check:
         runtime=60,
         mem_mb=4000,
     shell:
-        "armswing walk-check --config {RESOLVED_CONFIG} --train-dir {params.train_dir}"
+        "armswing walk-check --config {params.config_file} --train-dir {params.train_dir}"
         " --out-dir {params.out_dir} > {log} 2>&1"
