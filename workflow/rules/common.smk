@@ -161,8 +161,11 @@ STATS_OUTPUTS = {
     "tests": f"{STATS_DIR}/tests.csv",
     "numbers": f"{STATS_DIR}/numbers.json",
 }
+#: Figures 3 and 4 of the paper and the beyond-the-paper flat-vs-rough comparison
 FIGURES_OUTPUTS = {
-    f"{fig}_{ext}": f"{FIGURES_DIR}/{fig}.{ext}" for fig in ["fig3", "fig4"] for ext in ["png", "pdf"]
+    f"{fig}_{ext}": f"{FIGURES_DIR}/{fig}.{ext}"
+    for fig in ["fig3", "fig4", "fig_flat_vs_rough"]
+    for ext in ["png", "pdf"]
 }
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
 

@@ -8,6 +8,8 @@ rule report:
         reported=source("paper/reported.yaml"),
         code=source("src/armswing/report/build.py"),
         templates=sources("src/armswing/report/templates/*"),
+        # rendered into the report when present ([] until the lead merges paper/deviations/)
+        deviations=sources("paper/DEVIATIONS.md"),
     output:
         REPORT_OUTPUT,
     params:
@@ -16,6 +18,9 @@ rule report:
         sections=sections(*(key for key in config if key != "tune")),
         stats_dir=lambda wildcards, input: parent_dir(input.table6),
         figures_dir=lambda wildcards, input: parent_dir(input.fig3_png),
+        deviations=lambda wildcards, input: "".join(f" --deviations {path}" for path in input.deviations),
+        # the benchmark TSVs of this run's jobs, tabulated in the report's provenance section
+        benchmarks_dir="benchmarks",
     log:
         "logs/report/report.log",
     benchmark:
@@ -26,4 +31,5 @@ rule report:
         mem_mb=2000,
     shell:
         "armswing report --config {params.config_file} --stats-dir {params.stats_dir}"
-        " --figures-dir {params.figures_dir} --reported {input.reported} --out {output} > {log} 2>&1"
+        " --figures-dir {params.figures_dir} --reported {input.reported}"
+        " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --out {output} > {log} 2>&1"
