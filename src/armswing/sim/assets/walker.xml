@@ -37,9 +37,9 @@
   <worldbody>
     <light name="sun" directional="true" pos="0 0 5" dir="0.3 0.2 -1" castshadow="true"/>
     <geom name="floor" type="plane" size="0 0 0.05" class="ground" material="grid"/>
-    <body name="torso" pos="0 0 1.5" quat="0.996195 -0.0871557 0 0">
+    <body name="torso" pos="0 0 1.5" quat="0.996194698 -0.0871557427 0 0">
       <freejoint name="root"/>
-      <camera name="side" mode="track" pos="-3.2 0.0607769 -0.344683" xyaxes="0 -0.984808 -0.173648 0 -0.173648 0.984808"/>
+      <camera name="side" mode="track" pos="-3.2 0.0607768622 -0.344682714" xyaxes="0 -0.984807753 -0.173648178 0 -0.173648178 0.984807753"/>
       <geom name="trunk" class="body" type="box" pos="0 0 -0.32" size="0.16 0.10 0.30" mass="10.62"/>
       <geom name="head" class="body" type="sphere" pos="0 0 0.12" size="0.11" mass="2.43"/>
 
@@ -47,15 +47,15 @@
             fromto="0.067 0 -0.567 0.067 0 -0.647"
             mass="1.28"/>
       <body name="right_thigh" pos="0.067 0 -0.647">
-        <joint name="right_hip" type="hinge" axis="-1 0 0" range="-1.5708 0.523599" damping="2.5" armature="0.01"/>
+        <joint name="right_hip" type="hinge" axis="-1 0 0" range="-1.57079633 0.523598776" damping="2.5" armature="0.01"/>
         <geom name="right_thigh" class="body" type="capsule" size="0.055" fromto="0 0 0 0 0 -0.375"
               mass="2.74"/>
         <body name="right_shank" pos="0 0 -0.375">
-          <joint name="right_knee" type="hinge" axis="-1 0 0" range="0.0872665 1.5708" damping="2.5" armature="0.01"/>
+          <joint name="right_knee" type="hinge" axis="-1 0 0" range="0.0872664626 1.57079633" damping="2.5" armature="0.01"/>
           <geom name="right_shank" class="body" type="capsule" size="0.045" fromto="0 0 0 0 0 -0.364"
                 mass="2.44"/>
           <body name="right_foot" pos="0 0 -0.364">
-            <joint name="right_ankle" type="hinge" axis="-1 0 0" range="-0.349066 0.349066" damping="2.5" armature="0.01"/>
+            <joint name="right_ankle" type="hinge" axis="-1 0 0" range="-0.34906585 0.34906585" damping="2.5" armature="0.01"/>
             <geom name="right_foot" class="visual" type="box" pos="0 0.0865 -0.072" size="0.13 0.2015 0.03" mass="1.97"/>
             <site name="right_foot_touch" type="box" pos="0 0.0865 -0.102" size="0.15 0.2215 0.05" rgba="0 0 0 0"/>
             <geom name="right_foot_contact0" class="foot_contact" pos="0.11 -0.095 -0.082"/>
@@ -72,15 +72,15 @@
             fromto="-0.067 0 -0.567 -0.067 0 -0.647"
             mass="1.28"/>
       <body name="left_thigh" pos="-0.067 0 -0.647">
-        <joint name="left_hip" type="hinge" axis="-1 0 0" range="-1.5708 0.523599" damping="2.5" armature="0.01"/>
+        <joint name="left_hip" type="hinge" axis="-1 0 0" range="-1.57079633 0.523598776" damping="2.5" armature="0.01"/>
         <geom name="left_thigh" class="body" type="capsule" size="0.055" fromto="0 0 0 0 0 -0.375"
               mass="2.74"/>
         <body name="left_shank" pos="0 0 -0.375">
-          <joint name="left_knee" type="hinge" axis="-1 0 0" range="0.0872665 1.5708" damping="2.5" armature="0.01"/>
+          <joint name="left_knee" type="hinge" axis="-1 0 0" range="0.0872664626 1.57079633" damping="2.5" armature="0.01"/>
           <geom name="left_shank" class="body" type="capsule" size="0.045" fromto="0 0 0 0 0 -0.364"
                 mass="2.44"/>
           <body name="left_foot" pos="0 0 -0.364">
-            <joint name="left_ankle" type="hinge" axis="-1 0 0" range="-0.349066 0.349066" damping="2.5" armature="0.01"/>
+            <joint name="left_ankle" type="hinge" axis="-1 0 0" range="-0.34906585 0.34906585" damping="2.5" armature="0.01"/>
             <geom name="left_foot" class="visual" type="box" pos="0 0.0865 -0.072" size="0.13 0.2015 0.03" mass="1.97"/>
             <site name="left_foot_touch" type="box" pos="0 0.0865 -0.102" size="0.15 0.2215 0.05" rgba="0 0 0 0"/>
             <geom name="left_foot_contact0" class="foot_contact" pos="0.11 -0.095 -0.082"/>
@@ -94,7 +94,7 @@
       </body>
 
       <body name="right_upper_arm" pos="0.224 0 -0.14">
-        <joint name="right_shoulder" type="hinge" axis="1 0 0" range="-0.523599 1.5708" damping="6.0" armature="0.01"/>
+        <joint name="right_shoulder" type="hinge" axis="1 0 0" range="-0.523598776 1.57079633" damping="6.0" armature="0.01"/>
         <geom name="right_shoulder_link" class="body" type="sphere" size="0.05" mass="0.76"/>
         <geom name="right_upper_arm" class="body" type="capsule" size="0.04" fromto="0 0 0 0 0 -0.311"
               mass="2.33"/>
@@ -110,7 +110,7 @@
       </body>
 
       <body name="left_upper_arm" pos="-0.224 0 -0.14">
-        <joint name="left_shoulder" type="hinge" axis="1 0 0" range="-0.523599 1.5708" damping="6.0" armature="0.01"/>
+        <joint name="left_shoulder" type="hinge" axis="1 0 0" range="-0.523598776 1.57079633" damping="6.0" armature="0.01"/>
         <geom name="left_shoulder_link" class="body" type="sphere" size="0.05" mass="0.76"/>
         <geom name="left_upper_arm" class="body" type="capsule" size="0.04" fromto="0 0 0 0 0 -0.311"
               mass="2.33"/>
@@ -127,14 +127,14 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="right_hip" joint="right_hip" kp="80" kv="1" ctrllimited="true" ctrlrange="-1.5708 0.523599" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_knee" joint="right_knee" kp="80" kv="1" ctrllimited="true" ctrlrange="0.0872665 1.5708" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_ankle" joint="right_ankle" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.349066 0.349066" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_hip" joint="left_hip" kp="80" kv="1" ctrllimited="true" ctrlrange="-1.5708 0.523599" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_knee" joint="left_knee" kp="80" kv="1" ctrllimited="true" ctrlrange="0.0872665 1.5708" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_ankle" joint="left_ankle" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.349066 0.349066" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_shoulder" joint="right_shoulder" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.523599 1.5708" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_shoulder" joint="left_shoulder" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.523599 1.5708" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_hip" joint="right_hip" kp="80" kv="1" ctrllimited="true" ctrlrange="-1.57079633 0.523598776" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_knee" joint="right_knee" kp="80" kv="1" ctrllimited="true" ctrlrange="0.0872664626 1.57079633" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_ankle" joint="right_ankle" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.34906585 0.34906585" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_hip" joint="left_hip" kp="80" kv="1" ctrllimited="true" ctrlrange="-1.57079633 0.523598776" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_knee" joint="left_knee" kp="80" kv="1" ctrllimited="true" ctrlrange="0.0872664626 1.57079633" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_ankle" joint="left_ankle" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.34906585 0.34906585" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_shoulder" joint="right_shoulder" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.523598776 1.57079633" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_shoulder" joint="left_shoulder" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.523598776 1.57079633" forcelimited="true" forcerange="-100 100"/>
   </actuator>
   <sensor>
     <touch name="right_foot_touch" site="right_foot_touch"/>

@@ -1,0 +1,87 @@
+"""BatchWalker equals WalkerEnv step for step; per-member seeding, freezing and resets."""
+
+import numpy as np
+import pytest
+
+from armswing.sim.batch import BatchWalker
+from armswing.sim.env import WalkerEnv
+from armswing.sim.reward import TERM_NAMES
+
+
+def _env_like_member(batch, i, **kwargs):
+    env = WalkerEnv(batch.arm_mode, batch.terrain, batch.terrain_seed, **kwargs)
+    env.reset(seed=0)
+    env.np_random.bit_generator.state = batch.rngs[i].bit_generator.state  # same reset noise stream
+    return env
+
+
+@pytest.mark.parametrize(
+    "arm_mode, terrain", [("normal", "rough"), ("fixed", "flat"), ("anti_normal", "flat")]
+)
+def test_batch_equals_env_step_for_step(arm_mode, terrain):
+    kwargs = {"reset_noise_scale": 0.05}
+    batch = BatchWalker(3, arm_mode, terrain, terrain_seed=1, max_episode_steps=1000, seed=11, **kwargs)
+    envs = [_env_like_member(batch, i, **kwargs) for i in range(3)]
+    obs = batch.reset()
+    for i, env in enumerate(envs):
+        assert np.array_equal(env.reset()[0], obs[i])
+    rng = np.random.default_rng(5)
+    done = np.zeros(3, dtype=bool)
+    for _ in range(60):
+        actions = rng.uniform(-1, 1, (3, batch.act_dim))
+        obs, reward, terminated, truncated, infos = batch.step(actions)
+        for i, env in enumerate(envs):
+            if done[i]:
+                continue
+            e_obs, e_reward, e_term, _, e_info = env.step(actions[i])
+            assert np.array_equal(e_obs, obs[i])
+            assert e_reward == reward[i] and e_term == terminated[i]
+            for name in TERM_NAMES:
+                assert e_info[name] == infos[name][i]
+            for key in ("joint_torque_nm", "foot_force_n", "torso_euler_rad"):
+                assert np.array_equal(e_info[key], infos[key][i])
+            assert e_info["free_moment_nm"] == infos["free_moment_nm"][i]
+            assert e_info["termination_reason"] == infos["termination_reason"][i]
+            done[i] = e_term
+    assert done.any()  # random actions make somebody fall within 60 steps
+
+
+def test_members_are_frozen_until_reset_and_truncate():
+    batch = BatchWalker(2, "normal", "flat", max_episode_steps=5, seed=0)
+    batch.reset()
+    for _ in range(5):
+        obs, reward, terminated, truncated, _ = batch.step(np.zeros((2, 8)))
+    assert truncated.all() and not terminated.any()
+    qpos = batch.datas[0].qpos.copy()
+    obs2, reward2, _, truncated2, infos = batch.step(np.ones((2, 8)))
+    assert np.array_equal(obs2, obs) and np.all(reward2 == 0.0) and truncated2.all()
+    assert np.array_equal(batch.datas[0].qpos, qpos)  # not simulated
+    assert all(np.all(infos[name] == 0.0) for name in TERM_NAMES)
+    batch.reset(ids=[1])
+    _, _, _, truncated3, _ = batch.step(np.zeros((2, 8)))
+    assert list(truncated3) == [True, False] and batch.episode_steps[1] == 1
+
+
+def test_seeding():
+    a = BatchWalker(4, "normal", "flat", seed=3).reset()
+    b = BatchWalker(4, "normal", "flat", seed=3).reset()
+    c = BatchWalker(4, "normal", "flat", seed=4).reset()
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    assert len({tuple(row) for row in a}) == 4  # members draw different noise
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="n must"):
+        BatchWalker(0, "normal")
+    with pytest.raises(ValueError, match="arm_mode"):
+        BatchWalker(2, "windmill")
+    with pytest.raises(ValueError, match="unknown env argument"):
+        BatchWalker(2, "normal", speed=3.0)
+    with pytest.raises(ValueError, match="max_episode_steps"):
+        BatchWalker(2, "normal", max_episode_steps=0)
+    batch = BatchWalker(2, "fixed")
+    batch.reset()
+    with pytest.raises(ValueError, match="action"):
+        batch.step(np.zeros((2, 8)))
+    with pytest.raises(ValueError, match="ids"):
+        batch.reset(ids=[2])
