@@ -60,6 +60,11 @@ def fmt(x: Any, digits: int = 4) -> str:
     return f"{x:.{digits}g}"
 
 
+def fmt_paper(x: Any) -> str:
+    """A transcribed paper value exactly as written in reported.yaml."""
+    return "–" if x is None else str(x)
+
+
 def rel_diff(ours: Any, paper: Any) -> float | None:
     """(ours − paper) / |paper|; None when either is missing or the paper's value is 0."""
     if ours is None or paper is None or not paper:
@@ -143,7 +148,8 @@ def table6_rows(numbers: dict, reported: dict) -> list[dict[str, str]]:
         for q in ("average_reward", "q0"):
             o, p = ours.get(q, {}), paper.get(q, {})
             row[f"{q}_ours"] = f"{fmt(o.get('median'))} [{fmt(o.get('q1'))}–{fmt(o.get('q3'))}] (n = {o.get('n')})"
-            row[f"{q}_paper"] = f"{fmt(p.get('median'))} [{fmt(p.get('q1'))}–{fmt(p.get('q3'))}]" if p else "–"
+            row[f"{q}_paper"] = (f"{fmt_paper(p.get('median'))} [{fmt_paper(p.get('q1'))}–{fmt_paper(p.get('q3'))}]"
+                                 if p else "–")
             row[f"{q}_diff"] = fmt_pct(rel_diff(o.get("median"), p.get("median")))
         rows.append(row)
     return rows
@@ -155,7 +161,7 @@ def table6_tests(numbers: dict, reported: dict) -> list[dict[str, str]]:
         if t["scope"] == "training" and t["metric"] in ("average_reward", "q0"):
             paper = _get(reported, "table6", "tests", t["metric"], default={})
             rows.append({"metric": METRIC_LABEL[t["metric"]], "p": fmt_p(t["p"]), "eta": fmt(t["eta2_H"], 3),
-                         "paper_p": fmt_p(paper.get("p")), "paper_eta": fmt(paper.get("eta2_H"), 3),
+                         "paper_p": fmt_paper(paper.get("p")), "paper_eta": fmt_paper(paper.get("eta2_H")),
                          "note": t.get("note") or ""})
     return rows
 
@@ -172,7 +178,7 @@ def table7_rows(numbers: dict, reported: dict) -> list[dict[str, Any]]:
             o = ours.get(m, {})
             cells.append({"mean_sd": f"{fmt(o.get('mean'))} ± {fmt(o.get('sd'), 2)}",
                           "median_iqr": f"{fmt(o.get('median'))} [{fmt(o.get('q1'), 3)}–{fmt(o.get('q3'), 3)}]",
-                          "paper": fmt(paper.get(m)), "diff": fmt_pct(rel_diff(o.get("mean"), paper.get(m)))})
+                          "paper": fmt_paper(paper.get(m)), "diff": fmt_pct(rel_diff(o.get("mean"), paper.get(m)))})
         rows.append({"mode": MODE_LABEL[mode], "n": ours.get("V_y", {}).get("n"),
                      "n_fell": ours.get("V_y", {}).get("n_fell"), "cells": cells})
     return rows
@@ -189,7 +195,7 @@ def table8_rows(numbers: dict, reported: dict) -> list[dict[str, Any]]:
         for m in TABLE_METRICS:
             o, p = ours.get(m, {}), paper.get(m, {}) or {}
             cells.append({"ours": f"{fmt(o.get('median'))} [{fmt(o.get('iqr'), 2)}]",
-                          "paper": f"{fmt(p.get('median'))} [{fmt(p.get('iqr'), 2)}]" if p else "–",
+                          "paper": f"{fmt_paper(p.get('median'))} [{fmt_paper(p.get('iqr'))}]" if p else "–",
                           "diff": fmt_pct(rel_diff(o.get("median"), p.get("median")))})
         rows.append({"mode": MODE_LABEL[mode], "n": ours.get("V_y", {}).get("n"),
                      "n_fell": ours.get("V_y", {}).get("n_fell"),
@@ -208,7 +214,8 @@ def energy_rows(numbers: dict, reported: dict) -> list[dict[str, Any]]:
                           f"{fmt(ours.get(m, {}).get('q3'), 3)}]",
                   "iqm": f"{fmt(ours.get(m, {}).get('iqm'))} ({fmt(ours.get(m, {}).get('ci_low'), 3)}–"
                          f"{fmt(ours.get(m, {}).get('ci_high'), 3)})",
-                  "paper": fmt(paper.get(m)), "diff": fmt_pct(rel_diff(ours.get(m, {}).get("median"), paper.get(m)))}
+                  "paper": fmt_paper(paper.get(m)),
+                  "diff": fmt_pct(rel_diff(ours.get(m, {}).get("median"), paper.get(m)))}
                  for m in ("W_step", "W_dist", "CoT")]
         rows.append({"mode": MODE_LABEL[mode], "cells": cells})
     return rows

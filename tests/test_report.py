@@ -1,0 +1,87 @@
+"""The HTML report from a small fixture: every table and figure, banners, and a clean headless Chromium load."""
+
+import re
+import shutil
+import subprocess
+
+import pytest
+
+from armswing.analysis import metrics, stats
+from armswing.analysis.synthetic import build_fixture
+from armswing.figures import paper_figures
+from armswing.report import build
+
+CONFIG = "config.yaml"
+TABLE_IDS = ("claims-table", "table6-table", "table6-tests", "table7-table", "table8-table", "energy-table",
+             "collins-table", "tests-table", "beyond-table", "versions-table", "benchmarks-table")
+
+
+def _chain(root, **fixture_kwargs):
+    paths = build_fixture(root / "fx", seeds=(0, 1), **fixture_kwargs)
+    metrics.main(["--config", CONFIG, "--eval", *map(str, paths["eval"]), "--curves", *map(str, paths["curves"]),
+                  "--out-dir", str(root / "metrics")])
+    stats.main(["--config", CONFIG, "--metrics-dir", str(root / "metrics"), "--out-dir", str(root / "stats")])
+    paper_figures.main(["--config", CONFIG, "--metrics-dir", str(root / "metrics"), "--stats-dir", str(root / "stats"),
+                        "--out-dir", str(root / "figures")])
+    bench = root / "benchmarks" / "metrics"
+    bench.mkdir(parents=True)
+    (bench / "metrics.tsv").write_text("s\th:m:s\tmax_rss\n12.5\t0:00:12\t300.1\n")
+    dev = root / "DEVIATIONS.md"
+    dev.write_text("# Deviations\n\n## A1 — a choice\n- **choice**: `x`\n- reason\n")
+    out = root / "report" / "index.html"
+    assert build.main(["--config", CONFIG, "--stats-dir", str(root / "stats"), "--figures-dir", str(root / "figures"),
+                       "--reported", "paper/reported.yaml", "--out", str(out),
+                       "--benchmarks-dir", str(root / "benchmarks"), "--deviations", str(dev)]) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    return _chain(tmp_path_factory.mktemp("report"))
+
+
+def test_report_has_every_table_and_figure(report):
+    text = report.read_text()
+    for tid in TABLE_IDS:
+        assert f'id="{tid}"' in text, tid
+    assert len(re.findall(r'<img src="data:image/png;base64,', text)) == 3
+    assert "http://" not in text and "https://" not in text          # self-contained
+    assert "SYNTHETIC INPUT" in text and "THE POLICIES DID NOT WALK" not in text
+    assert "8760" in text and "1.5423" in text and "0.4517" in text  # the paper's numbers beside ours
+    assert "<h4>A1 — a choice</h4>" in text and "0:00:12" in text
+
+
+def test_every_claim_has_a_computed_verdict(report):
+    text = report.read_text()
+    rows = re.findall(r'<tr class="(reproduced|notreproduced|inconclusive)"><td>(C\d+)</td>', text)
+    assert [r[1] for r in rows] == [c.claim_id for c in stats.CLAIMS]
+
+
+def test_banner_when_policies_fall(tmp_path):
+    text = _chain(tmp_path, fall_at_s=1.0).read_text()
+    assert "THE POLICIES DID NOT WALK" in text and "100 % of the rollouts fell" in text
+
+
+def test_relative_difference_and_formatting():
+    assert build.rel_diff(1.1, 1.0) == pytest.approx(0.1)
+    assert build.rel_diff(None, 1.0) is None and build.rel_diff(1.0, 0) is None
+    assert build.fmt(float("nan")) == "–" and build.fmt(1.23456) == "1.235"
+    assert build.markdown_to_html("## T\n- a `b`\n\ntext") == "<h4>T</h4>\n<ul>\n<li>a <code>b</code></li>\n</ul>\n<p>text</p>"
+
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="Debian chromium not installed (apt-get install -y chromium)")
+def test_report_opens_in_headless_chromium_without_errors(report, tmp_path):
+    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync",
+           f"--user-data-dir={tmp_path / 'profile'}", "--enable-logging=stderr", "--v=0", "--dump-dom",
+           report.resolve().as_uri()]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert 'id="table8-table"' in res.stdout
+    page_errors = [line for line in res.stderr.splitlines()
+                   if "CONSOLE" in line or "Uncaught" in line or "Failed to load resource" in line
+                   or "net::ERR" in line]
+    assert page_errors == []
