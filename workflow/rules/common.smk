@@ -14,6 +14,7 @@ reward weight reruns training and everything after it, and a changed stats key o
 
 import hashlib
 import os
+import sys
 import tempfile
 from glob import glob
 
@@ -24,6 +25,10 @@ min_version("9.0")
 
 
 validate(config, schema="../schemas/config.schema.yaml")
+
+# Shell jobs call `armswing` from the environment Snakemake itself runs in, so that
+# `.venv/bin/snakemake` works without activating the venv first.
+os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
 
 
 MODES = list(config["modes"])
