@@ -234,3 +234,15 @@ def test_free_moment_agrees_with_per_contact_sum():
         assert info["free_moment_nm"] == pytest.approx(env.core.free_moment_from_contacts(0), abs=0.05)
         if terminated:
             break
+
+
+def test_quat_to_euler_known_rotations():
+    from armswing.sim.core import quat_to_euler
+
+    half = np.radians(10.0) / 2
+    lean = np.array([[np.cos(half), -np.sin(half), 0.0, 0.0]])  # 10° about −x = leaning forward
+    assert quat_to_euler(lean) == pytest.approx(np.array([[-np.radians(10.0), 0.0, 0.0]]))
+    yaw = np.array([[np.cos(0.3), 0.0, 0.0, np.sin(0.3)]])  # 0.6 rad about +z
+    assert quat_to_euler(yaw) == pytest.approx(np.array([[0.0, 0.0, 0.6]]))
+    roll = np.array([[np.cos(0.2), 0.0, np.sin(0.2), 0.0]])  # 0.4 rad about +y
+    assert quat_to_euler(roll) == pytest.approx(np.array([[0.0, 0.4, 0.0]]))

@@ -148,13 +148,21 @@ def quat_to_euler(quat: np.ndarray) -> np.ndarray:
     """(n, 4) unit quaternions (w, x, y, z) → (n, 3) angles (rad) about x, y, z.
 
     Convention R = Rz(e_z)·Ry(e_y)·Rx(e_x); with the robot facing +y, e_x is the sagittal pitch
-    (negative = leaning forward), e_y the frontal roll, e_z the heading (yaw).
+    (negative = leaning forward), e_y the frontal roll, e_z the heading (yaw):
+    e_x = atan2(2(wx + yz), 1 − 2(x² + y²)), e_y = asin(2(wy − zx)), e_z = atan2(2(wz + xy), 1 − 2(y² + z²)).
     """
-    w, x, y, z = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
-    ex = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    ey = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    ez = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return np.stack([ex, ey, ez], axis=1)
+    p = quat[:, :, None] * quat[:, None, :]  # p[:, i, j] = q_i q_j, i, j ∈ (w, x, y, z)
+    out = np.empty((quat.shape[0], 3))
+    num = p[:, _EULER_NUM_A, _EULER_NUM_B] + p[:, _EULER_NUM_C, _EULER_NUM_D]  # (wx + yz, wz + xy)
+    den = p[:, _EULER_DEN_A, _EULER_DEN_A] + p[:, _EULER_DEN_B, _EULER_DEN_B]  # (x² + y², y² + z²)
+    out[:, 0::2] = np.arctan2(2.0 * num, 1.0 - 2.0 * den)
+    out[:, 1] = np.arcsin(np.minimum(np.maximum(2.0 * (p[:, 0, 2] - p[:, 3, 1]), -1.0), 1.0))
+    return out
+
+
+_EULER_NUM_A, _EULER_NUM_B = np.array([0, 0]), np.array([1, 3])
+_EULER_NUM_C, _EULER_NUM_D = np.array([2, 1]), np.array([3, 2])
+_EULER_DEN_A, _EULER_DEN_B = np.array([1, 2]), np.array([2, 3])
 
 
 def termination_codes(
@@ -303,7 +311,7 @@ class WalkerCore:
             )
         if not np.isfinite(a).all():
             raise ValueError("action must be finite (no NaN or inf); allowed values are in [-1, 1]")
-        return np.clip(a, -1.0, 1.0)
+        return np.minimum(np.maximum(a, -1.0), 1.0)
 
     def action_to_ctrl(self, actions: np.ndarray) -> np.ndarray:
         """(n, act_dim) actions in [−1, 1] → MuJoCo ctrl (set-point rad or torque N·m)."""
