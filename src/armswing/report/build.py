@@ -305,7 +305,9 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "config_yaml": yaml.safe_dump(config, sort_keys=False), "git": git_info(Path.cwd()),
         "versions": package_versions(), "benchmarks": read_benchmarks(bench_dir), "deviations_html": dev_html,
         "options": numbers.get("options", {}), "final_window_fraction": numbers.get("final_window_fraction"),
-        "reward_column": numbers.get("reward_column"), "mass_kg": prov.get("total_mass_kg"),
+        "reward_column": numbers.get("reward_column"),
+        "mass_kg": fmt(prov.get("total_mass_kg")) if isinstance(prov.get("total_mass_kg"), float)
+        else prov.get("total_mass_kg"),
         "skip_s": prov.get("steady_state_skip_s"),
     }
 
