@@ -342,14 +342,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--figures-dir", required=True)
     parser.add_argument("--reported", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--benchmarks-dir", default=None, help="Snakemake benchmark TSVs (optional)")
-    parser.add_argument("--deviations", default=None, help="paper/DEVIATIONS.md to render (optional)")
+    parser.add_argument("--benchmarks-dir", default=None,
+                        help="Snakemake benchmark TSVs (default: ./benchmarks when it exists)")
+    parser.add_argument("--deviations", default=None,
+                        help="deviations Markdown to render (default: paper/DEVIATIONS.md when it exists)")
     args = parser.parse_args(argv)
     config = load_config(args.config)
     deviations = Path(args.deviations) if args.deviations else None
     if deviations is None and Path("paper/DEVIATIONS.md").is_file():
         deviations = Path("paper/DEVIATIONS.md")
+    bench = Path(args.benchmarks_dir) if args.benchmarks_dir else None
+    if bench is None and Path("benchmarks").is_dir():
+        bench = Path("benchmarks")
     out = build_report(config, Path(args.stats_dir), Path(args.figures_dir), Path(args.reported), Path(args.out),
-                       Path(args.benchmarks_dir) if args.benchmarks_dir else None, deviations)
+                       bench, deviations)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0
