@@ -2,8 +2,9 @@
 
 Run: ``OMP_NUM_THREADS=1 .venv/bin/python bench/env_throughput.py [--steps N] [--terrain flat|rough]``.
 Each rate is the median of ``--repeats`` timed blocks of ``--steps`` control steps with actions drawn
-once in advance (uniform in [−1, 1], seed 0); episodes that end are reset outside the timing of the
-raw loop but inside the env loops (as a user would see it). Prints one line per measurement.
+once in advance (uniform in [−1, 1], seed 0); episodes that end are reset inside the timing. The raw
+rate is the time spent inside ``mj_step(nstep=frame_skip)`` during the very same ``WalkerEnv`` run, so
+both rates see the same states and contacts. Prints one line per measurement.
 """
 
 from __future__ import annotations
@@ -12,7 +13,6 @@ import argparse
 import time
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 
 from armswing.sim.batch import BatchWalker
@@ -28,20 +28,34 @@ def _median_rate(fn, steps: int, repeats: int) -> float:
     return float(np.median(rates))
 
 
-def raw_rate(env: WalkerEnv, actions: np.ndarray, steps: int, repeats: int) -> float:
-    """Control steps/s of ``mj_step(nstep=frame_skip)`` alone, same model, same ctrl mapping."""
-    model, data, nstep = env.model, env.data, env.params.frame_skip
-    ctrl = env.core.action_to_ctrl(actions)
+def raw_and_env_rate(env: WalkerEnv, actions: np.ndarray, steps: int, repeats: int) -> tuple[float, float]:
+    """(raw, env) control steps/s on the same trajectory: ``env.step`` in a loop (resetting on
+    termination), with the time spent inside ``mj_step(nstep=frame_skip)`` clocked separately."""
+    core = env.core
+    physics = core.physics_step
+    clock = {"physics_s": 0.0}
 
-    def run(n: int) -> None:
-        env.reset(seed=0)
-        for k in range(n):
-            data.ctrl[:] = ctrl[k % len(ctrl)]
-            mujoco.mj_step(model, data, nstep=nstep)
-            if data.qpos[2] < env.initial_torso_height_m - 0.5:  # fallen: stand up again
-                env.reset()
+    def timed_physics(ids, ctrl):
+        start = time.perf_counter()
+        physics(ids, ctrl)
+        clock["physics_s"] += time.perf_counter() - start
 
-    return _median_rate(run, steps, repeats)
+    core.physics_step = timed_physics
+    raw_rates, env_rates = [], []
+    try:
+        for _ in range(repeats):
+            env.reset(seed=0)
+            clock["physics_s"] = 0.0
+            start = time.perf_counter()
+            for k in range(steps):
+                _, _, terminated, truncated, _ = env.step(actions[k % len(actions)])
+                if terminated or truncated:
+                    env.reset()
+            env_rates.append(steps / (time.perf_counter() - start))
+            raw_rates.append(steps / clock["physics_s"])
+    finally:
+        core.physics_step = physics
+    return float(np.median(raw_rates)), float(np.median(env_rates))
 
 
 def env_rate(env: gym.Env, actions: np.ndarray, steps: int, repeats: int) -> float:
@@ -83,10 +97,9 @@ def main(argv: list[str] | None = None) -> int:
     env = WalkerEnv(arm_mode=args.arm_mode, terrain=args.terrain)
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, (1000, env.action_space.shape[0]))
-    raw = raw_rate(env, actions, args.steps, args.repeats)
-    ours = env_rate(env, actions, args.steps, args.repeats)
+    raw, ours = raw_and_env_rate(env, actions, args.steps, args.repeats)
     print(f"model: arm_mode={args.arm_mode} terrain={args.terrain} frame_skip={env.params.frame_skip}")
-    print(f"raw mj_step control steps/s      : {raw:10.0f}")
+    print(f"raw mj_step control steps/s      : {raw:10.0f}   (time inside mj_step, same trajectory)")
     print(f"WalkerEnv.step steps/s           : {ours:10.0f}")
     print(f"ratio env/raw                    : {ours / raw:10.2f}")
 

@@ -211,18 +211,19 @@ def test_free_moment_from_wrench_by_hand():
 
     # A force F = (10, 0, 100) N applied at (0.1, 0.2, 0) m, seen from P = (0, 0, 1) m:
     # M_P = (r − P) × F = (0.1, 0.2, −1) × (10, 0, 100) = (20, −20, −2) N·m; its CoP is (0.1, 0.2), free moment 0.
-    args = (
-        np.array([20.0, -20.0, -2.0]),
-        np.array([10.0, 0.0, 100.0]),
-        np.array([0.0, 0.0, 1.0]),
-        np.array(0.0),
-    )
-    assert free_moment_from_wrench(*args) == pytest.approx(0.0, abs=1e-12)
+    torque, force = np.array([20.0, -20.0, -2.0]), np.array([10.0, 0.0, 100.0])
+    assert free_moment_from_wrench(torque, force) == pytest.approx(0.0, abs=1e-12)
     # Adding a pure vertical couple of 3 N·m gives a free moment of 3 N·m.
-    args[0][2] += 3.0
-    assert free_moment_from_wrench(*args) == pytest.approx(3.0)
+    torque[2] += 3.0
+    assert free_moment_from_wrench(torque, force) == pytest.approx(3.0)
+    # Two contacts: 60 N at (0, 0.1, 0) and 40 N at (0, −0.15, 0), both with friction +5 N along x.
+    # CoP y = (60·0.1 − 40·0.15)/100 = 0; about the CoP: Σ −Δy·f_x = −0.1·5 + 0.15·5 = 0.25 N·m.
+    points = np.array([[0.0, 0.1, 0.0], [0.0, -0.15, 0.0]])
+    forces = np.array([[5.0, 0.0, 60.0], [5.0, 0.0, 40.0]])
+    moment_p = np.cross(points - np.array([0.0, 0.0, 0.5]), forces).sum(axis=0)  # seen from P = (0, 0, 0.5)
+    assert free_moment_from_wrench(moment_p, forces.sum(axis=0)) == pytest.approx(0.25)
     # An unloaded foot (F_z ≤ 1 N) contributes nothing.
-    assert free_moment_from_wrench(np.ones(3), np.array([1.0, 1.0, 0.5]), np.zeros(3), np.array(0.0)) == 0.0
+    assert free_moment_from_wrench(np.ones(3), np.array([1.0, 1.0, 0.5])) == 0.0
 
 
 def test_free_moment_agrees_with_per_contact_sum():
@@ -246,3 +247,22 @@ def test_quat_to_euler_known_rotations():
     assert quat_to_euler(yaw) == pytest.approx(np.array([[0.0, 0.0, 0.6]]))
     roll = np.array([[np.cos(0.2), 0.0, np.sin(0.2), 0.0]])  # 0.4 rad about +y
     assert quat_to_euler(roll) == pytest.approx(np.array([[0.0, 0.4, 0.0]]))
+
+
+def test_config_env_section_is_exactly_the_constructor_keywords():
+    import inspect
+    from pathlib import Path
+
+    from armswing.config import load_config
+
+    root = Path(__file__).resolve().parents[1]
+    config = load_config(root / "config.yaml")
+    own = {"self", "arm_mode", "terrain", "terrain_seed", "render_mode", "render_width", "render_height"}
+    keywords = set(inspect.signature(WalkerEnv.__init__).parameters) - own
+    assert set(config["env"]) == keywords
+    defaults = {
+        k: p.default for k, p in inspect.signature(WalkerEnv.__init__).parameters.items() if k in keywords
+    }
+    assert {k: config["env"][k] for k in keywords} == defaults  # config.yaml and the env agree on defaults
+    env = gym.make("armswing/Walker-v0", arm_mode="normal", terrain="rough", terrain_seed=0, **config["env"])
+    assert env.reset(seed=0)[0].shape == (37,)

@@ -149,20 +149,19 @@ def quat_to_euler(quat: np.ndarray) -> np.ndarray:
 
     Convention R = Rz(e_z)·Ry(e_y)·Rx(e_x); with the robot facing +y, e_x is the sagittal pitch
     (negative = leaning forward), e_y the frontal roll, e_z the heading (yaw):
-    e_x = atan2(2(wx + yz), 1 − 2(x² + y²)), e_y = asin(2(wy − zx)), e_z = atan2(2(wz + xy), 1 − 2(y² + z²)).
+    e_x = atan2(R21, R22), e_y = −asin(R20), e_z = atan2(R10, R00) with R from ``mju_quat2Mat``.
     """
-    p = quat[:, :, None] * quat[:, None, :]  # p[:, i, j] = q_i q_j, i, j ∈ (w, x, y, z)
-    out = np.empty((quat.shape[0], 3))
-    num = p[:, _EULER_NUM_A, _EULER_NUM_B] + p[:, _EULER_NUM_C, _EULER_NUM_D]  # (wx + yz, wz + xy)
-    den = p[:, _EULER_DEN_A, _EULER_DEN_A] + p[:, _EULER_DEN_B, _EULER_DEN_B]  # (x² + y², y² + z²)
-    out[:, 0::2] = np.arctan2(2.0 * num, 1.0 - 2.0 * den)
-    out[:, 1] = np.arcsin(np.minimum(np.maximum(2.0 * (p[:, 0, 2] - p[:, 3, 1]), -1.0), 1.0))
+    n = quat.shape[0]
+    mat = np.empty((n, 9))
+    for k in range(n):
+        mujoco.mju_quat2Mat(mat[k], np.ascontiguousarray(quat[k]))
+    out = np.empty((n, 3))
+    out[:, 0::2] = np.arctan2(mat[:, _EULER_SIN], mat[:, _EULER_COS])
+    out[:, 1] = np.arcsin(np.minimum(np.maximum(-mat[:, 6], -1.0), 1.0))
     return out
 
 
-_EULER_NUM_A, _EULER_NUM_B = np.array([0, 0]), np.array([1, 3])
-_EULER_NUM_C, _EULER_NUM_D = np.array([2, 1]), np.array([3, 2])
-_EULER_DEN_A, _EULER_DEN_B = np.array([1, 2]), np.array([2, 3])
+_EULER_SIN, _EULER_COS = np.array([7, 3]), np.array([8, 0])  # (R21, R10), (R22, R00) of the row-major R
 
 
 def termination_codes(
@@ -176,38 +175,31 @@ def termination_codes(
     """Index into ``TERMINATION_REASONS`` for each member; the first matching reason in order
     track_end, fell_height, fell_tilt, out_of_corridor, no_progress wins."""
     code = np.zeros(dz_m.shape[0], dtype=np.int64)
-    for reason, hit in reversed(
-        [
-            ("track_end", y_m >= p.track_length_m),
-            ("fell_height", dz_m < p.min_dz_m),
-            ("fell_tilt", np.abs(euler_rad).max(axis=1) > p.max_tilt_rad),
-            ("out_of_corridor", np.abs(x_m) > p.max_abs_x_m),
-            ("no_progress", no_progress),
-        ]
-    ):
-        code = np.where(hit, TERMINATION_REASONS.index(reason), code)
+    code[no_progress] = 5
+    code[np.abs(x_m) > p.max_abs_x_m] = 3
+    code[np.abs(euler_rad).max(axis=1) > p.max_tilt_rad] = 2
+    code[dz_m < p.min_dz_m] = 1
+    code[y_m >= p.track_length_m] = 4
     return code
 
 
-def free_moment_from_wrench(
-    torque_nm: np.ndarray, force_n: np.ndarray, ref_point_m: np.ndarray, ground_z_m: np.ndarray
-) -> np.ndarray:
-    """Vertical free moment (N·m) of a foot's ground-reaction wrench, about its centre of pressure.
+assert TERMINATION_REASONS == ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
 
-    The wrench (``torque_nm`` about ``ref_point_m``, ``force_n``; last axis 3) is moved to the point Q
-    on the plane z = ``ground_z_m`` where its horizontal moment vanishes (the centre of pressure):
-    M_Q = M_P + (P − Q) × F with M_Q,x = M_Q,y = 0, and T_z = M_Q,z. Feet carrying less than 1 N of
-    vertical force give 0. On flat ground this equals Σ_c [(r_c − r_cop) × f_c]_z over the contacts.
+
+def free_moment_from_wrench(torque_nm: np.ndarray, force_n: np.ndarray) -> np.ndarray:
+    """Vertical free moment (N·m) of a foot's ground-reaction wrench about its centre of pressure.
+
+    ``torque_nm`` is the wrench's moment about any reference point P, ``force_n`` its force (last axis
+    3). Moving the moment to a point Q, M_Q = M_P + (P − Q) × F; the centre of pressure is the Q where
+    the horizontal components vanish, which gives (P − Q)_x = (T_y + d·F_x)/F_z and
+    (P − Q)_y = −(T_x − d·F_y)/F_z for Q at depth d below P; then
+    T_free = M_Q,z = T_z + (T_x·F_x + T_y·F_y) / F_z — independent of d and of P. On flat ground this is
+    Σ_c [(r_c − r_cop) × f_c]_z over the contacts. Feet carrying ≤ 1 N of vertical force give 0.
     """
-    tx, ty, tz = torque_nm[..., 0], torque_nm[..., 1], torque_nm[..., 2]
-    fx, fy, fz = force_n[..., 0], force_n[..., 1], force_n[..., 2]
-    px, py, pz = ref_point_m[..., 0], ref_point_m[..., 1], ref_point_m[..., 2]
+    fz = force_n[..., 2]
     loaded = fz > 1.0
-    safe_fz = np.where(loaded, fz, 1.0)
-    height = pz - ground_z_m
-    qx = px - (ty + height * fx) / safe_fz
-    qy = py + (tx - height * fy) / safe_fz
-    return np.where(loaded, tz + (px - qx) * fy - (py - qy) * fx, 0.0)
+    horizontal = torque_nm[..., 0] * force_n[..., 0] + torque_nm[..., 1] * force_n[..., 1]
+    return np.where(loaded, torque_nm[..., 2] + horizontal / np.where(loaded, fz, 1.0), 0.0)
 
 
 class WalkerCore:
@@ -280,8 +272,6 @@ class WalkerCore:
                 self._c_prev + np.arange(j),
             ]
         ).astype(np.int64)
-        self._sole_geoms = np.concatenate(self.index.foot_geom_ids)
-        self._n_sphere = len(self.index.foot_geom_ids[0])
         self._foot_bodies = np.asarray(self.index.foot_body_ids)
 
     # --- reset ----------------------------------------------------------------------------------
@@ -420,28 +410,22 @@ class WalkerCore:
         """Free moment (N·m) and whole-body vertical angular momentum (kg·m²/s) per member.
 
         Both from the last physics substep: ``mj_rnePostConstraint`` gives each foot's contact
-        wrench (``cfrc_ext``, about the robot's CoM ``subtree_com[torso]``), reduced to the vertical
-        free moment about its centre of pressure on the plane through the foot's sole
-        (``free_moment_from_wrench``), summed over the feet; ``mj_subtreeVel`` gives the angular
-        momentum about the CoM (``subtree_angmom[torso]``, z component).
+        wrench (``cfrc_ext``), reduced to the vertical free moment about its centre of pressure
+        (``free_moment_from_wrench``) and summed over the feet; ``mj_subtreeVel`` gives the angular
+        momentum about the whole-body CoM (``subtree_angmom[torso]``, z component).
         """
         m, k = self.model, len(ids)
         torso, feet = self.index.torso_body_id, self._foot_bodies
         wrench = np.empty((k, 2, 6))
-        com = np.empty((k, 3))
-        sole = np.empty((k, len(self._sole_geoms)))
         angmom = np.empty(k)
         for row, i in enumerate(ids):
             d = self.datas[i]
             mujoco.mj_rnePostConstraint(m, d)
             mujoco.mj_subtreeVel(m, d)
             wrench[row] = d.cfrc_ext[feet]
-            com[row] = d.subtree_com[torso]
-            sole[row] = d.geom_xpos[self._sole_geoms, 2]
             angmom[row] = d.subtree_angmom[torso, 2]
-        ground = sole.reshape(k, 2, self._n_sphere).min(axis=2) - model_mod.FOOT_SPHERE_RADIUS_M
-        free = free_moment_from_wrench(wrench[..., :3], wrench[..., 3:], com[:, None, :], ground)
-        return free.sum(axis=1), angmom
+        free = free_moment_from_wrench(wrench[..., :3], wrench[..., 3:])
+        return free[:, 0] + free[:, 1], angmom
 
     def free_moment_from_contacts(self, i: int) -> float:
         """Reference implementation of the free moment from the individual contacts (slow; for tests).

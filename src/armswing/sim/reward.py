@@ -38,27 +38,27 @@ right hips move in anti-phase, this is positive when each arm swings with the sa
 
 def duration(upright: np.ndarray, duration_reward: float) -> np.ndarray:
     """r_d (Table 3): ``duration_reward`` (0.025) for every step the robot is upright, else 0."""
-    return np.where(upright, duration_reward, 0.0)
+    return upright * duration_reward
 
 
 def forward(v_y_mps: np.ndarray) -> np.ndarray:
     """r_f = ẏ (Table 3), torso forward velocity in m/s."""
-    return np.asarray(v_y_mps, dtype=float)
+    return v_y_mps
 
 
 def lateral(x_m: np.ndarray) -> np.ndarray:
     """r_l = x² (Table 3), torso lateral position squared (m²)."""
-    return np.square(x_m)
+    return x_m * x_m
 
 
 def vertical(v_z_mps: np.ndarray) -> np.ndarray:
     """r_v = ż² (Table 3), torso vertical velocity squared (m²/s²)."""
-    return np.square(v_z_mps)
+    return v_z_mps * v_z_mps
 
 
 def power(torque_nm: np.ndarray, velocity_radps: np.ndarray, mode: str) -> np.ndarray:
     """r_p = P (Table 3) in W over the active joints (last axis): Σ τθ̇ (signed) or Σ |τθ̇| (absolute)."""
-    joint_power = np.asarray(torque_nm) * np.asarray(velocity_radps)
+    joint_power = torque_nm * velocity_radps
     if mode == "signed":
         return joint_power.sum(axis=-1)
     if mode == "absolute":
@@ -77,12 +77,14 @@ def arm_antiphase(
 
     s = ``HIP_SIGN_NORMAL`` (−1) for normal, ``HIP_SIGN_ANTI_NORMAL`` (+1) for anti-normal.
     """
-    return right_shoulder_rad * (hip_sign * left_hip_rad) + left_shoulder_rad * (hip_sign * right_hip_rad)
+    # hip_sign is ±1, so factoring it out is exact: s·(a·b + c·d) = a·(s·b) + c·(s·d) bit for bit.
+    return hip_sign * (right_shoulder_rad * left_hip_rad + left_shoulder_rad * right_hip_rad)
 
 
 def arm_symmetry(right_shoulder_rad: np.ndarray, left_shoulder_rad: np.ndarray) -> np.ndarray:
     """r_a2 = (θRs + θLs)², Eq (3.8): zero when the arms swing in exact counter-phase."""
-    return np.square(np.asarray(right_shoulder_rad) + np.asarray(left_shoulder_rad))
+    both = right_shoulder_rad + left_shoulder_rad
+    return both * both
 
 
 def reward_terms(
