@@ -140,3 +140,35 @@ def test_full_stats_on_synthetic_fixture_write_valid_json(tmp_path):
     assert numbers["walk"]["walked"] is True
     for name in ("table6", "table7", "table8", "tests"):
         assert (tmp_path / "stats" / f"{name}.csv").stat().st_size > 0
+
+
+def test_claims_end_to_end_on_five_synthetic_seeds(tmp_path):
+    """Synthetic fixed-arm walkers are 1.01 vs 1.54/1.62 m/s with lower torques: C7, C17, C18 must be
+    reproduced; the equal synthetic dz (-0.05 m in every mode) leaves C22 inconclusive."""
+    from armswing.analysis import metrics
+    from armswing.analysis.synthetic import build_fixture
+    from armswing.config import load_config
+
+    cfg = load_config("config.yaml")
+    cfg["stats"]["bootstrap_resamples"] = 100
+    paths = build_fixture(tmp_path, seeds=(0, 1, 2, 3, 4), terrains=("flat",), horizon_s=6.0, generations=20)
+    tables = metrics.compute_all(paths["eval"], paths["curves"], cfg)
+    verdicts = stats.compute_stats(tables["gait_metrics"], tables["learning_curves"], cfg)["claims"]
+    verdicts = verdicts.set_index("claim_id")["verdict"]
+    assert verdicts["C7"] == verdicts["C17"] == verdicts["C18"] == "reproduced"
+    assert verdicts["C22"] == "inconclusive"
+    assert verdicts["C2"] == "inconclusive"            # no rough rollouts at all
+
+
+def test_one_mode_one_seed_never_crashes(tmp_path):
+    from armswing.analysis import metrics
+    from armswing.analysis.synthetic import build_fixture
+    from armswing.config import load_config
+
+    cfg = load_config("config.yaml")
+    paths = build_fixture(tmp_path, modes=("normal",), seeds=(0,), horizon_s=4.0, generations=5)
+    tables = metrics.compute_all(paths["eval"], paths["curves"], cfg)
+    res = stats.compute_stats(tables["gait_metrics"], tables["learning_curves"], cfg)
+    assert set(res["claims"]["verdict"]) == {"inconclusive"}
+    kw = res["tests"][(res["tests"]["test"] == "kruskal") & (res["tests"]["scope"] == "flat")]
+    assert kw["p"].isna().all() and kw["note"].str.contains("fewer than 2 groups").all()
