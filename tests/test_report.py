@@ -28,10 +28,14 @@ def _chain(root, **fixture_kwargs):
     (bench / "metrics.tsv").write_text("s\th:m:s\tmax_rss\n12.5\t0:00:12\t300.1\n")
     dev = root / "DEVIATIONS.md"
     dev.write_text("# Deviations\n\n## A1 — a choice\n- **choice**: `x`\n- reason\n")
+    walk = root / "walk_check"
+    walk.mkdir()
+    shutil.copy(root / "figures" / "fig4.png", walk / "filmstrip_normal.png")   # any PNG stands in
     out = root / "report" / "index.html"
     assert build.main(["--config", CONFIG, "--stats-dir", str(root / "stats"), "--figures-dir", str(root / "figures"),
                        "--reported", "paper/reported.yaml", "--out", str(out),
-                       "--benchmarks-dir", str(root / "benchmarks"), "--deviations", str(dev)]) == 0
+                       "--benchmarks-dir", str(root / "benchmarks"), "--deviations", str(dev),
+                       "--walk-check-dir", str(walk)]) == 0
     return out
 
 
@@ -44,7 +48,8 @@ def test_report_has_every_table_and_figure(report):
     text = report.read_text()
     for tid in TABLE_IDS:
         assert f'id="{tid}"' in text, tid
-    assert len(re.findall(r'<img src="data:image/png;base64,', text)) == 3
+    assert len(re.findall(r'<img src="data:image/png;base64,', text)) == 4      # fig3, fig4, flat-vs-rough, filmstrip
+    assert 'id="filmstrip_normal"' in text
     assert "http://" not in text and "https://" not in text          # self-contained
     assert "SYNTHETIC INPUT" in text and "THE POLICIES DID NOT WALK" not in text
     assert "8760" in text and "1.5423" in text and "0.4517" in text  # the paper's numbers beside ours

@@ -2,7 +2,7 @@
 the Collins 2009 comparison, figures (embedded PNG), provenance and deviations.
 
 ``armswing report --config FILE --stats-dir DIR --figures-dir DIR --reported paper/reported.yaml
---out FILE [--benchmarks-dir DIR] [--deviations FILE]``
+--out FILE [--benchmarks-dir DIR] [--deviations FILE] [--walk-check-dir DIR]``
 
 Every number comes from ``numbers.json`` (ours) or ``reported.yaml`` (the paper's); the template
 only formats them.
@@ -287,12 +287,26 @@ def package_versions() -> dict[str, str]:
     return out
 
 
+def filmstrip_figures(walk_dir: Path | None) -> list[dict[str, Any]]:
+    """Figure 2 equivalents: walk-check side-view filmstrips ``filmstrip_{mode}.png`` (optional)."""
+    if walk_dir is None or not walk_dir.is_dir():
+        return []
+    out = []
+    for mode in MODES:
+        path = walk_dir / f"filmstrip_{mode}.png"
+        if path.is_file():
+            out.append({"stem": f"filmstrip_{mode}", "src": embed_png(path),
+                        "title": f"Figure 2 equivalent — side-view filmstrip, {MODE_LABEL[mode]} (walk-check, flat)"})
+    return out
+
+
 def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path,
-                  bench_dir: Path | None, deviations: Path | None) -> dict[str, Any]:
+                  bench_dir: Path | None, deviations: Path | None, walk_dir: Path | None = None) -> dict[str, Any]:
     walk = numbers.get("walk", {})
     prov = numbers.get("provenance", {}).get("metrics_metadata", {})
     synthetic = bool(prov.get("synthetic"))
     figures = [{"stem": s, "title": t, "src": embed_png(figures_dir / f"{s}.png")} for s, t in FIGURES]
+    figures += filmstrip_figures(walk_dir)
     dev_html = markdown_to_html(deviations.read_text()) if deviations and deviations.is_file() else ""
     return {
         "walk": walk, "synthetic": synthetic, "claim_counts": numbers.get("claim_counts", {}),
@@ -319,12 +333,13 @@ def render(context: dict[str, Any]) -> str:
 
 
 def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path: Path, out: Path,
-                 bench_dir: Path | None = None, deviations: Path | None = None) -> Path:
+                 bench_dir: Path | None = None, deviations: Path | None = None,
+                 walk_dir: Path | None = None) -> Path:
     numbers = json.loads((stats_dir / "numbers.json").read_text())
     if not reported_path.is_file():
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
-    text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations))
+    text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir))
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
     tmp.write_text(text, encoding="utf-8")
@@ -346,6 +361,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="Snakemake benchmark TSVs (default: ./benchmarks when it exists)")
     parser.add_argument("--deviations", default=None,
                         help="deviations Markdown to render (default: paper/DEVIATIONS.md when it exists)")
+    parser.add_argument("--walk-check-dir", default=None,
+                        help="armswing walk-check output whose filmstrip_{mode}.png to embed (optional)")
     args = parser.parse_args(argv)
     config = load_config(args.config)
     deviations = Path(args.deviations) if args.deviations else None
@@ -355,6 +372,6 @@ def main(argv: list[str] | None = None) -> int:
     if bench is None and Path("benchmarks").is_dir():
         bench = Path("benchmarks")
     out = build_report(config, Path(args.stats_dir), Path(args.figures_dir), Path(args.reported), Path(args.out),
-                       bench, deviations)
+                       bench, deviations, Path(args.walk_check_dir) if args.walk_check_dir else None)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0
