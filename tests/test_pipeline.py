@@ -27,7 +27,6 @@ DECLARED_SOURCES = [
     "src/armswing/analysis/stats.py",
     "src/armswing/figures/paper_figures.py",
     "src/armswing/report/build.py",
-    "src/armswing/agent/tune.py",
     "src/armswing/analysis/walk_check.py",
     "paper/reported.yaml",
 ]

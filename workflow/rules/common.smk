@@ -14,6 +14,7 @@ reward weight reruns training and everything after it, and a changed stats key o
 
 import hashlib
 import os
+import shlex
 import sys
 import tempfile
 from glob import glob
@@ -27,8 +28,8 @@ min_version("9.0")
 validate(config, schema="../schemas/config.schema.yaml")
 
 # Shell jobs call `armswing` from the environment Snakemake itself runs in, so that
-# `.venv/bin/snakemake` works without activating the venv first.
-os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
+# `.venv/bin/snakemake` works without activating the venv first (Snakemake's own prefix kept).
+shell.prefix(f'set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:"$PATH"; ')
 
 
 MODES = list(config["modes"])

@@ -3,9 +3,10 @@
 #   snakemake --cores 2 walk_check   does each returned policy walk? (measured rollouts, filmstrips)
 
 
+# Tuning is as expensive as training, so like training it does not declare its code as an input.
+# Its Optuna study (results/tune/study.db) is not a declared output either: an interrupted or
+# extended (`tune.n_trials`) study resumes instead of starting over.
 rule tune:
-    input:
-        code=source("src/armswing/agent/tune.py"),
     output:
         trials=f"{TUNE_DIR}/trials.parquet",
         best=f"{TUNE_DIR}/best.yaml",
