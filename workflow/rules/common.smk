@@ -69,6 +69,7 @@ def write_resolved_config(cfg, directory):
         fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp.")
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     return path
 
