@@ -30,3 +30,4 @@ dependencies:
       - optuna==5.1.0
       - pytest==9.2.0
       - ruff==0.17.7
+      - imageio==2.38.2
