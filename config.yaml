@@ -81,6 +81,7 @@ train:
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1
+  device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 
 evaluate:
   horizon_s: 20.0                        # not in paper: 800 control steps per evaluation rollout

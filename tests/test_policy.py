@@ -31,3 +31,10 @@ def test_save_load_act(tmp_path):
     policy.reset()
     assert np.allclose(policy.act(obs[0]), expected[0], atol=1e-6)
     assert list(tmp_path.iterdir()) == [tmp_path / "policy.pt"]  # no temporary file left behind
+
+
+def test_policy_file_holds_cpu_tensors(tmp_path):
+    save_policy(tmp_path / "policy.pt", Actor(4, 2, 8, 6, "mlp"), None, None, "fixed", 0, {})
+    data = torch.load(tmp_path / "policy.pt", map_location="cpu", weights_only=False)
+    assert {v.device.type for v in data["actor_state_dict"].values()} == {"cpu"}
+    assert data["obs_mean"] is None and load_policy(tmp_path / "policy.pt").meta["arm_mode"] == "fixed"

@@ -88,3 +88,29 @@ def test_learner_update_moves_targets_by_tau(network):
         assert torch.allclose(p_t, 0.9 * p_old + 0.1 * p, atol=1e-6)
     assert any(not torch.equal(a, b) for a, b in zip(actor.parameters(), old_actor, strict=True))
     assert out["alpha"] != pytest.approx(0.2, abs=1e-9)
+
+
+def _learner(seed=0):
+    torch.manual_seed(0)
+    return SACLearner(Actor(3, 2, 8, 4, "mlp"), TwinCritic(3, 2, 8, 4, "mlp"), gamma=0.99, polyak_tau=0.1,
+                      actor_lr=1e-3, critic_lr=1e-3, alpha_lr=1e-3, grad_clip_norm=1.0, weight_decay=1e-5,
+                      initial_alpha=0.2, target_entropy=-2.0, generator=torch.Generator().manual_seed(seed))
+
+
+def test_learner_state_dict_restores_the_noise_stream_on_the_same_device_type():
+    a, b = _learner(0), _learner(1)
+    state = a.state_dict()
+    assert state["generator_device"] == "cpu" and state["log_alpha"].device.type == "cpu"
+    b.load_state_dict(state)
+    assert torch.equal(torch.randn(5, generator=a.generator), torch.randn(5, generator=b.generator))
+
+
+def test_a_generator_state_from_another_device_type_reseeds_deterministically():
+    """A CUDA Generator's state cannot drive a CPU Generator: both learners re-seed from its hash."""
+    a, b = _learner(0), _learner(1)
+    foreign = torch.arange(16, dtype=torch.uint8)  # stands in for a CUDA (Philox) state
+    assert a.set_generator_state(foreign, "cuda") is False and b.set_generator_state(foreign, "cuda") is False
+    assert torch.equal(torch.randn(5, generator=a.generator), torch.randn(5, generator=b.generator))
+    assert a.set_generator_state(_learner(0).generator.get_state(), "cpu") is True
+    assert torch.equal(torch.randn(5, generator=a.generator),
+                       torch.randn(5, generator=torch.Generator().manual_seed(0)))

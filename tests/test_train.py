@@ -1,16 +1,19 @@
 """`armswing train`: every algorithm × network for two generations, determinism, resume == uninterrupted."""
 
+import copy
 import json
 
 import numpy as np
 import pandas as pd
 import pytest
+import torch
 import yaml
 
 from agent_stub_env import stub_factory
+from armswing.agent.device import resolve_device
 from armswing.agent.policy import load_policy
 from armswing.agent.trainer import CURVE_COLUMNS, main, run_training
-from armswing.config import validate_config
+from armswing.config import ConfigError, validate_config
 
 
 def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides):
@@ -122,3 +125,123 @@ def test_cli_with_batch_walker(tmp_path):
     assert policy.obs_dim == 31 and policy.act_dim == 6 and policy.arm_mode == "fixed"
     assert "gen 2/2" in log.read_text()
     assert (tmp_path / "ck" / "checkpoint.pt").is_file()
+
+
+# ------------------------------------------------------------------------------------ train.device
+
+CUDA = torch.cuda.is_available()
+
+
+def test_device_choice():
+    assert resolve_device("cpu") == torch.device("cpu")
+    assert resolve_device("auto", cuda_available=False) == torch.device("cpu")
+    assert resolve_device("auto", cuda_available=True) == torch.device("cuda")
+    assert resolve_device("cuda", cuda_available=True) == torch.device("cuda")
+    with pytest.raises(ValueError, match=r"train\.device is 'cuda' but torch\.cuda\.is_available\(\) is False"):
+        resolve_device("cuda", cuda_available=False)
+    with pytest.raises(ValueError, match=r"train\.device must be one of \('cpu', 'cuda', 'auto'\), got 'gpu'"):
+        resolve_device("gpu")
+
+
+def test_auto_on_a_machine_without_cuda_is_cpu(monkeypatch):
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    assert resolve_device("auto") == torch.device("cpu")
+
+
+def test_cuda_unavailable_fails_before_any_work(tmp_path, monkeypatch):
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    config = tiny_config()
+    config["train"]["device"] = "cuda"
+    with pytest.raises(ValueError, match=r"train\.device"):
+        train(tmp_path, "run", config)
+    assert not (tmp_path / "run").exists() and not (tmp_path / "ck_run").exists()
+
+
+def test_config_rejects_an_unknown_device():
+    with pytest.raises(ConfigError, match=r"train\.device.*'gpu' is not allowed"):
+        validate_config({"train": {"device": "gpu"}})
+    assert validate_config({})["train"]["device"] == "cpu"
+
+
+def _tensors(obj):
+    if isinstance(obj, torch.Tensor):
+        yield obj
+    elif isinstance(obj, dict):
+        for v in obj.values():
+            yield from _tensors(v)
+    elif isinstance(obj, (list, tuple)):
+        for v in obj:
+            yield from _tensors(v)
+
+
+def _assert_cpu_outputs(out_dir, ck_dir):
+    """policy.pt and checkpoint.pt hold CPU tensors only, and load with map_location="cpu"."""
+    for path in (out_dir / "policy.pt", ck_dir / "checkpoint.pt"):
+        data = torch.load(path, map_location="cpu", weights_only=False)
+        devices = {t.device.type for t in _tensors(data)}
+        assert devices == {"cpu"}, path
+        # and without map_location, so evaluation loads it on a machine without a GPU
+        data = torch.load(path, weights_only=False)
+        assert {t.device.type for t in _tensors(data)} == {"cpu"}, path
+
+
+@pytest.mark.parametrize("network", ["mlp", "lstm"])
+def test_checkpoint_and_policy_hold_cpu_tensors(tmp_path, network):
+    train(tmp_path, "run", tiny_config(network=network))
+    _assert_cpu_outputs(tmp_path / "run", tmp_path / "ck_run")
+    state = torch.load(tmp_path / "ck_run" / "checkpoint.pt", map_location="cpu", weights_only=False)
+    assert state["learner"]["generator_device"] == "cpu" and state["rng"]["rollout_torch_device"] == "cpu"
+    assert load_policy(tmp_path / "run" / "policy.pt").actor.fc1.weight.device.type == "cpu"
+
+
+def test_resume_with_another_device_setting_is_accepted(tmp_path, monkeypatch):
+    """train.device is not part of the resume check: cpu → auto (= cpu here) continues the same run."""
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    config = tiny_config(generations=4)
+    full = train(tmp_path, "full", config)
+
+    def kill_after_second(row):
+        if row["generation"] == 1:
+            raise Killed
+
+    with pytest.raises(Killed):
+        train(tmp_path, "resumed", config, on_generation=kill_after_second)
+    auto = copy.deepcopy(config)
+    auto["train"]["device"] = "auto"
+    curves_equal(full, train(tmp_path, "resumed", auto))
+
+
+def cuda_config(network, generations):
+    config = tiny_config(network=network, generations=generations)
+    config["train"]["device"] = "cuda"
+    return config
+
+
+@pytest.mark.skipif(not CUDA, reason="needs a CUDA GPU: torch.cuda.is_available() is False on this machine")
+@pytest.mark.parametrize("network", ["mlp", "lstm"])
+def test_two_generations_on_cuda(tmp_path, network):
+    curve = train(tmp_path, "run", cuda_config(network, 2))
+    assert list(curve["generation"]) == [0, 1]
+    assert curve[["q0", "alpha", "critic_loss", "actor_loss"]].notna().all().all()
+    _assert_cpu_outputs(tmp_path / "run", tmp_path / "ck_run")
+    state = torch.load(tmp_path / "ck_run" / "checkpoint.pt", map_location="cpu", weights_only=False)
+    assert state["learner"]["generator_device"] == "cuda" and state["rng"]["rollout_torch_device"] == "cuda"
+    policy = load_policy(tmp_path / "run" / "policy.pt")
+    assert np.all(np.abs(policy.act(np.zeros(4))) <= 1.0)
+
+
+@pytest.mark.skipif(not CUDA, reason="needs a CUDA GPU: torch.cuda.is_available() is False on this machine")
+def test_a_cuda_checkpoint_resumes_on_cpu(tmp_path):
+    config = cuda_config("lstm", 3)
+
+    def kill_after_second(row):
+        if row["generation"] == 1:
+            raise Killed
+
+    with pytest.raises(Killed):
+        train(tmp_path, "run", config, on_generation=kill_after_second)
+    on_cpu = copy.deepcopy(config)
+    on_cpu["train"]["device"] = "cpu"
+    curve = train(tmp_path, "run", on_cpu)
+    assert list(curve["generation"]) == [0, 1, 2] and curve["critic_loss"].notna().all()
+    _assert_cpu_outputs(tmp_path / "run", tmp_path / "ck_run")

@@ -82,6 +82,7 @@ train:
   max_episode_steps: 2400                # paper: 60 s episodes / 0.025 s (MATLAB example Tf = 60 s; §4 "episode length = horizon / sample time")
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 2                       # not in paper: per training job (set threads with --set-threads train=N)
+  device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu
 
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)

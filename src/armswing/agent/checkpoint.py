@@ -9,7 +9,8 @@ A checkpoint holds everything the next generation depends on:
 - ``rng``: every numpy Generator's ``bit_generator.state``, the rollout torch Generator's state and
   torch's global RNG state,
 - ``curve`` (learning-curve rows so far), ``env_steps``, ``wall_s``, ``next_generation``,
-- ``config`` (resolved), ``mode``, ``seed``: a resume with different settings is refused.
+- ``config`` (resolved), ``mode``, ``seed``: a resume with different settings is refused
+  (``train.device`` excepted: tensors are saved on the CPU and loaded with ``map_location="cpu"``).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from pathlib import Path
 
 import torch
 
+from armswing.agent.device import to_cpu
 from armswing.agent.policy import atomic_torch_save
 
 CHECKPOINT_FORMAT = "armswing-checkpoint-v1"
@@ -29,8 +31,9 @@ def checkpoint_path(checkpoint_dir: Path) -> Path:
 
 
 def save_checkpoint(checkpoint_dir: Path, state: dict) -> Path:
+    """Write ``state`` with every tensor moved to the CPU, so the run can resume on any device."""
     path = checkpoint_path(checkpoint_dir)
-    atomic_torch_save({"format": CHECKPOINT_FORMAT, **state}, path)
+    atomic_torch_save(to_cpu({"format": CHECKPOINT_FORMAT, **state}), path)
     return path
 
 

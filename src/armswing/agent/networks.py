@@ -134,13 +134,17 @@ class TwinCritic(nn.Module):
 
 
 def get_flat_params(module: nn.Module) -> torch.Tensor:
-    """All parameters of ``module`` in ``named_parameters`` order as one detached 1-D float32 copy."""
-    return torch.cat([p.detach().reshape(-1) for p in module.parameters()]).clone()
+    """All parameters of ``module`` in ``named_parameters`` order as one detached 1-D float32 CPU copy."""
+    return torch.cat([p.detach().reshape(-1) for p in module.parameters()]).cpu()
 
 
 def set_flat_params(module: nn.Module, flat: torch.Tensor) -> None:
-    """Copy a flat vector (the layout of ``get_flat_params``) into ``module``'s parameters in place."""
-    flat = torch.as_tensor(flat, dtype=torch.float32)
+    """Copy a flat vector (the layout of ``get_flat_params``) into ``module``'s parameters in place.
+
+    ``flat`` may live on any device; it is moved to the parameters' device in one transfer.
+    """
+    device = next(module.parameters()).device
+    flat = torch.as_tensor(flat, dtype=torch.float32, device=device)
     n = sum(p.numel() for p in module.parameters())
     if flat.ndim != 1 or flat.numel() != n:
         raise ValueError(f"flat must be a 1-D vector of {n} parameters, got shape {tuple(flat.shape)}")
@@ -167,12 +171,14 @@ class PopulationActor:
     """N actors with different weights evaluated in one call, one control step at a time.
 
     Built from a template ``Actor`` (for the layout) and a ``(N, D)`` matrix of flat parameter
-    vectors. FC layers use ``torch.baddbmm`` on stacked weights; the LSTM is a hand-written batched
+    vectors, moved in one transfer to ``device`` (default: the template's device), where the
+    weights, the LSTM state and the outputs live; ``__call__`` wants ``obs`` on that device. FC layers use ``torch.baddbmm`` on stacked weights; the LSTM is a hand-written batched
     cell with PyTorch's gate order (i, f, g, o), so it equals ``nn.LSTM`` member by member.
     """
 
-    def __init__(self, template: Actor, flat_params: torch.Tensor) -> None:
-        flat_params = torch.as_tensor(flat_params, dtype=torch.float32)
+    def __init__(self, template: Actor, flat_params: torch.Tensor, device: torch.device | str | None = None) -> None:
+        self.device = torch.device(device) if device is not None else next(template.parameters()).device
+        flat_params = torch.as_tensor(flat_params, dtype=torch.float32, device=self.device)
         n_params = sum(p.numel() for p in template.parameters())
         if flat_params.ndim != 2 or flat_params.shape[1] != n_params:
             raise ValueError(f"flat_params must have shape (N, {n_params}), got {tuple(flat_params.shape)}")
@@ -204,7 +210,7 @@ class PopulationActor:
         """Zero LSTM state (h, c), each (N, 1, Hl); None for the mlp network."""
         if not self.recurrent:
             return None
-        z = torch.zeros(self.n, 1, self.lstm_hidden_size)
+        z = torch.zeros(self.n, 1, self.lstm_hidden_size, device=self.device)
         return z, z.clone()
 
     @torch.no_grad()

@@ -54,7 +54,8 @@ def save_policy(
     env_kwargs: dict,
     info: dict | None = None,
 ) -> None:
-    """Write ``actor`` and its observation normalisation as a policy.pt (atomic)."""
+    """Write ``actor`` (on any device; saved as CPU tensors) and its observation normalisation as a
+    policy.pt (atomic)."""
     atomic_torch_save(
         {
             "format": POLICY_FORMAT,
@@ -65,7 +66,7 @@ def save_policy(
             "lstm_hidden_size": actor.lstm_hidden_size,
             "log_std_min": actor.log_std_min,
             "log_std_max": actor.log_std_max,
-            "actor_state_dict": {k: v.detach().clone() for k, v in actor.state_dict().items()},
+            "actor_state_dict": {k: v.detach().cpu().clone() for k, v in actor.state_dict().items()},
             "obs_mean": None if obs_mean is None else np.asarray(obs_mean, np.float32),
             "obs_var": None if obs_var is None else np.asarray(obs_var, np.float32),
             "arm_mode": arm_mode,

@@ -5,6 +5,11 @@ against a hand calculation. ``SACLearner`` holds the networks, target critics, A
 ``weight_decay`` = the L2 regularisation of Table 4), gradient-norm clipping and log α, and performs
 one gradient step per ``update(batch)`` call.
 
+Device: the learner runs where the actor's parameters are (``train.device``); the target critics
+and log α are created there, the ``generator`` must be a Generator of that device, and ``update``
+moves the batch there (a no-op when it already is). ``state_dict`` returns CPU tensors, and
+``load_state_dict`` accepts CPU tensors whatever the learner's device.
+
 Batch format (one layout for both networks; see ``replay.py``): with ``L`` steps per sequence,
 ``obs_seq`` (B, L+1, obs_dim) = [s_0, s'_0, s'_1, …, s'_{L-1}] (already normalised), ``actions``
 (B, L, act_dim), ``rewards`` (B, L), ``terminated`` (B, L) in {0, 1}, ``mask`` (B, L) in {0, 1}
@@ -14,11 +19,13 @@ Every mean below is the masked mean Σ mask·x / Σ mask, i.e. (1/M) Σ over the
 
 from __future__ import annotations
 
+import hashlib
 import math
 
 import torch
 from torch import nn
 
+from armswing.agent.device import to_cpu
 from armswing.agent.networks import Actor, TwinCritic, squashed_gaussian_sample
 
 
@@ -99,15 +106,21 @@ class SACLearner:
         generator: torch.Generator,
     ) -> None:
         self.actor, self.critic = actor, critic
+        self.device = next(actor.parameters()).device
+        if next(critic.parameters()).device != self.device:
+            raise ValueError(f"critic must be on the actor's device {self.device}, got {next(critic.parameters()).device}")
+        if generator.device.type != self.device.type:
+            raise ValueError(f"generator must be a {self.device.type} Generator (the actor's device), "
+                             f"got {generator.device.type}")
         self.critic_target = TwinCritic(
             actor.obs_dim, actor.act_dim, actor.hidden_size, actor.lstm_hidden_size, actor.network
-        )
+        ).to(self.device)
         self.critic_target.load_state_dict(critic.state_dict())
         self.critic_target.requires_grad_(False)
         self.gamma, self.tau, self.grad_clip_norm = gamma, polyak_tau, grad_clip_norm
         self.actor_lr, self.weight_decay = actor_lr, weight_decay
         self.target_entropy = target_entropy
-        self.log_alpha = torch.tensor(math.log(initial_alpha), requires_grad=True)
+        self.log_alpha = torch.tensor(math.log(initial_alpha), device=self.device, requires_grad=True)
         self.actor_opt = self.new_actor_optimizer()
         self.critic_opt = torch.optim.Adam(critic.parameters(), lr=critic_lr, weight_decay=weight_decay)
         self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=alpha_lr)
@@ -124,13 +137,14 @@ class SACLearner:
 
     def update(self, batch: dict[str, torch.Tensor]) -> dict[str, float]:
         """One gradient step on critics (Eq 3.2), actor (Eq 3.4), α (Eq 3.5), then targets (Eq 3.3)."""
+        batch = {k: v.to(self.device) for k, v in batch.items()}
         obs_seq, actions, mask = batch["obs_seq"], batch["actions"], batch["mask"]
         steps = actions.shape[1]
         alpha = self.log_alpha.exp().detach()
 
         # one actor pass gives ã at s_0..s_{L-1} (actor loss) and a' at s'_0..s'_{L-1} (target)
         mean, log_std, _ = self.actor(obs_seq)
-        noise = torch.randn(mean.shape, generator=self.generator)
+        noise = torch.randn(mean.shape, generator=self.generator, device=self.device)
         a_pi, logp_pi = squashed_gaussian_sample(mean, log_std, noise)
 
         with torch.no_grad():
@@ -167,13 +181,14 @@ class SACLearner:
     @torch.no_grad()
     def q0(self, obs0: torch.Tensor) -> float:
         """min_j Q_φj(s_0, μ(s_0)) at initial observations (B, obs_dim): MATLAB's "Episode Q0", averaged."""
-        x = obs0.unsqueeze(1)
+        x = obs0.to(self.device).unsqueeze(1)
         mean, _, _ = self.actor(x)
         q1, q2 = self.critic(x, torch.tanh(mean))
         return float(torch.minimum(q1, q2).mean())
 
     def state_dict(self) -> dict:
-        return {
+        """Every tensor on the CPU (checkpoints resume on any device)."""
+        return to_cpu({
             "actor": self.actor.state_dict(),
             "critic": self.critic.state_dict(),
             "critic_target": self.critic_target.state_dict(),
@@ -182,7 +197,8 @@ class SACLearner:
             "alpha_opt": self.alpha_opt.state_dict(),
             "log_alpha": self.log_alpha.detach().clone(),
             "generator": self.generator.get_state(),
-        }
+            "generator_device": self.generator.device.type,
+        })
 
     def load_state_dict(self, state: dict) -> None:
         self.actor.load_state_dict(state["actor"])
@@ -193,4 +209,23 @@ class SACLearner:
         self.alpha_opt.load_state_dict(state["alpha_opt"])
         with torch.no_grad():
             self.log_alpha.copy_(state["log_alpha"])
-        self.generator.set_state(state["generator"])
+        self.set_generator_state(state["generator"], state.get("generator_device", "cpu"))
+
+    def set_generator_state(self, gen_state: torch.Tensor, saved_device: str) -> bool:
+        """Restore the noise Generator; True when restored exactly.
+
+        A CPU Generator's state (Mersenne twister) and a CUDA one's (Philox seed + offset) differ, so a
+        checkpoint written on another device type cannot continue the same stream: the Generator is
+        then re-seeded from a hash of the saved state (deterministic, not the uninterrupted stream).
+        """
+        if saved_device == self.generator.device.type:
+            self.generator.set_state(gen_state)
+            return True
+        self.generator.manual_seed(reseed_from_state(gen_state))
+        return False
+
+
+def reseed_from_state(gen_state: torch.Tensor) -> int:
+    """A deterministic 63-bit seed from a saved Generator state (device changed on resume)."""
+    digest = hashlib.sha256(gen_state.cpu().numpy().tobytes()).digest()
+    return int.from_bytes(digest[:8], "little") % (2**63 - 1)

@@ -22,6 +22,15 @@ Observation normalisation (``running``): mean/variance over every observation co
 (warm start included), frozen for a whole generation (rollouts and updates) and refreshed at the
 start of the next; stored with the policy.
 
+Device (``train.device``: cpu | cuda | auto): the SAC learner (networks, target critics, log α,
+optimizers, replay batches) and the batched population actor run on it; MuJoCo stepping, the
+replay buffer and observation normalisation stay numpy on the CPU, and each control step moves the
+population's observations to the device in one transfer (and the actions back in one). Networks
+are initialised on the CPU and then moved, so every device starts from the same weights.
+Checkpoints and policy.pt hold CPU tensors only; a checkpoint resumes on another device (exactly on
+the same device type; across types the learner's and rollout's torch Generators are re-seeded,
+since CPU and CUDA Generator states differ). Same-seed determinism is promised on the CPU only.
+
 Returned policy: a hall of fame keeps the 3 individuals with the best single-episode fitness ever
 seen (with their observation statistics); at the end they and the final θ_c are re-evaluated
 deterministically, ⌊N/4⌋ episodes each, and the best mean return is saved as policy.pt.
@@ -50,10 +59,11 @@ import torch
 
 from armswing.agent import es
 from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
+from armswing.agent.device import resolve_device, to_cpu
 from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat_params, set_flat_params
 from armswing.agent.policy import OBS_EPS, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
-from armswing.agent.sac import SACLearner
+from armswing.agent.sac import SACLearner, reseed_from_state
 
 MODES = ("normal", "anti_normal", "fixed")
 ALGORITHMS = ("es_sac", "sac", "es")
@@ -128,8 +138,10 @@ def rollout(
 ) -> Rollout:
     """Run every environment of ``env`` for one episode in lockstep.
 
-    ``actor`` has one member per environment (None: uniform random actions from ``random_rng``).
-    Rows with ``stochastic[j]`` sample a ~ tanh(N(μ, σ²)) with ``generator``, the others act
+    ``actor`` has one member per environment (None: uniform random actions from ``random_rng``);
+    observations go to ``actor.device`` once per control step, actions come back as numpy.
+    Rows with ``stochastic[j]`` sample a ~ tanh(N(μ, σ²)) with ``generator`` (a Generator of
+    ``actor.device``), the others act
     tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
     Environments that finished keep being stepped (lockstep) but their data is ignored.
     """
@@ -145,18 +157,19 @@ def rollout(
     lengths = np.full(n, max_steps, np.int64)
     alive = np.ones(n, bool)
     state = actor.initial_state() if actor is not None else None
-    stochastic_t = torch.as_tensor(stochastic if stochastic is not None else np.zeros(n, bool))
+    device = actor.device if actor is not None else torch.device("cpu")
+    stochastic_t = torch.as_tensor(stochastic if stochastic is not None else np.zeros(n, bool), device=device)
     any_stochastic = bool(stochastic_t.any())
     for t in range(max_steps):
         if actor is None:
             actions = random_rng.uniform(-1.0, 1.0, (n, act_dim)).astype(np.float32)
         else:
-            x = torch.from_numpy(normalize_obs(obs, obs_mean, obs_var))
+            x = torch.from_numpy(normalize_obs(obs, obs_mean, obs_var)).to(device)  # one transfer
             mean, log_std, state = actor(x, state)
             if any_stochastic:
-                noise = torch.randn(mean.shape, generator=generator)
+                noise = torch.randn(mean.shape, generator=generator, device=device)
                 mean = torch.where(stochastic_t[:, None], mean + log_std.exp() * noise, mean)
-            actions = torch.tanh(mean).numpy()
+            actions = torch.tanh(mean).cpu().numpy()
         next_obs, reward, terminated, truncated, _ = env.step(actions)
         bufs["obs"][t] = obs
         bufs["actions"][t] = actions
@@ -198,13 +211,14 @@ class Trainer:
         self.evals = es_cfg["evaluations_per_individual"]
         self.max_steps = train["max_episode_steps"]
         self.generations = train["generations"]
+        self.device = resolve_device(train["device"])
 
         streams = dict(zip(STREAMS, np.random.SeedSequence(self.seed).spawn(len(STREAMS)), strict=True))
         self.env_rng = np.random.default_rng(streams["env"])
         self.es_rng = np.random.default_rng(streams["es_noise"])
         self.replay_rng = np.random.default_rng(streams["replay"])
-        self.rollout_gen = torch.Generator().manual_seed(_seed_int(streams["rollout_torch"]))
-        learner_gen = torch.Generator().manual_seed(_seed_int(streams["learner_torch"]))
+        self.rollout_gen = torch.Generator(device=self.device).manual_seed(_seed_int(streams["rollout_torch"]))
+        learner_gen = torch.Generator(device=self.device).manual_seed(_seed_int(streams["learner_torch"]))
 
         self.env_factory = env_factory
         self.env = env_factory(self.n_members * self.evals, _seed_int(streams["env"]))
@@ -217,6 +231,10 @@ class Trainer:
             self.actor = self._new_actor()
             critic = TwinCritic(self.obs_dim, self.act_dim, agent["hidden_size"], agent["lstm_hidden_size"],
                                 agent["network"])
+        self.scale = es.parameter_scale([p.detach().numpy() for p in self.actor.parameters()],
+                                        es_cfg["sigma_scale"])
+        self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
+        critic.to(self.device)
         self.learner = None
         if self.algorithm != "es":
             self.learner = SACLearner(
@@ -226,8 +244,6 @@ class Trainer:
                 initial_alpha=agent["initial_alpha"],
                 target_entropy=agent["target_entropy_per_action"] * self.act_dim, generator=learner_gen,
             )
-        self.scale = es.parameter_scale([p.detach().numpy() for p in self.actor.parameters()],
-                                        es_cfg["sigma_scale"])
         # es needs no transitions, only observation statistics
         capacity = agent["replay_size"] if self.learner is not None else self.max_steps
         self.replay = ReplayBuffer(capacity, self.obs_dim, self.act_dim)
@@ -242,6 +258,7 @@ class Trainer:
         self.warm_started = False
 
     def _new_actor(self) -> Actor:
+        """A fresh actor on the CPU (the trainer moves its own SAC actor to ``train.device``)."""
         a = self.agent_cfg
         return Actor(self.obs_dim, self.act_dim, a["hidden_size"], a["lstm_hidden_size"], a["network"],
                      a["log_std_min"], a["log_std_max"])
@@ -273,14 +290,11 @@ class Trainer:
         self.warm_started = True
 
     def _batch(self, obs_mean, obs_var) -> dict[str, torch.Tensor]:
+        """A replay mini-batch (sampled with numpy on the CPU) as tensors on ``train.device``."""
         b = self.replay.sample(self.agent_cfg["batch_size"], self.replay_rng, self.seq_len, self.burn_in)
-        return {
-            "obs_seq": torch.from_numpy(normalize_obs(b["obs_seq"], obs_mean, obs_var)),
-            "actions": torch.from_numpy(b["actions"]),
-            "rewards": torch.from_numpy(b["rewards"]),
-            "terminated": torch.from_numpy(b["terminated"]),
-            "mask": torch.from_numpy(b["mask"]),
-        }
+        b["obs_seq"] = normalize_obs(b["obs_seq"], obs_mean, obs_var)
+        return {k: torch.from_numpy(b[k]).to(self.device)
+                for k in ("obs_seq", "actions", "rewards", "terminated", "mask")}
 
     def sac_phase(self, obs_mean, obs_var) -> list[dict]:
         """``es.train_epochs`` mini-batches × ``agent.epochs_per_update`` gradient steps each."""
@@ -417,7 +431,8 @@ class Trainer:
 
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict:
-        return {
+        """Everything the next generation depends on, with every tensor on the CPU."""
+        return to_cpu({
             "config": self.config, "mode": self.mode, "seed": self.seed,
             "next_generation": self.next_generation, "env_steps": self.env_steps, "wall_s": self.wall_s,
             "curve": copy.deepcopy(self.curve), "hall_of_fame": copy.deepcopy(self.hall_of_fame),
@@ -429,13 +444,14 @@ class Trainer:
             "rng": {
                 "env": self.env_rng.bit_generator.state, "es_noise": self.es_rng.bit_generator.state,
                 "replay": self.replay_rng.bit_generator.state, "rollout_torch": self.rollout_gen.get_state(),
-                "torch_global": torch.get_rng_state(),
+                "rollout_torch_device": self.rollout_gen.device.type, "torch_global": torch.get_rng_state(),
             },
-        }
+        })
 
     def load_state_dict(self, state: dict) -> None:
-        for key, mine in (("config", self.config), ("mode", self.mode), ("seed", self.seed)):
-            if state[key] != mine:
+        for key, mine, theirs in (("config", _without_device(self.config), _without_device(state["config"])),
+                                  ("mode", self.mode, state["mode"]), ("seed", self.seed, state["seed"])):
+            if theirs != mine:
                 raise ValueError(f"the checkpoint was written with a different {key}; delete the checkpoint "
                                  "folder or pass another --checkpoint-dir")
         self.next_generation, self.env_steps, self.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
@@ -450,8 +466,20 @@ class Trainer:
         self.env_rng.bit_generator.state = rng["env"]
         self.es_rng.bit_generator.state = rng["es_noise"]
         self.replay_rng.bit_generator.state = rng["replay"]
-        self.rollout_gen.set_state(rng["rollout_torch"])
+        saved_device = rng.get("rollout_torch_device", "cpu")
+        if saved_device == self.rollout_gen.device.type:
+            self.rollout_gen.set_state(rng["rollout_torch"])
+        else:  # CPU and CUDA Generator states differ: continue on a stream derived from the saved one
+            self.rollout_gen.manual_seed(reseed_from_state(rng["rollout_torch"]))
+            log.warning(f"checkpoint written on {saved_device}, resuming on {self.device}: torch noise streams "
+                        "re-seeded, so the run continues but not bit-identically to an uninterrupted one")
         torch.set_rng_state(rng["torch_global"])
+
+
+def _without_device(config: dict) -> dict:
+    """The config minus ``train.device``: a checkpoint may resume on another device."""
+    train = {k: v for k, v in config["train"].items() if k != "device"}
+    return {**config, "train": train}
 
 
 # ------------------------------------------------------------------------------------ outputs

@@ -149,6 +149,11 @@ properties:
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
+      device:
+        description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
+        type: string
+        enum: [cpu, cuda, auto]
+        default: cpu
 
   evaluate:
     description: evaluation rollouts of the returned policies
