@@ -81,6 +81,8 @@ train:
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1
+  assist_damping_init: 0.0               # not in paper: torso-to-world damping at generation 0, annealed to 0 (assist curriculum, DEVIATIONS D-walk)
+  assist_anneal_fraction: 0.7            # not in paper: fraction of the generations over which the assist decays linearly to 0
   device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 
 evaluate:

@@ -193,6 +193,19 @@ def _seed_int(seq: np.random.SeedSequence) -> int:
     return int(seq.generate_state(1, np.uint64)[0] % (2**63 - 1))
 
 
+def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float) -> float:
+    """Assist curriculum: ``init`` at generation 0, linear decay to 0 at ``anneal_fraction·generations``.
+
+    The torso-to-world damping (MATLAB's balance assist) lets early policies stay upright long enough
+    to discover stepping; it is gone for the last ``1 − anneal_fraction`` of training and never used
+    in evaluation (paper/DEVIATIONS.md, D-walk-1).
+    """
+    if init <= 0:
+        return 0.0
+    end = anneal_fraction * generations
+    return float(init * max(0.0, 1.0 - generation / end)) if end > 0 else 0.0
+
+
 class Trainer:
     """State of one training run (mode × seed); ``run_generation`` advances it by one generation."""
 
@@ -320,9 +333,25 @@ class Trainer:
         return roll, roll.returns.reshape(-1, rep).mean(1)
 
     # ------------------------------------------------------------------ one generation
+    def assist(self, generation: int) -> float:
+        t = self.train_cfg
+        return assist_damping_at(generation, self.generations, t.get("assist_damping_init", 0.0),
+                                 t.get("assist_anneal_fraction", 0.7))
+
+    def _apply_assist(self, generation: int) -> float:
+        """Set this generation's torso-to-world damping on the population's model (base + assist)."""
+        assist = self.assist(generation)
+        model = getattr(self.env, "model", None)
+        if model is not None and self.train_cfg.get("assist_damping_init", 0.0) > 0:
+            from armswing.sim.model import set_torso_world_damping
+
+            set_torso_world_damping(model, self.config["env"].get("torso_world_damping", 0.0) + assist)
+        return assist
+
     def run_generation(self) -> dict:
         g = self.next_generation
         t0 = time.perf_counter()
+        assist = self._apply_assist(g)
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
         centre = get_flat_params(self.actor).numpy()
@@ -358,7 +387,8 @@ class Trainer:
         if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme == "matlab"):
             updates += self.sac_phase(obs_mean, obs_var)
 
-        self._update_hall_of_fame(params, fitness, g, obs_mean, obs_var)
+        if assist == 0.0:  # assisted returns are not comparable with the unassisted task
+            self._update_hall_of_fame(params, fitness, g, obs_mean, obs_var)
         sac_return = float("nan")
         if self.algorithm == "sac":
             sac_return = float(fitness.mean())

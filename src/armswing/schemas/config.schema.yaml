@@ -149,6 +149,16 @@ properties:
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
+      assist_damping_init:
+        description: "torso-to-world damping (N·s/m, N·m·s/rad) added at generation 0 and annealed linearly to 0; 0 = no assist"
+        $ref: "#/$defs/nonneg_number"
+        default: 0.0
+      assist_anneal_fraction:
+        description: "fraction of train.generations over which the assist decays to 0 (afterwards training is unassisted)"
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.7
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string

@@ -362,9 +362,19 @@ def load_model(
 ) -> mujoco.MjModel:
     """Compile ``build_mjcf(...)`` and apply the torso-to-world damping (z and rotations)."""
     model = mujoco.MjModel.from_xml_string(build_mjcf(arm_mode, terrain, terrain_seed, **kwargs))
-    damping = float(model.numeric("torso_world_damping").data[0])
-    model.dof_damping[2:6] = damping  # free joint DoFs: x, y, z (world), then 3 rotations
+    set_torso_world_damping(model, float(model.numeric("torso_world_damping").data[0]))
     return model
+
+
+def set_torso_world_damping(model: mujoco.MjModel, damping: float) -> None:
+    """Damp the torso to the world in z and the three rotations (N·s/m, N·m·s/rad); 0 = off.
+
+    MATLAB's humanoid example damps the torso this way as a balance assist; the trainer can anneal it
+    to zero over training (``train.assist_damping_init``, an assist curriculum as in Yu, Turk & Liu 2018).
+    """
+    if not damping >= 0:
+        raise ValueError(f"torso_world_damping must be >= 0, got {damping!r}")
+    model.dof_damping[2:6] = damping  # free joint DoFs: x, y, z (world), then 3 rotations
 
 
 def asset_path() -> str:

@@ -1,0 +1,50 @@
+"""The assist curriculum (torso-to-world damping annealed to zero; DEVIATIONS D-walk-1)."""
+
+import numpy as np
+import pytest
+
+from armswing.agent.trainer import assist_damping_at
+from armswing.sim.model import load_model, set_torso_world_damping
+
+
+def test_assist_schedule_by_hand():
+    # init 1000, 10 generations, anneal over 70 % → zero from generation 7 on
+    values = [assist_damping_at(g, 10, 1000.0, 0.7) for g in range(10)]
+    expected = [1000.0, 1000 * (1 - 1 / 7), 1000 * (1 - 2 / 7), 1000 * (1 - 3 / 7), 1000 * (1 - 4 / 7),
+                1000 * (1 - 5 / 7), 1000 * (1 - 6 / 7), 0.0, 0.0, 0.0]
+    np.testing.assert_allclose(values, expected, rtol=0, atol=1e-9)
+    assert assist_damping_at(0, 10, 0.0, 0.7) == 0.0  # off by default
+
+
+def test_set_torso_world_damping_touches_only_z_and_rotations():
+    model = load_model("normal", "flat")
+    before = model.dof_damping.copy()
+    set_torso_world_damping(model, 250.0)
+    np.testing.assert_array_equal(model.dof_damping[2:6], [250.0] * 4)
+    np.testing.assert_array_equal(model.dof_damping[:2], before[:2])  # x, y free: forward travel is not damped
+    np.testing.assert_array_equal(model.dof_damping[6:], before[6:])  # joints untouched
+    with pytest.raises(ValueError, match="torso_world_damping"):
+        set_torso_world_damping(model, -1.0)
+
+
+def test_trainer_applies_assist_and_keeps_assisted_candidates_out_of_the_hall_of_fame(tmp_path):
+    from armswing.agent.trainer import Trainer, make_batch_walker
+    from armswing.config import validate_config
+
+    config = validate_config({
+        "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
+                  "replay_size": 5000},
+        "es": {"population_size": 4, "train_epochs": 1},
+        "train": {"generations": 4, "max_episode_steps": 10, "assist_damping_init": 800.0,
+                  "assist_anneal_fraction": 0.5},
+    })
+    trainer = Trainer(config, "normal", 0, make_batch_walker(config, "normal"))
+    seen = []
+    for _ in range(4):
+        g = trainer.next_generation
+        trainer.run_generation()
+        seen.append((float(trainer.env.model.dof_damping[3]), len(trainer.hall_of_fame)))
+        assert all(c["generation"] >= 2 for c in trainer.hall_of_fame), g
+    # generation 0: 800, 1: 400, then unassisted; the hall of fame fills only from generation 2
+    assert [d for d, _ in seen] == [800.0, 400.0, 0.0, 0.0]
+    assert [h for _, h in seen][:2] == [0, 0] and seen[-1][1] > 0
