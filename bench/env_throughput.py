@@ -3,8 +3,9 @@
 Run: ``OMP_NUM_THREADS=1 .venv/bin/python bench/env_throughput.py [--steps N] [--terrain flat|rough]``.
 Each rate is the median of ``--repeats`` timed blocks of ``--steps`` control steps with actions drawn
 once in advance (uniform in [−1, 1], seed 0); episodes that end are reset inside the timing. The raw
-rate is the time spent inside ``mj_step(nstep=frame_skip)`` during the very same ``WalkerEnv`` run, so
-both rates see the same states and contacts. Prints one line per measurement.
+rate is the time spent inside ``mujoco.mj_step(nstep=frame_skip)`` alone (patched with a clock for the
+measurement) during the very same ``WalkerEnv`` run, so both rates see the same states, contacts and
+solver warm starts. Prints one line per measurement.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import argparse
 import time
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 
 from armswing.sim.batch import BatchWalker
@@ -30,17 +32,17 @@ def _median_rate(fn, steps: int, repeats: int) -> float:
 
 def raw_and_env_rate(env: WalkerEnv, actions: np.ndarray, steps: int, repeats: int) -> tuple[float, float]:
     """(raw, env) control steps/s on the same trajectory: ``env.step`` in a loop (resetting on
-    termination), with the time spent inside ``mj_step(nstep=frame_skip)`` clocked separately."""
-    core = env.core
-    physics = core.physics_step
+    termination), with the time spent inside ``mujoco.mj_step`` (nstep = frame_skip per control step)
+    clocked separately; the clock's own cost falls on the env side."""
+    mj_step = mujoco.mj_step
     clock = {"physics_s": 0.0}
 
-    def timed_physics(ids, ctrl):
+    def timed_mj_step(m, d, nstep=1):
         start = time.perf_counter()
-        physics(ids, ctrl)
+        mj_step(m, d, nstep=nstep)
         clock["physics_s"] += time.perf_counter() - start
 
-    core.physics_step = timed_physics
+    mujoco.mj_step = timed_mj_step
     raw_rates, env_rates = [], []
     try:
         for _ in range(repeats):
@@ -54,7 +56,7 @@ def raw_and_env_rate(env: WalkerEnv, actions: np.ndarray, steps: int, repeats: i
             env_rates.append(steps / (time.perf_counter() - start))
             raw_rates.append(steps / clock["physics_s"])
     finally:
-        core.physics_step = physics
+        mujoco.mj_step = mj_step
     return float(np.median(raw_rates)), float(np.median(env_rates))
 
 

@@ -162,6 +162,19 @@ def quat_to_euler(quat: np.ndarray) -> np.ndarray:
 
 
 _EULER_SIN, _EULER_COS = np.array([7, 3]), np.array([8, 0])  # (R21, R10), (R22, R00) of the row-major R
+_EULER_ENTRIES = np.array([7, 3, 8, 0, 6])  # R21, R10, R22, R00, R20
+
+
+def quat_to_euler_single(quat: np.ndarray, scratch: np.ndarray) -> list[float]:
+    """``quat_to_euler`` of one (4,) quaternion as ``[e_x, e_y, e_z]`` (rad), using ``scratch`` (9,)
+    for R: the same ufuncs on arrays of the same lengths, so bit-identical to ``quat_to_euler``."""
+    mujoco.mju_quat2Mat(scratch, quat)
+    r = scratch[_EULER_ENTRIES]
+    e_x, e_z = np.arctan2(r[0:2], r[2:4]).tolist()
+    # min/max of Python floats equal np.minimum/np.maximum here, NaN included (it propagates).
+    sin_y = min(max(-float(r[4]), -1.0), 1.0)
+    e_y = np.arcsin(np.array([sin_y])).item()
+    return [e_x, e_y, e_z]
 
 
 def termination_codes(
@@ -183,6 +196,28 @@ def termination_codes(
     return code
 
 
+def termination_code(
+    dz_m: float,
+    euler_rad: tuple[float, float, float],
+    x_m: float,
+    y_m: float,
+    no_progress: bool,
+    p: EnvParams,
+) -> int:
+    """Scalar twin of ``termination_codes`` for one member (``WalkerEnv``'s path); same precedence,
+    and like ``np.max`` a NaN angle never counts as tilted."""
+    if y_m >= p.track_length_m:
+        return 4
+    if dz_m < p.min_dz_m:
+        return 1
+    ex, ey, ez = euler_rad
+    if max(abs(ex), abs(ey), abs(ez)) > p.max_tilt_rad and ex == ex and ey == ey and ez == ez:
+        return 2
+    if abs(x_m) > p.max_abs_x_m:
+        return 3
+    return 5 if no_progress else 0
+
+
 assert TERMINATION_REASONS == ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
 
 
@@ -200,6 +235,24 @@ def free_moment_from_wrench(torque_nm: np.ndarray, force_n: np.ndarray) -> np.nd
     loaded = fz > 1.0
     horizontal = torque_nm[..., 0] * force_n[..., 0] + torque_nm[..., 1] * force_n[..., 1]
     return np.where(loaded, torque_nm[..., 2] + horizontal / np.where(loaded, fz, 1.0), 0.0)
+
+
+def free_moment_scalar(wrench: list[float]) -> float:
+    """Scalar twin of ``free_moment_from_wrench`` for one foot: ``wrench`` = [T_x, T_y, T_z, F_x, F_y, F_z]
+    (``cfrc_ext`` row order); the same operations in the same order, so the result is bit-identical."""
+    tx, ty, tz, fx, fy, fz = wrench
+    return tz + (tx * fx + ty * fy) / fz if fz > 1.0 else 0.0
+
+
+def _as_slice(cols: np.ndarray) -> slice:
+    """Consecutive column indices as a slice (a view, cheaper than fancy indexing)."""
+    start = int(cols[0])
+    if not np.array_equal(cols, np.arange(start, start + cols.size)):
+        raise RuntimeError(f"expected consecutive state columns, got {cols}")  # model.py keeps them so
+    return slice(start, start + cols.size)
+
+
+_NOT_FINITE = "action must be finite (no NaN or inf); allowed values are in [-1, 1]"
 
 
 class WalkerCore:
@@ -257,7 +310,7 @@ class WalkerCore:
         touch = self._c_sensor + self.index.touch_adr
         qa = self._c_qpos + self.index.qpos_adr
         va = self._c_qvel + self.index.dof_adr
-        self._col_angle, self._col_velocity, self._col_touch = qa, va, touch
+        self._col_angle, self._col_velocity, self._col_touch = (c.astype(np.intp) for c in (qa, va, touch))
         qv = self._c_qvel
         # Observation columns gathered from the state row; Euler angles, contacts and dz are filled after.
         self._gather = np.concatenate(
@@ -273,17 +326,48 @@ class WalkerCore:
             ]
         ).astype(np.int64)
         self._foot_bodies = np.asarray(self.index.foot_body_ids)
+        self._foot_bodies_list = [int(b) for b in self.index.foot_body_ids]
+        lo, hi = self.index.joint_range_rad.T
+        self._reset_pose = (
+            self.index.initial_qpos.copy(),
+            self.index.qpos_adr.astype(np.intp),
+            lo.copy(),
+            hi.copy(),
+        )
+        # Single-member path (step_single): Python lists of the action map, views of member 0's arrays
+        # (MjData's buffers live as long as the MjData; mj_resetData refills them in place).
+        self._single_ids = (0,)
+        self._mat_scratch = np.empty(9)
+        self._ctrl_offset_list = [float(v) for v in self._ctrl_offset]
+        self._ctrl_scale_list = [float(v) for v in self._ctrl_scale]
+        d0 = self.datas[0]
+        self._single_views = (
+            d0.qpos,
+            d0.qvel,
+            d0.actuator_force,
+            d0.sensordata,
+            d0.cfrc_ext,
+            d0.subtree_angmom,
+        )
+        self._single_cols = tuple(
+            _as_slice(c) for c in (self._col_angle, self._col_velocity, self._col_touch)
+        )
+        self._gather_single = self._gather.copy()
+        prev = self._gather_single >= self._c_prev
+        self._gather_single[prev] += self._c_force - self._c_prev
+        self._hip_sign = (
+            reward_mod.HIP_SIGN_NORMAL if self.arm_mode == "normal" else reward_mod.HIP_SIGN_ANTI_NORMAL
+        )
 
     # --- reset ----------------------------------------------------------------------------------
     def reset_member(self, i: int, rng: np.random.Generator) -> None:
         """Standing pose plus uniform noise U(−s, s) on active joint angles and on all velocities."""
         m, d, s = self.model, self.datas[i], self.params.reset_noise_scale
         mujoco.mj_resetData(m, d)
-        qpos = self.index.initial_qpos.copy()
-        lo, hi = self.index.joint_range_rad.T
-        qa = self.index.qpos_adr
-        qpos[qa] = np.clip(qpos[qa] + rng.uniform(-s, s, self.act_dim), lo, hi)
-        d.qpos[:] = qpos
+        qpos0, qa, lo, hi = self._reset_pose
+        noisy = qpos0[qa] + rng.uniform(-s, s, self.act_dim)
+        d.qpos[:] = qpos0
+        d.qpos[qa] = np.minimum(np.maximum(noisy, lo), hi)  # = np.clip(noisy, lo, hi) for finite values
         d.qvel[:] = rng.uniform(-s, s, m.nv)
         mujoco.mj_forward(m, d)
         self.step_count[i] = 0
@@ -300,8 +384,18 @@ class WalkerCore:
                 f"{list(self.joint_names)}), got {a.shape}"
             )
         if not np.isfinite(a).all():
-            raise ValueError("action must be finite (no NaN or inf); allowed values are in [-1, 1]")
+            raise ValueError(_NOT_FINITE)
         return np.minimum(np.maximum(a, -1.0), 1.0)
+
+    def check_action_single(self, action) -> list[float]:
+        """``check_actions`` for one (act_dim,) action, returned as a list of floats in [−1, 1]."""
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (self.act_dim,):
+            self.check_actions(a, (self.act_dim,))  # raises the shape error
+        values = a.tolist()
+        if not all(map(math.isfinite, values)):
+            raise ValueError(_NOT_FINITE)
+        return [-1.0 if v < -1.0 else (1.0 if v > 1.0 else v) for v in values]
 
     def action_to_ctrl(self, actions: np.ndarray) -> np.ndarray:
         """(n, act_dim) actions in [−1, 1] → MuJoCo ctrl (set-point rad or torque N·m)."""
@@ -395,6 +489,114 @@ class WalkerCore:
             "free_moment_nm": free_moment,
             "angular_momentum_z": angmom,
         }
+
+    def step_single(self, action) -> tuple[np.ndarray, float, int, dict]:
+        """``WalkerEnv``'s path: one control step of member 0 (of a one-member core) with a raw action.
+
+        Returns ``(obs, reward, termination code, info)``: the quantities of ``step`` from the same
+        floating-point operations in the same order (bit-identical; tests/test_batch.py compares),
+        computed on Python floats and one state row rather than (n, ·) arrays, which costs far fewer
+        numpy calls per step. Transcendental functions stay numpy ufuncs on arrays of the same
+        lengths as in ``quat_to_euler``, so both paths use the same implementation on any CPU.
+        """
+        p, j, w = self.params, self.act_dim, self.weights
+        clipped = self.check_action_single(action)
+        # action_to_ctrl: offset + a·scale, elementwise.
+        ctrl = [
+            o + a * s for o, a, s in zip(self._ctrl_offset_list, clipped, self._ctrl_scale_list, strict=True)
+        ]
+        self.physics_step(self._single_ids, (ctrl,))
+        m, d = self.model, self.datas[0]
+        qpos, qvel, force, sensordata, cfrc_ext, subtree_angmom = self._single_views
+        # qpos | qvel | actuator_force | sensordata | prev_torque (= torque applied now), as read_state.
+        row = np.concatenate((qpos, qvel, force, sensordata))
+        qv, c_force = self._c_qvel, self._c_force
+        torque = row[c_force : c_force + j]
+        self.prev_torque[0] = torque
+        values = row.tolist()
+        obs, euler, contact, foot_force = self._observe_single(row, values)
+        x, y, z = values[0:3]
+        v_y, v_z = values[qv + 1 : qv + 3]
+        dz = z - self.z0
+        angle_cols, velocity_cols, _ = self._single_cols
+        angle = row[angle_cols]
+        velocity = row[velocity_cols]
+        joint_power = torque * velocity
+        # No-progress check over the last window (MATLAB example).
+        count = int(self.step_count[0]) + 1
+        self.step_count[0] = count
+        window = self.no_progress_window_steps
+        no_progress = False
+        if window > 0:
+            slot = count % window
+            no_progress = count >= window and y - float(self._y_ring[0, slot]) < p.no_progress_min_m
+            self._y_ring[0, slot] = y
+        code = termination_code(dz, euler, x, y, no_progress, p)
+        fell = code in FALL_CODES
+        # reward_mod.reward_terms on scalars.
+        power_w = float(reward_mod.power_from_joint_power(joint_power, p.power_penalty))
+        terms = {
+            "reward_duration": w["duration_reward_weight"]
+            * reward_mod.duration(not fell, w["duration_reward"]),
+            "reward_forward": w["forward_reward_weight"] * reward_mod.forward(v_y),
+            "reward_lateral": w["lateral_penalty_weight"] * reward_mod.lateral(x),
+            "reward_vertical": w["vertical_penalty_weight"] * reward_mod.vertical(v_z),
+            "reward_power": w["power_penalty_weight"] * power_w,
+            "reward_arm_antiphase": 0.0,
+            "reward_arm_symmetry": 0.0,
+        }
+        if self.arm_mode != "fixed":
+            q = values[angle_cols]
+            terms["reward_arm_antiphase"] = w["arm_antiphase_weight"] * reward_mod.arm_antiphase(
+                q[6], q[7], q[0], q[3], self._hip_sign
+            )
+            terms["reward_arm_symmetry"] = w["arm_symmetry_weight"] * reward_mod.arm_symmetry(q[6], q[7])
+        # Analysis extras, as ``analysis``.
+        mujoco.mj_rnePostConstraint(m, d)
+        mujoco.mj_subtreeVel(m, d)
+        right, left = self._foot_bodies_list
+        wrench_right, wrench_left = cfrc_ext[right].tolist(), cfrc_ext[left].tolist()
+        info = {
+            **terms,
+            "torso_pos_m": row[0:3],
+            "torso_vel_mps": row[qv : qv + 3],
+            "torso_euler_rad": obs[2:5].copy(),
+            "joint_angle_rad": angle,
+            "joint_velocity_radps": velocity,
+            "joint_torque_nm": torque,
+            "joint_power_w": joint_power,
+            "foot_contact": np.array(contact),
+            "foot_force_n": foot_force,
+            "free_moment_nm": free_moment_scalar(wrench_right) + free_moment_scalar(wrench_left),
+            "angular_momentum_z": float(subtree_angmom[self.index.torso_body_id, 2]),
+            "fell": fell,
+            "termination_reason": TERMINATION_REASONS[code],
+        }
+        return obs, reward_mod.total(terms), code, info
+
+    def _observe_single(
+        self, row: np.ndarray, values: list[float]
+    ) -> tuple[np.ndarray, list[float], tuple[bool, bool], np.ndarray]:
+        """``observe`` of one row qpos | qvel | actuator_force | sensordata (no prev_torque columns:
+        ``_gather_single`` takes u_{t-1} from the force columns = the torque just applied), with
+        ``values = row.tolist()``. Returns the observation, Euler angles, foot contacts and touch forces."""
+        obs = row[self._gather_single]
+        touch_cols = self._single_cols[2]
+        foot_force = row[touch_cols]
+        touch_right, touch_left = values[touch_cols]
+        contact = (touch_right > 0.0, touch_left > 0.0)
+        euler = quat_to_euler_single(row[3:7], self._mat_scratch)
+        obs[0:5] = (float(contact[0]), float(contact[1]), *euler)
+        obs[9] -= self.z0
+        return obs, euler, contact, foot_force
+
+    def reset_obs_single(self) -> np.ndarray:
+        """``reset_obs`` of member 0 (u_{t-1} = 0), by the single-member path."""
+        qpos, qvel, force, sensordata = self._single_views[:4]
+        row = np.concatenate((qpos, qvel, force, sensordata))
+        obs = self._observe_single(row, row.tolist())[0]
+        obs[self.obs_dim - self.act_dim :] = self.prev_torque[0]
+        return obs
 
     def reset_obs(self, ids: np.ndarray) -> np.ndarray:
         """Observation of freshly reset members (u_{t-1} = 0)."""

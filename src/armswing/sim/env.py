@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from armswing.sim.core import TERMINATION_REASONS, EnvParams, WalkerCore
+from armswing.sim.core import EnvParams, WalkerCore
 
 _P = EnvParams()
 
@@ -167,38 +167,18 @@ class WalkerEnv(gym.Env):
         self.render_mode = render_mode
         self.render_width, self.render_height = int(render_width), int(render_height)
         self._renderer = None
-        self._ids = np.zeros(1, dtype=np.int64)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Standing pose plus noise from ``self.np_random`` (seeded by ``seed``)."""
         super().reset(seed=seed)
         self.core.reset_member(0, self.np_random)
-        obs = self.core.reset_obs(self._ids)[0]
+        obs = self.core.reset_obs_single()
         return obs, {}
 
     def step(self, action):
         """One 0.025 s control step; returns (obs, reward, terminated, truncated=False, info)."""
-        a = self.core.check_actions(action, (self.core.act_dim,))
-        out = self.core.step(self._ids, a[None, :])
-        code = int(out["code"][0])
-        info: dict[str, Any] = {name: float(v[0]) for name, v in out["terms"].items()}
-        for key in (
-            "torso_pos_m",
-            "torso_vel_mps",
-            "torso_euler_rad",
-            "joint_angle_rad",
-            "joint_velocity_radps",
-            "joint_torque_nm",
-            "joint_power_w",
-            "foot_contact",
-            "foot_force_n",
-        ):
-            info[key] = out[key][0]
-        info["free_moment_nm"] = float(out["free_moment_nm"][0])
-        info["angular_momentum_z"] = float(out["angular_momentum_z"][0])
-        info["fell"] = bool(out["fell"][0])
-        info["termination_reason"] = TERMINATION_REASONS[code]
-        return out["obs"][0], float(out["reward"][0]), code > 0, False, info
+        obs, reward, code, info = self.core.step_single(action)
+        return obs, reward, code > 0, False, info
 
     def render(self):
         """RGB array (H, W, 3) from the side camera, or None when ``render_mode`` is None."""

@@ -58,11 +58,15 @@ def vertical(v_z_mps: np.ndarray) -> np.ndarray:
 
 def power(torque_nm: np.ndarray, velocity_radps: np.ndarray, mode: str) -> np.ndarray:
     """r_p = P (Table 3) in W over the active joints (last axis): Σ τθ̇ (signed) or Σ |τθ̇| (absolute)."""
-    joint_power = torque_nm * velocity_radps
+    return power_from_joint_power(torque_nm * velocity_radps, mode)
+
+
+def power_from_joint_power(joint_power_w: np.ndarray, mode: str) -> np.ndarray:
+    """r_p = P (Table 3) in W from the per-joint powers τ_i·θ̇_i (last axis): Σ (signed) or Σ |·| (absolute)."""
     if mode == "signed":
-        return joint_power.sum(axis=-1)
+        return np.add.reduce(joint_power_w, axis=-1)  # = .sum(axis=-1), without the method's wrapper
     if mode == "absolute":
-        return np.abs(joint_power).sum(axis=-1)
+        return np.add.reduce(np.abs(joint_power_w), axis=-1)
     raise ValueError(f"power_penalty must be one of {list(POWER_PENALTIES)}, got {mode!r}")
 
 
@@ -129,8 +133,9 @@ def reward_terms(
 
 
 def total(terms: Mapping[str, np.ndarray]) -> np.ndarray:
-    """Σ of the weighted terms in ``TERM_NAMES`` order (the order fixes the floating-point sum)."""
-    out = terms[TERM_NAMES[0]].copy()
-    for name in TERM_NAMES[1:]:
+    """Σ of the weighted terms in ``TERM_NAMES`` order (the order fixes the floating-point sum);
+    arrays or Python floats."""
+    out = terms[TERM_NAMES[0]]
+    for name in TERM_NAMES[1:]:  # ``out + …`` makes a new array: the terms are never modified
         out = out + terms[name]
     return out
