@@ -169,11 +169,10 @@ def quat_to_euler_single(quat: np.ndarray, scratch: np.ndarray) -> list[float]:
     """``quat_to_euler`` of one (4,) quaternion as ``[e_x, e_y, e_z]`` (rad), using ``scratch`` (9,)
     for R: the same ufuncs on arrays of the same lengths, so bit-identical to ``quat_to_euler``."""
     mujoco.mju_quat2Mat(scratch, quat)
-    r = scratch[_EULER_ENTRIES]
-    e_x, e_z = np.arctan2(r[0:2], r[2:4]).tolist()
+    r00, _, _, r10, _, _, r20, r21, r22 = scratch.tolist()
+    e_x, e_z = np.arctan2((r21, r10), (r22, r00)).tolist()  # tuples become contiguous (2,) arrays
     # min/max of Python floats equal np.minimum/np.maximum here, NaN included (it propagates).
-    sin_y = min(max(-float(r[4]), -1.0), 1.0)
-    e_y = np.arcsin(np.array([sin_y])).item()
+    (e_y,) = np.arcsin((min(max(-r20, -1.0), 1.0),)).tolist()
     return [e_x, e_y, e_z]
 
 
@@ -348,7 +347,9 @@ class WalkerCore:
             d0.sensordata,
             d0.cfrc_ext,
             d0.subtree_angmom,
+            d0.ctrl,
         )
+        self._frame_skip = self.params.frame_skip
         self._single_cols = tuple(
             _as_slice(c) for c in (self._col_angle, self._col_velocity, self._col_touch)
         )
@@ -505,9 +506,10 @@ class WalkerCore:
         ctrl = [
             o + a * s for o, a, s in zip(self._ctrl_offset_list, clipped, self._ctrl_scale_list, strict=True)
         ]
-        self.physics_step(self._single_ids, (ctrl,))
         m, d = self.model, self.datas[0]
-        qpos, qvel, force, sensordata, cfrc_ext, subtree_angmom = self._single_views
+        qpos, qvel, force, sensordata, cfrc_ext, subtree_angmom, ctrl_view = self._single_views
+        ctrl_view[:] = ctrl  # physics_step, for one member
+        mujoco.mj_step(m, d, nstep=self._frame_skip)
         # qpos | qvel | actuator_force | sensordata | prev_torque (= torque applied now), as read_state.
         row = np.concatenate((qpos, qvel, force, sensordata))
         qv, c_force = self._c_qvel, self._c_force
@@ -560,7 +562,7 @@ class WalkerCore:
             **terms,
             "torso_pos_m": row[0:3],
             "torso_vel_mps": row[qv : qv + 3],
-            "torso_euler_rad": obs[2:5].copy(),
+            "torso_euler_rad": np.array(euler),
             "joint_angle_rad": angle,
             "joint_velocity_radps": velocity,
             "joint_torque_nm": torque,
@@ -587,7 +589,7 @@ class WalkerCore:
         contact = (touch_right > 0.0, touch_left > 0.0)
         euler = quat_to_euler_single(row[3:7], self._mat_scratch)
         obs[0:5] = (float(contact[0]), float(contact[1]), *euler)
-        obs[9] -= self.z0
+        obs[9] = values[2] - self.z0
         return obs, euler, contact, foot_force
 
     def reset_obs_single(self) -> np.ndarray:
