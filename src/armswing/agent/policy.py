@@ -8,14 +8,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from armswing.agent.networks import Actor
+from armswing.io import atomic_write
 
 POLICY_FORMAT = "armswing-policy-v1"
 OBS_CLIP = 10.0  # normalised observations are clipped to ±10 standard deviations
@@ -32,16 +31,7 @@ def normalize_obs(obs: np.ndarray, mean: np.ndarray | None, var: np.ndarray | No
 
 def atomic_torch_save(obj, path: Path) -> None:
     """torch.save to a temporary file in the same folder, then rename over ``path``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        torch.save(obj, tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write(path, lambda tmp: torch.save(obj, tmp))
 
 
 def save_policy(

@@ -53,6 +53,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import yaml
 
+from armswing.io import atomic_write
+
 #: Table 4's values; the search space must contain them (issue 7).
 TABLE4_VALUES: dict[str, float] = {"batch_size": 256, "actor_lr": 1.0e-4, "critic_lr": 5.0e-4}
 
@@ -311,13 +313,7 @@ def trials_table(study) -> pd.DataFrame:
     return table.to_pandas(types_mapper={pa.int64(): pd.Int64Dtype()}.get)
 
 
-def _atomic(path: Path, write: Callable[[Path], None]) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+_atomic = atomic_write
 
 
 def write_trials(table: pd.DataFrame, path: Path) -> None:

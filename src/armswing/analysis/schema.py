@@ -11,7 +11,6 @@ Axes (DEVELOPING.md): forward +y, lateral x, vertical +z.
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -20,6 +19,8 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
+
+from armswing.io import atomic_write
 
 #: all actuated joints in action order (DEVELOPING.md); fixed mode uses the first six
 JOINTS: tuple[str, ...] = (
@@ -233,10 +234,7 @@ def write_parquet(df: pd.DataFrame, path: str | Path, schema: Schema,
     units = {c.name: c.unit for c in schema.columns}
     meta[METADATA_KEY] = json.dumps({"schema": schema.name, "units": units, **(metadata or {})}).encode()
     table = table.replace_schema_metadata(meta)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    pq.write_table(table, tmp)
-    os.replace(tmp, path)
-    return path
+    return atomic_write(path, lambda tmp: pq.write_table(table, tmp))
 
 
 def read_metadata(path: str | Path) -> dict[str, Any]:

@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +31,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from armswing.analysis.schema import ARM_MODES, GAIT_METRICS, LEARNING_CURVES, read_metadata, read_parquet
+from armswing.io import atomic_write
 
 #: the eight columns of Tables 7 and 8, in the paper's order
 TABLE_METRICS: tuple[str, ...] = (
@@ -501,17 +501,11 @@ def write_stats(result: dict[str, Any], out_dir: str | Path, provenance: dict[st
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     for name in ("table6", "table7", "table8", "tests", "claims", "collins", "runs"):
-        path = out_dir / f"{name}.csv"
-        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-        result[name].to_csv(tmp, index=False)
-        os.replace(tmp, path)
-        written.append(path)
-    path = out_dir / "numbers.json"
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text(json.dumps({**result["numbers"], "provenance": _jsonable(provenance)}, indent=1,
-                              allow_nan=False, ensure_ascii=False))
-    os.replace(tmp, path)
-    return written + [path]
+        written.append(atomic_write(out_dir / f"{name}.csv",
+                                    lambda tmp, name=name: result[name].to_csv(tmp, index=False)))
+    text = json.dumps({**result["numbers"], "provenance": _jsonable(provenance)}, indent=1,
+                      allow_nan=False, ensure_ascii=False)
+    return written + [atomic_write(out_dir / "numbers.json", lambda tmp: tmp.write_text(text))]
 
 
 def load_metrics(metrics_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]:

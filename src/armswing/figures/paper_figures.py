@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -30,6 +29,7 @@ from armswing.analysis.schema import (  # noqa: E402
     read_metadata,
     read_parquet,
 )
+from armswing.io import atomic_write
 
 MODES = ("normal", "anti_normal", "fixed")
 MODE_LABEL = {"normal": "normal", "anti_normal": "anti-normal", "fixed": "fixed arms"}
@@ -269,11 +269,8 @@ def save_figure(fig: plt.Figure, out_dir: Path, stem: str) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
     for ext in ("png", "pdf"):
-        path = out_dir / f"{stem}.{ext}"
-        tmp = out_dir / f".{stem}.tmp{os.getpid()}.{ext}"
-        fig.savefig(tmp, dpi=120, format=ext)
-        os.replace(tmp, path)
-        paths.append(path)
+        paths.append(atomic_write(out_dir / f"{stem}.{ext}",
+                                  lambda tmp, ext=ext: fig.savefig(tmp, dpi=120, format=ext)))
     plt.close(fig)
     return paths
 

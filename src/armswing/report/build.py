@@ -16,7 +16,6 @@ import csv
 import html
 import json
 import math
-import os
 import platform
 import re
 import subprocess
@@ -27,6 +26,8 @@ from typing import Any
 
 import jinja2
 import yaml
+
+from armswing.io import atomic_write
 
 MODES = ("normal", "anti_normal", "fixed")
 MODE_LABEL = {"normal": "Normal", "anti_normal": "Anti-normal", "fixed": "Fixed arms"}
@@ -340,11 +341,7 @@ def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
     text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir))
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, out)
-    return out
+    return atomic_write(out, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
 def main(argv: list[str] | None = None) -> int:
