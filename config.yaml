@@ -101,6 +101,16 @@ stats:
   pairwise_correction: holm              # holm | bonferroni | none
   alpha: 0.05
 
+walk_check:                              # issue 4's criteria for "it walks" (armswing walk-check); not in paper
+  flat_horizon_s: 20.0                   # 800 control steps on flat ground without a fall
+  rough_distance_m: 20.0                 # distance to cover on each rough terrain seed
+  rough_max_s: 60.0                      # time allowed for it
+  min_speed_mps: {normal: 1.0, anti_normal: 1.0, fixed: 0.8}   # paper reports 1.54, 1.62, 1.01 m/s (Table 7)
+  max_mean_abs_x_m: 0.5                  # mean |X| bound on flat
+  min_alternation: 0.8                   # fraction of heel strikes that alternate feet
+  min_passing_seeds: 4                   # of 5 seeds per mode
+  min_rough_success_fraction: 0.6        # policy × terrain pairs covering rough_distance_m without a fall
+
 tune:
   n_trials: 12
   n_startup_trials: 4                    # §3.5: "a few random evaluations" before the GP

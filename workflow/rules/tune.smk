@@ -37,7 +37,7 @@ rule walk_check:
         summary=f"{WALK_CHECK_DIR}/summary.json",
     params:
         config_file=resolved_config,
-        sections=sections("env", "terrain_seeds"),
+        sections=sections("env", "terrain_seeds", "walk_check"),
         train_dir=lambda wildcards, input: parent_dir(input.policies[0], levels=3),
         out_dir=lambda wildcards, output: parent_dir(output.table),
     log:

@@ -33,15 +33,7 @@ import pandas as pd
 
 from armswing.config import load_config
 
-#: issue 4's criteria (flat speed per mode, lateral bound, rough success fraction, seeds that must pass)
-MIN_SPEED_MPS = {"normal": 1.0, "anti_normal": 1.0, "fixed": 0.8}
-MAX_MEAN_ABS_X_M = 0.5
-MIN_ROUGH_SUCCESS_FRACTION = 0.6
-MIN_PASSING_SEEDS = 4
-MIN_ALTERNATION = 0.8
-FLAT_HORIZON_S = 20.0
-ROUGH_DISTANCE_M = 20.0
-ROUGH_MAX_S = 60.0
+#: issue 4's criteria live in config.yaml's ``walk_check:`` section (schema defaults)
 
 
 @dataclass
@@ -69,13 +61,23 @@ def heel_strikes(contact: np.ndarray) -> np.ndarray:
     return np.flatnonzero(c[1:] & ~c[:-1]) + 1
 
 
-def alternation_fraction(right: np.ndarray, left: np.ndarray) -> float:
-    """Fraction of consecutive heel strikes made by alternating feet (1.0 = perfect R-L-R-L)."""
-    events = sorted([(i, "R") for i in heel_strikes(right)] + [(i, "L") for i in heel_strikes(left)])
-    if len(events) < 2:
+def alternation_fraction(right: np.ndarray, left: np.ndarray, same_step: int = 1) -> float:
+    """Fraction of consecutive heel-strike events that switch feet (1.0 = perfect R-L-R-L).
+
+    Strikes of both feet within ``same_step`` control steps merge into one two-footed event (a hop),
+    which never counts as alternating.
+    """
+    events = sorted([(int(i), "R") for i in heel_strikes(right)] + [(int(i), "L") for i in heel_strikes(left)])
+    merged: list[tuple[int, str]] = []
+    for i, foot in events:
+        if merged and i - merged[-1][0] <= same_step and merged[-1][1] not in (foot, "both"):
+            merged[-1] = (merged[-1][0], "both")
+        else:
+            merged.append((i, foot))
+    if len(merged) < 2:
         return 0.0
-    feet = [f for _, f in events]
-    return float(np.mean([a != b for a, b in zip(feet[:-1], feet[1:], strict=False)]))
+    feet = [f for _, f in merged]
+    return float(np.mean([a != b and "both" not in (a, b) for a, b in zip(feet[:-1], feet[1:], strict=False)]))
 
 
 def _corr(a: np.ndarray, b: np.ndarray) -> float:
@@ -146,39 +148,38 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
     return result, (np.array(states) if record_states else None)
 
 
-def flat_passes(r: Rollout) -> bool:
-    """Issue 4's flat criterion for one policy: no fall, speed, lateral bound, an alternating gait."""
+def flat_passes(r: Rollout, crit: dict) -> bool:
+    """Issue 4's flat criterion for one policy: no fall, speed, lateral bound, an alternating gait and
+    arms that move as the mode asks (``crit`` = config ``walk_check``)."""
     arms_ok = True
     if r.mode == "normal":
         arms_ok = r.corr_rs_contra_hip > 0
     elif r.mode == "anti_normal":
         arms_ok = r.corr_rs_ipsi_hip > 0
-    return (not r.fell and r.duration_s >= FLAT_HORIZON_S - 1e-6 and r.mean_vy_mps >= MIN_SPEED_MPS[r.mode]
-            and r.mean_abs_x_m <= MAX_MEAN_ABS_X_M and r.alternation >= MIN_ALTERNATION and arms_ok)
+    return (not r.fell and r.duration_s >= crit["flat_horizon_s"] - 1e-6
+            and r.mean_vy_mps >= crit["min_speed_mps"][r.mode] and r.mean_abs_x_m <= crit["max_mean_abs_x_m"]
+            and r.alternation >= crit["min_alternation"] and arms_ok)
 
 
-def summarise(rows: list[Rollout], modes: list[str]) -> dict:
+def summarise(rows: list[Rollout], modes: list[str], crit: dict) -> dict:
     df = pd.DataFrame([asdict(r) for r in rows])
-    out: dict = {"criteria": {"min_speed_mps": MIN_SPEED_MPS, "max_mean_abs_x_m": MAX_MEAN_ABS_X_M,
-                              "min_alternation": MIN_ALTERNATION, "min_passing_seeds": MIN_PASSING_SEEDS,
-                              "min_rough_success_fraction": MIN_ROUGH_SUCCESS_FRACTION},
-                 "modes": {}}
+    out: dict = {"criteria": dict(crit), "modes": {}}
     for mode in modes:
         flat = [r for r in rows if r.mode == mode and r.terrain == "flat"]
-        passing = [r.seed for r in flat if flat_passes(r)]
+        passing = [r.seed for r in flat if flat_passes(r, crit)]
         out["modes"][mode] = {
             "flat_passing_seeds": passing,
-            "flat_pass": len(passing) >= min(MIN_PASSING_SEEDS, len(flat)) and len(flat) > 0,
+            "flat_pass": len(passing) >= min(crit["min_passing_seeds"], len(flat)) and len(flat) > 0,
             "median_vy_mps": float(np.median([r.mean_vy_mps for r in flat])) if flat else float("nan"),
             "median_step_frequency_hz": float(np.median([r.step_frequency_hz for r in flat])) if flat else float("nan"),
         }
     rough = df[df.terrain != "flat"] if len(df) else df
     if len(rough):
-        success = (~rough.fell) & (rough.distance_m >= ROUGH_DISTANCE_M - 1e-6)
+        success = (~rough.fell) & (rough.distance_m >= crit["rough_distance_m"] - 1e-6)
         out["rough_success_fraction"] = float(success.mean())
     else:
         out["rough_success_fraction"] = float("nan")
-    out["rough_pass"] = bool(out["rough_success_fraction"] >= MIN_ROUGH_SUCCESS_FRACTION)
+    out["rough_pass"] = bool(out["rough_success_fraction"] >= crit["min_rough_success_fraction"])
     out["all_pass"] = bool(all(m["flat_pass"] for m in out["modes"].values()) and out["rough_pass"])
     return out
 
@@ -207,6 +208,7 @@ def main(argv: list[str] | None = None) -> int:
 
     config = load_config(args.config)
     env_kwargs = dict(config["env"])
+    crit = config["walk_check"]
     rows: list[Rollout] = []
     film_states: dict[str, np.ndarray] = {}
     for mode in config["modes"]:
@@ -215,20 +217,20 @@ def main(argv: list[str] | None = None) -> int:
             if not path.is_file():
                 raise FileNotFoundError(f"--train-dir: no policy at {path} (train {mode} seed {seed} first)")
             policy = load_policy(path)
-            r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, FLAT_HORIZON_S,
+            r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, crit["flat_horizon_s"],
                                        record_states=(seed == config["seeds"][0]))
             rows.append(r)
             if states is not None:
                 film_states[mode] = states
             for ts in config["terrain_seeds"]:
-                rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, ROUGH_MAX_S,
-                                       stop_at_y_m=ROUGH_DISTANCE_M)
+                rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, crit["rough_max_s"],
+                                       stop_at_y_m=crit["rough_distance_m"])
                 rows.append(rr)
             print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
                   f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
                   f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
-                  f"flat_pass={flat_passes(r)}", flush=True)
-    summary = summarise(rows, config["modes"])
+                  f"flat_pass={flat_passes(r, crit)}", flush=True)
+    summary = summarise(rows, config["modes"], crit)
     args.out_dir.mkdir(parents=True, exist_ok=True)
     df = pd.DataFrame([asdict(r) for r in rows])
     df.to_csv(args.out_dir / "walk_check.csv", index=False)

@@ -196,6 +196,28 @@ properties:
       pairwise_correction: {type: string, enum: [holm, bonferroni, none], default: holm}
       alpha: {$ref: "#/$defs/probability", default: 0.05}
 
+  walk_check:
+    description: "issue 4's walking criteria, measured by armswing walk-check from deterministic rollouts"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      flat_horizon_s: {$ref: "#/$defs/pos_number", default: 20.0}
+      rough_distance_m: {$ref: "#/$defs/pos_number", default: 20.0}
+      rough_max_s: {$ref: "#/$defs/pos_number", default: 60.0}
+      min_speed_mps:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          normal: {$ref: "#/$defs/nonneg_number", default: 1.0}
+          anti_normal: {$ref: "#/$defs/nonneg_number", default: 1.0}
+          fixed: {$ref: "#/$defs/nonneg_number", default: 0.8}
+      max_mean_abs_x_m: {$ref: "#/$defs/pos_number", default: 0.5}
+      min_alternation: {type: number, minimum: 0, maximum: 1, default: 0.8}
+      min_passing_seeds: {$ref: "#/$defs/pos_int", default: 4}
+      min_rough_success_fraction: {type: number, minimum: 0, maximum: 1, default: 0.6}
+
   tune:
     description: Bayesian optimisation of batch size and learning rates (§3.5, Eq 3.9)
     type: object

@@ -1,0 +1,82 @@
+"""walk-check: gait detection and issue 4's criteria on hand-made cases, and the CLI on a real policy."""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from armswing.analysis.walk_check import (
+    Rollout,
+    alternation_fraction,
+    flat_passes,
+    heel_strikes,
+    main,
+    summarise,
+)
+from armswing.config import validate_config
+
+CRIT = validate_config({})["walk_check"]
+
+
+def test_heel_strikes_and_alternation_by_hand():
+    right = np.array([1, 1, 0, 0, 1, 1, 0, 0, 1], bool)  # rises at 4 and 8
+    left = np.array([0, 0, 1, 1, 0, 0, 1, 1, 0], bool)  # rises at 2 and 6
+    assert list(heel_strikes(right)) == [4, 8] and list(heel_strikes(left)) == [2, 6]
+    assert alternation_fraction(right, left) == 1.0  # L R L R
+    hop = np.array([0, 1, 0, 1, 0, 1], bool)
+    assert alternation_fraction(hop, hop) == 0.0  # both feet together: no alternation
+    assert alternation_fraction(np.zeros(5, bool), np.zeros(5, bool)) == 0.0
+
+
+def walker(**kw):
+    base = dict(mode="normal", seed=0, terrain="flat", steps=800, duration_s=20.0, fell=False,
+                termination_reason="", distance_m=24.0, mean_vy_mps=1.2, mean_abs_x_m=0.1,
+                step_frequency_hz=1.8, alternation=1.0, corr_rs_contra_hip=0.7, corr_rs_ipsi_hip=-0.6,
+                shoulder_range_rad=0.5)
+    return Rollout(**{**base, **kw})
+
+
+def test_flat_criterion_each_clause():
+    good = walker()
+    assert flat_passes(good, CRIT)
+    assert not flat_passes(replace(good, fell=True), CRIT)
+    assert not flat_passes(replace(good, mean_vy_mps=0.99), CRIT)  # normal needs 1.0 m/s
+    assert flat_passes(replace(good, mode="fixed", mean_vy_mps=0.85, corr_rs_contra_hip=float("nan")), CRIT)
+    assert not flat_passes(replace(good, mean_abs_x_m=0.6), CRIT)
+    assert not flat_passes(replace(good, alternation=0.5), CRIT)
+    assert not flat_passes(replace(good, corr_rs_contra_hip=-0.2), CRIT)  # arms in the wrong phase
+    anti = replace(good, mode="anti_normal", corr_rs_contra_hip=-0.7, corr_rs_ipsi_hip=0.6)
+    assert flat_passes(anti, CRIT) and not flat_passes(replace(anti, corr_rs_ipsi_hip=-0.1), CRIT)
+
+
+def test_summary_counts_seeds_and_rough_pairs():
+    rows = [walker(seed=s) for s in range(4)] + [walker(seed=4, fell=True)]
+    rows += [walker(seed=s, terrain=f"rough{k}", distance_m=20.0 if (s + k) % 2 else 5.0, fell=not (s + k) % 2)
+             for s in range(5) for k in range(2)]
+    out = summarise(rows, ["normal"], CRIT)
+    assert out["modes"]["normal"]["flat_passing_seeds"] == [0, 1, 2, 3] and out["modes"]["normal"]["flat_pass"]
+    assert out["rough_success_fraction"] == 0.5 and not out["rough_pass"] and not out["all_pass"]
+
+
+def test_cli_on_a_trained_policy(tmp_path):
+    from armswing.agent.trainer import run_training
+
+    config = validate_config({
+        "modes": ["normal"], "seeds": [0], "terrain_seeds": [0],
+        "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32},
+        "es": {"population_size": 4, "train_epochs": 1},
+        "train": {"generations": 1, "max_episode_steps": 10},
+        "walk_check": {"flat_horizon_s": 1.0, "rough_max_s": 1.0, "rough_distance_m": 2.0},
+    })
+    run_training(config, "normal", 0, tmp_path / "train" / "normal" / "seed0", tmp_path / "ck", progress=False)
+    cfg_path = tmp_path / "config.yaml"
+    cfg_path.write_text(yaml.safe_dump(config))
+    assert main(["--config", str(cfg_path), "--train-dir", str(tmp_path / "train"),
+                 "--out-dir", str(tmp_path / "wc"), "--no-filmstrip"]) == 0
+    table = pd.read_csv(tmp_path / "wc" / "walk_check.csv")
+    assert list(table.terrain) == ["flat", "rough0"]
+    summary = json.loads((tmp_path / "wc" / "summary.json").read_text())
+    # an untrained policy falls at once: the measured verdict says so
+    assert table.fell.iloc[0] and not summary["modes"]["normal"]["flat_pass"] and not summary["all_pass"]
