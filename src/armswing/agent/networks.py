@@ -100,7 +100,7 @@ class Critic(nn.Module):
     ) -> None:
         super().__init__()
         _check_network(network)
-        self.network = network
+        self.network, self.hidden_size = network, hidden_size
         self.fc_state = nn.Linear(obs_dim, hidden_size)
         self.fc_action = nn.Linear(act_dim, hidden_size)
         self.fc = nn.Linear(2 * hidden_size, hidden_size)
@@ -111,8 +111,12 @@ class Critic(nn.Module):
         self.out = nn.Linear(feat, 1)
 
     def forward(self, obs: torch.Tensor, act: torch.Tensor, hidden=None):
-        x = F.relu(torch.cat([self.fc_state(obs), self.fc_action(act)], dim=-1))
-        x = F.relu(self.fc(x))
+        # fc(ReLU(concat(s_feat, a_feat))) written as W[:, :H] ReLU(s_feat) + W[:, H:] ReLU(a_feat) + b:
+        # the same function, but the actor-loss pass (critic frozen) back-propagates only through the
+        # action half, and no concatenated copy is made
+        h, w = self.hidden_size, self.fc.weight
+        x = F.linear(F.relu(self.fc_state(obs)), w[:, :h], self.fc.bias) + F.linear(F.relu(self.fc_action(act)), w[:, h:])
+        x = F.relu(x)
         if self.network == "lstm":
             x, hidden = self.lstm(x, hidden)
         return self.out(x).squeeze(-1), hidden

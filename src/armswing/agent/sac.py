@@ -82,8 +82,11 @@ def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
     """φ̄ ← τ φ + (1 − τ) φ̄ for every parameter, in place   (Eq 3.3)."""
     if not 0.0 < tau <= 1.0:
         raise ValueError(f"tau must be in (0, 1], got {tau}")
-    for p_t, p in zip(target.parameters(), source.parameters(), strict=True):
-        p_t.mul_(1.0 - tau).add_(p, alpha=tau)
+    targets, sources = list(target.parameters()), list(source.parameters())
+    if len(targets) != len(sources):
+        raise ValueError(f"target and source differ in parameter count: {len(targets)} != {len(sources)}")
+    torch._foreach_mul_(targets, 1.0 - tau)  # one fused pass over all tensors, same arithmetic as a loop
+    torch._foreach_add_(targets, sources, alpha=tau)
 
 
 class SACLearner:
@@ -122,61 +125,78 @@ class SACLearner:
         self.target_entropy = target_entropy
         self.log_alpha = torch.tensor(math.log(initial_alpha), device=self.device, requires_grad=True)
         self.actor_opt = self.new_actor_optimizer()
-        self.critic_opt = torch.optim.Adam(critic.parameters(), lr=critic_lr, weight_decay=weight_decay)
-        self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=alpha_lr)
+        self.critic_opt = adam(critic.parameters(), lr=critic_lr, weight_decay=weight_decay)
+        self.alpha_opt = adam([self.log_alpha], lr=alpha_lr)
         self.generator = generator
         # the mlp network needs only s'; the recurrent one runs over the whole sequence for its state
         self._seq_from = 0 if actor.recurrent else 1
 
     def new_actor_optimizer(self) -> torch.optim.Adam:
-        return torch.optim.Adam(self.actor.parameters(), lr=self.actor_lr, weight_decay=self.weight_decay)
+        return adam(self.actor.parameters(), lr=self.actor_lr, weight_decay=self.weight_decay)
 
     @property
     def alpha(self) -> float:
         return float(self.log_alpha.detach().exp())
 
     def update(self, batch: dict[str, torch.Tensor]) -> dict[str, float]:
-        """One gradient step on critics (Eq 3.2), actor (Eq 3.4), α (Eq 3.5), then targets (Eq 3.3)."""
-        batch = {k: v.to(self.device) for k, v in batch.items()}
-        obs_seq, actions, mask = batch["obs_seq"], batch["actions"], batch["mask"]
-        steps = actions.shape[1]
-        alpha = self.log_alpha.exp().detach()
+        """One gradient step on critics (Eq 3.2), actor (Eq 3.4), α (Eq 3.5), then targets (Eq 3.3).
 
-        # one actor pass gives ã at s_0..s_{L-1} (actor loss) and a' at s'_0..s'_{L-1} (target)
-        mean, log_std, _ = self.actor(obs_seq)
-        noise = torch.randn(mean.shape, generator=self.generator, device=self.device)
-        a_pi, logp_pi = squashed_gaussian_sample(mean, log_std, noise)
+        Speed without changing the maths: the target (r, s', a' ~ π(s')) is built under
+        ``no_grad``; for the mlp network the actor runs on s with gradients and on s' without
+        (the s' half never receives a gradient); the actor-loss pass through the critics computes
+        input gradients only (critic parameters frozen); the actor and α losses share one backward
+        (they touch disjoint parameters); Adam is fused; the three returned numbers leave the
+        device in one transfer.
+        """
+        batch = {k: v.to(self.device, non_blocking=True) for k, v in batch.items()}
+        obs_seq, actions, mask = batch["obs_seq"], batch["actions"], batch["mask"]
+        n_batch, n_obs = obs_seq.shape[0], obs_seq.shape[1]
+        steps = actions.shape[1]
+        alpha = self.log_alpha.detach().exp()
+        # one noise draw for all L+1 positions: ã at s_0..s_{L-1} (actor loss), a' at s'_0..s'_{L-1} (target)
+        noise = torch.randn((n_batch, n_obs, self.actor.act_dim), generator=self.generator, device=self.device)
+        if self.actor.recurrent:  # one pass over the whole window (the hidden state needs every step)
+            mean, log_std, _ = self.actor(obs_seq)
+            a_pi, logp_pi = squashed_gaussian_sample(mean, log_std, noise)
+            a_next, logp_next = a_pi.detach(), logp_pi.detach()
+            a_pi, logp_pi = a_pi[:, :steps], logp_pi[:, :steps]
+        else:  # L = 1: s = obs_seq[:, :1], s' = obs_seq[:, 1:]
+            with torch.no_grad():
+                mean, log_std, _ = self.actor(obs_seq[:, 1:].contiguous())
+                a_next, logp_next = squashed_gaussian_sample(mean, log_std, noise[:, 1:])
+            mean, log_std, _ = self.actor(obs_seq[:, :1].contiguous())
+            a_pi, logp_pi = squashed_gaussian_sample(mean, log_std, noise[:, :1])
 
         with torch.no_grad():
             s = self._seq_from
-            nq1, nq2 = self.critic_target(obs_seq[:, s:], a_pi[:, s:])
+            nq1, nq2 = self.critic_target(obs_seq[:, s:].contiguous(), a_next)
             target = soft_target(
                 batch["rewards"], batch["terminated"], nq1[:, -steps:], nq2[:, -steps:],
-                logp_pi[:, -steps:], self.gamma, alpha,
+                logp_next[:, -steps:], self.gamma, alpha,
             )
-        q1, q2 = self.critic(obs_seq[:, :steps], actions)
+        obs = obs_seq[:, :steps].contiguous()  # contiguous (B, T, F): linear layers run as one 2-D matmul
+        q1, q2 = self.critic(obs, actions)
         loss_q = critic_loss(q1, q2, target, mask)
         self.critic_opt.zero_grad(set_to_none=True)
         loss_q.backward()
-        nn.utils.clip_grad_norm_(self.critic.parameters(), self.grad_clip_norm)
+        nn.utils.clip_grad_norm_(self.critic.parameters(), self.grad_clip_norm, foreach=True)
         self.critic_opt.step()
 
         self.critic.requires_grad_(False)
-        q1_pi, q2_pi = self.critic(obs_seq[:, :steps], a_pi[:, :steps])
+        q1_pi, q2_pi = self.critic(obs, a_pi)
         self.critic.requires_grad_(True)
-        loss_pi = actor_loss(logp_pi[:, :steps], q1_pi, q2_pi, alpha, mask)
+        loss_pi = actor_loss(logp_pi, q1_pi, q2_pi, alpha, mask)
+        loss_a = alpha_loss(self.log_alpha, logp_pi, self.target_entropy, mask)  # log π detached inside
         self.actor_opt.zero_grad(set_to_none=True)
-        loss_pi.backward()
-        nn.utils.clip_grad_norm_(self.actor.parameters(), self.grad_clip_norm)
-        self.actor_opt.step()
-
-        loss_a = alpha_loss(self.log_alpha, logp_pi[:, :steps], self.target_entropy, mask)
         self.alpha_opt.zero_grad(set_to_none=True)
-        loss_a.backward()
+        (loss_pi + loss_a).backward()  # disjoint parameters: the same gradients as two backward calls
+        nn.utils.clip_grad_norm_(self.actor.parameters(), self.grad_clip_norm, foreach=True)
+        self.actor_opt.step()
         self.alpha_opt.step()
 
         polyak_update(self.critic_target, self.critic, self.tau)
-        return {"critic_loss": loss_q.item(), "actor_loss": loss_pi.item(), "alpha": self.alpha}
+        out = torch.stack([loss_q.detach(), loss_pi.detach(), self.log_alpha.detach().exp()]).tolist()
+        return dict(zip(("critic_loss", "actor_loss", "alpha"), out, strict=True))
 
     @torch.no_grad()
     def q0(self, obs0: torch.Tensor) -> float:
@@ -223,6 +243,11 @@ class SACLearner:
             return True
         self.generator.manual_seed(reseed_from_state(gen_state))
         return False
+
+
+def adam(params, lr: float, weight_decay: float = 0.0) -> torch.optim.Adam:
+    """Adam with the fused kernel (CPU and CUDA): the same update rule, one pass over all tensors."""
+    return torch.optim.Adam(params, lr=lr, weight_decay=weight_decay, fused=True)
 
 
 def reseed_from_state(gen_state: torch.Tensor) -> int:
