@@ -16,6 +16,7 @@ env:
   torque_limit_nm: 100.0                 # not in paper: MATLAB example saturation ±100 N·m
   setpoint_stiffness_nm_per_rad: 80.0    # not in paper: MATLAB example K
   setpoint_damping_nms_per_rad: 1.0      # not in paper: MATLAB example B
+  setpoint_center: range_mid             # range_mid (MATLAB: a maps onto the joint range) | initial_pose (a = 0 holds the start pose)
   power_penalty: signed                  # signed | absolute; Table 1 range −1000…4000 W implies signed (DEVIATIONS D4)
   duration_reward: 0.025                 # Table 1 / Table 3: r_d = 0.025 per step upright
   duration_reward_weight: 1.0            # Table 2: w_d = 1

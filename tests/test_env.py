@@ -266,3 +266,17 @@ def test_config_env_section_is_exactly_the_constructor_keywords():
     assert {k: config["env"][k] for k in keywords} == defaults  # config.yaml and the env agree on defaults
     env = gym.make("armswing/Walker-v0", arm_mode="normal", terrain="rough", terrain_seed=0, **config["env"])
     assert env.reset(seed=0)[0].shape == (37,)
+
+
+def test_setpoint_center_initial_pose_holds_the_start_pose_at_zero_action():
+    from armswing.sim.model import INITIAL_JOINT_DEG, joint_type
+
+    env = gym.make("armswing/Walker-v0", arm_mode="normal", terrain="flat", setpoint_center="initial_pose")
+    core = env.unwrapped.core
+    expected = [np.radians(INITIAL_JOINT_DEG[joint_type(n)]) for n in env.unwrapped.joint_names]
+    np.testing.assert_allclose(core.action_to_ctrl(np.zeros((1, 8)))[0], expected)
+    mid = gym.make("armswing/Walker-v0", arm_mode="normal", terrain="flat").unwrapped.core
+    lo, hi = mid.index.joint_range_rad.T
+    np.testing.assert_allclose(mid.action_to_ctrl(np.zeros((1, 8)))[0], (lo + hi) / 2)  # MATLAB's mapping
+    with pytest.raises(ValueError, match="setpoint_center"):
+        gym.make("armswing/Walker-v0", arm_mode="normal", setpoint_center="middle")

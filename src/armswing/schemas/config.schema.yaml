@@ -69,6 +69,7 @@ properties:
       torque_limit_nm: {$ref: "#/$defs/pos_number", default: 100.0}
       setpoint_stiffness_nm_per_rad: {$ref: "#/$defs/nonneg_number", default: 80.0}
       setpoint_damping_nms_per_rad: {$ref: "#/$defs/nonneg_number", default: 1.0}
+      setpoint_center: {type: string, enum: [range_mid, initial_pose], default: range_mid}
       power_penalty: {type: string, enum: [signed, absolute], default: signed}
       duration_reward: {type: number, default: 0.025}
       duration_reward_weight: {$ref: "#/$defs/weight", default: 1.0}

@@ -21,6 +21,9 @@ TERMINATION_REASONS = ("", "fell_height", "fell_tilt", "out_of_corridor", "track
 FALL_CODES = (1, 2)
 
 
+SETPOINT_CENTERS = ("range_mid", "initial_pose")
+
+
 @dataclass(frozen=True)
 class EnvParams:
     """Every tunable of the walker (= config.yaml ``env:``); ``WalkerEnv`` documents each field."""
@@ -31,6 +34,7 @@ class EnvParams:
     torque_limit_nm: float = 100.0
     setpoint_stiffness_nm_per_rad: float = 80.0
     setpoint_damping_nms_per_rad: float = 1.0
+    setpoint_center: str = "range_mid"
     power_penalty: str = "signed"
     duration_reward: float = 0.025
     duration_reward_weight: float = 1.0
@@ -70,6 +74,7 @@ class EnvParams:
         """Raise ValueError naming the first bad field."""
         model_mod.check_choice("action_mode", self.action_mode, model_mod.ACTION_MODES)
         model_mod.check_choice("power_penalty", self.power_penalty, reward_mod.POWER_PENALTIES)
+        model_mod.check_choice("setpoint_center", self.setpoint_center, SETPOINT_CENTERS)
         for name in (
             "control_dt_s",
             "physics_dt_s",
@@ -277,6 +282,10 @@ class WalkerCore:
         lo, hi = self.index.joint_range_rad.T
         if params.action_mode == "setpoint":  # a ∈ [−1, 1] ↦ θ0 ∈ [lo, hi]
             self._ctrl_scale, self._ctrl_offset = (hi - lo) / 2.0, (hi + lo) / 2.0
+            if params.setpoint_center == "initial_pose":  # a = 0 holds the start pose; MuJoCo clamps to [lo, hi]
+                self._ctrl_offset = np.array(
+                    [math.radians(model_mod.INITIAL_JOINT_DEG[model_mod.joint_type(n)]) for n in self.joint_names]
+                )
         else:  # a ↦ τ = a · torque_limit
             self._ctrl_scale = np.full(self.act_dim, params.torque_limit_nm)
             self._ctrl_offset = np.zeros(self.act_dim)

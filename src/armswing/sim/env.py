@@ -64,6 +64,9 @@ class WalkerEnv(gym.Env):
     torque_limit_nm: saturation of every joint torque (N·m).
     setpoint_stiffness_nm_per_rad: K of the set-point controller (N·m/rad).
     setpoint_damping_nms_per_rad: B of the set-point controller (N·m·s/rad).
+    setpoint_center: what a = 0 means in set-point mode: "range_mid" (MATLAB's example: a ∈ [−1, 1]
+        maps linearly onto the joint range) or "initial_pose" (θ0 = initial angle + a·half-range,
+        clamped to the range, so the zero action holds the start pose).
     power_penalty: "signed" (Σ τθ̇) or "absolute" (Σ|τθ̇|) power in the reward.
     duration_reward: r_d per upright step (Table 1: 0.025).
     duration_reward_weight, forward_reward_weight, lateral_penalty_weight, vertical_penalty_weight,
@@ -109,6 +112,7 @@ class WalkerEnv(gym.Env):
         torque_limit_nm: float = _P.torque_limit_nm,
         setpoint_stiffness_nm_per_rad: float = _P.setpoint_stiffness_nm_per_rad,
         setpoint_damping_nms_per_rad: float = _P.setpoint_damping_nms_per_rad,
+        setpoint_center: str = _P.setpoint_center,
         power_penalty: str = _P.power_penalty,
         duration_reward: float = _P.duration_reward,
         duration_reward_weight: float = _P.duration_reward_weight,
