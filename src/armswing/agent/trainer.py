@@ -42,11 +42,9 @@ import argparse
 import copy
 import json
 import logging
-import os
 import platform
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -64,6 +62,7 @@ from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat
 from armswing.agent.policy import OBS_EPS, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
+from armswing.io import atomic_write
 
 MODES = ("normal", "anti_normal", "fixed")
 ALGORITHMS = ("es_sac", "sac", "es")
@@ -515,18 +514,6 @@ def _without_device(config: dict) -> dict:
 # ------------------------------------------------------------------------------------ outputs
 
 
-def _atomic_write(path: Path, write: Callable[[Path], None]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _git(*args: str) -> str | None:
     try:
         out = subprocess.run(["git", *args], cwd=Path(__file__).resolve().parent, capture_output=True, text=True,
@@ -630,10 +617,10 @@ def run_training(
         curve = curve_frame(trainer.curve)
         obs_mean, obs_var = trainer.returned_obs_stats
         save_policy(out_dir / "policy.pt", actor, obs_mean, obs_var, mode, seed, config["env"], info)
-        _atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
+        atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
         prov = provenance(config, command or ["run_training", mode, str(seed)])
         prov["returned_policy"] = info
-        _atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
+        atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
         return curve
     finally:
         for h in handlers:
