@@ -43,7 +43,6 @@ import copy
 import json
 import logging
 import platform
-import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -63,6 +62,7 @@ from armswing.agent.policy import OBS_EPS, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
 from armswing.io import atomic_write
+from armswing.provenance import git_state
 
 MODES = ("normal", "anti_normal", "fixed")
 ALGORITHMS = ("es_sac", "sac", "es")
@@ -514,15 +514,6 @@ def _without_device(config: dict) -> dict:
 # ------------------------------------------------------------------------------------ outputs
 
 
-def _git(*args: str) -> str | None:
-    try:
-        out = subprocess.run(["git", *args], cwd=Path(__file__).resolve().parent, capture_output=True, text=True,
-                             timeout=10, check=True)
-        return out.stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return None
-
-
 def provenance(config: dict, command: list[str]) -> dict:
     """git SHA, dirty flag, package versions, the resolved config and the command."""
     versions = {}
@@ -531,9 +522,9 @@ def provenance(config: dict, command: list[str]) -> dict:
             versions[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
             versions[pkg] = None
-    status = _git("status", "--porcelain")
+    git = git_state()
     return {
-        "git_sha": _git("rev-parse", "HEAD"), "git_dirty": None if status is None else bool(status),
+        "git_sha": git["sha"], "git_dirty": git["dirty"],
         "python": platform.python_version(), "packages": versions, "config": config, "command": command,
     }
 

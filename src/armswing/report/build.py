@@ -18,7 +18,6 @@ import json
 import math
 import platform
 import re
-import subprocess
 import sys
 from importlib import metadata as importlib_metadata
 from pathlib import Path
@@ -28,6 +27,7 @@ import jinja2
 import yaml
 
 from armswing.io import atomic_write
+from armswing.provenance import git_state
 
 MODES = ("normal", "anti_normal", "fixed")
 MODE_LABEL = {"normal": "Normal", "anti_normal": "Anti-normal", "fixed": "Fixed arms"}
@@ -268,14 +268,10 @@ def read_benchmarks(bench_dir: Path | None) -> list[dict[str, str]]:
     return rows
 
 
-def git_info(start: Path) -> dict[str, str]:
-    def run(*args):
-        try:
-            return subprocess.run(["git", *args], cwd=start, capture_output=True, text=True, timeout=10).stdout.strip()
-        except (OSError, subprocess.SubprocessError):
-            return ""
-    sha = run("rev-parse", "HEAD")
-    return {"sha": sha or "unknown", "dirty": "yes" if run("status", "--porcelain", "--untracked-files=no") else "no"}
+def git_info() -> dict[str, str]:
+    """The code's git state for the report header (SHA, dirty yes/no/unknown)."""
+    git = git_state()
+    return {"sha": git["sha"] or "unknown", "dirty": {True: "yes", False: "no", None: "unknown"}[git["dirty"]]}
 
 
 def package_versions() -> dict[str, str]:
@@ -317,7 +313,7 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "energy": energy_rows(numbers, reported), "beyond": beyond_rows(numbers), "tests": test_rows(numbers),
         "collins": collins_rows(numbers), "collins_caveat": _get(reported, "collins_2009", "caveat", default=""),
         "metric_headers": [METRIC_LABEL[m] for m in TABLE_METRICS], "figures": figures,
-        "config_yaml": yaml.safe_dump(config, sort_keys=False), "git": git_info(Path.cwd()),
+        "config_yaml": yaml.safe_dump(config, sort_keys=False), "git": git_info(),
         "versions": package_versions(), "benchmarks": read_benchmarks(bench_dir), "deviations_html": dev_html,
         "options": numbers.get("options", {}), "final_window_fraction": numbers.get("final_window_fraction"),
         "reward_column": numbers.get("reward_column"),
