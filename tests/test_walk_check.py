@@ -80,3 +80,19 @@ def test_cli_on_a_trained_policy(tmp_path):
     summary = json.loads((tmp_path / "wc" / "summary.json").read_text())
     # an untrained policy falls at once: the measured verdict says so
     assert table.fell.iloc[0] and not summary["modes"]["normal"]["flat_pass"] and not summary["all_pass"]
+
+
+def test_filmstrip_renders_saved_states(tmp_path):
+    import gymnasium as gym
+
+    from armswing.analysis.walk_check import render_filmstrip
+
+    env = gym.make("armswing/Walker-v0", arm_mode="fixed", terrain="flat")
+    env.reset(seed=0)
+    states = []
+    for _ in range(12):  # a short rollout that ends before the default 2 s start of the strip
+        env.step(np.zeros(6, dtype=np.float32))
+        states.append(env.unwrapped.data.qpos.copy())
+    out = tmp_path / "filmstrip_fixed.png"
+    render_filmstrip(np.array(states), "fixed", {}, out, every_s=0.05, n_frames=3)
+    assert out.stat().st_size > 1000 and out.read_bytes()[:4] == b"\x89PNG"

@@ -37,9 +37,10 @@ def main(argv: list[str] | None = None) -> int:
     kwargs = json.loads(args.env_kwargs)
     env = WalkerEnv(arm_mode=args.mode, terrain="flat", render_mode="rgb_array", **kwargs)
     env.reset(seed=0)
-    dt = env.control_dt_s
-    start = min(int(args.start_s / dt), max(len(qpos) - 1, 0))
+    dt = env.dt
     stride = max(1, int(round(args.every_s / dt)))
+    # start at --start-s, or earlier when the rollout is too short to fill the strip (e.g. it fell)
+    start = max(0, min(int(args.start_s / dt), len(qpos) - 1 - stride * (args.frames - 1)))
     idx = list(range(start, len(qpos), stride))[: args.frames] or [len(qpos) - 1]
     frames = []
     for i in idx:
