@@ -33,15 +33,12 @@ from torch.nn import functional as F
 
 from armswing.agent.networks import (
     Actor,
-    PopulationActor,
     TwinCritic,
-    get_flat_params,
     squashed_gaussian_sample,
 )
 from armswing.agent.policy import normalize_obs
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, actor_loss, alpha_loss, critic_loss, polyak_update, soft_target
-from armswing.agent.trainer import reset_env, rollout
 from armswing.config import load_config
 
 OBS, ACT, HID, BATCH = 37, 8, 256, 256
@@ -53,24 +50,10 @@ TARGETS = {"rollout": 0.75, "mlp": 2.0, "lstm": 3.0}
 
 def rollout_ratio(config: dict, n: int = 24, steps: int = 200) -> tuple[float, float]:
     """(population control steps/s with 24 mlp actors, physics-only steps/s with zero actions)."""
-    from armswing.sim.batch import BatchWalker
+    from agent_speed import population_rate  # bench/ is on sys.path when this script runs
 
-    env = BatchWalker(n, arm_mode="normal", max_episode_steps=steps, seed=0, **config["env"])
     torch.manual_seed(0)
-    actor = Actor(env.obs_dim, env.act_dim, HID, HID, "mlp")
-    pop = PopulationActor(actor, get_flat_params(actor).repeat(n, 1) + 0.01 * torch.randn(n, 1))
-    stochastic = np.eye(1, n, dtype=bool)[0]
-    mean, var = np.zeros(env.obs_dim, np.float32), np.ones(env.obs_dim, np.float32)
-    t0 = time.perf_counter()
-    roll = rollout(env, 0, steps, env.act_dim, pop, mean, var, stochastic, torch.Generator().manual_seed(0))
-    t_actor = time.perf_counter() - t0
-    n_steps = roll.obs.shape[0]
-    reset_env(env, 0)
-    zero = np.zeros((n, env.act_dim), np.float32)
-    t0 = time.perf_counter()
-    for _ in range(n_steps):
-        env.step(zero)
-    return n_steps / t_actor, n_steps / (time.perf_counter() - t0)
+    return population_rate(config, "mlp", n, steps)
 
 
 # ------------------------------------------------------------------ 2. mlp SAC against SB3
