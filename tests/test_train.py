@@ -78,14 +78,16 @@ class Killed(RuntimeError):
     pass
 
 
+def kill_after_second(row):
+    """on_generation callback: a kill right after generation 1 (the second) finishes."""
+    if row["generation"] == 1:
+        raise Killed
+
+
 @pytest.mark.parametrize("network", ["mlp", "lstm"])
 def test_resume_after_kill_equals_uninterrupted(tmp_path, network):
     config = tiny_config(network=network, generations=4)
     full = train(tmp_path, "full", config)
-
-    def kill_after_second(row):
-        if row["generation"] == 1:
-            raise Killed
 
     with pytest.raises(Killed):
         train(tmp_path, "resumed", config, on_generation=kill_after_second)
@@ -200,10 +202,6 @@ def test_resume_with_another_device_setting_is_accepted(tmp_path, monkeypatch):
     config = tiny_config(generations=4)
     full = train(tmp_path, "full", config)
 
-    def kill_after_second(row):
-        if row["generation"] == 1:
-            raise Killed
-
     with pytest.raises(Killed):
         train(tmp_path, "resumed", config, on_generation=kill_after_second)
     auto = copy.deepcopy(config)
@@ -233,10 +231,6 @@ def test_two_generations_on_cuda(tmp_path, network):
 @pytest.mark.skipif(not CUDA, reason="needs a CUDA GPU: torch.cuda.is_available() is False on this machine")
 def test_a_cuda_checkpoint_resumes_on_cpu(tmp_path):
     config = cuda_config("lstm", 3)
-
-    def kill_after_second(row):
-        if row["generation"] == 1:
-            raise Killed
 
     with pytest.raises(Killed):
         train(tmp_path, "run", config, on_generation=kill_after_second)
