@@ -48,3 +48,38 @@ def test_trainer_applies_assist_and_keeps_assisted_candidates_out_of_the_hall_of
     # generation 0: 800, 1: 400, then unassisted; the hall of fame fills only from generation 2
     assert [d for d, _ in seen] == [800.0, 400.0, 0.0, 0.0]
     assert [h for _, h in seen][:2] == [0, 0] and seen[-1][1] > 0
+
+
+def test_exponential_assist_schedule_by_hand():
+    # 1000 → 1 over 70 % of 10 generations: 1000·(1/1000)^(g/7), then off
+    values = [assist_damping_at(g, 10, 1000.0, 0.7, "exponential", 1.0) for g in range(10)]
+    expected = [1000.0 * 10 ** (-3 * g / 7) for g in range(7)] + [0.0, 0.0, 0.0]
+    np.testing.assert_allclose(values, expected, rtol=1e-12, atol=0)
+    assert values[3] == pytest.approx(1000 * 10 ** (-9 / 7))  # ≈ 51.8: each decade gets 7/3 generations
+    with pytest.raises(ValueError, match="train.assist_schedule"):
+        assist_damping_at(0, 10, 1000.0, 0.7, "cosine")
+
+
+def test_walk_probe_and_env_step_budget(tmp_path):
+    """The walk probe runs walk-check's flat rollout on the best member; max_env_steps stops training."""
+    import json
+
+    from armswing.agent.trainer import run_training
+    from armswing.config import validate_config
+
+    config = validate_config({
+        "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
+                  "replay_size": 5000},
+        "es": {"population_size": 4, "train_epochs": 1},
+        "train": {"generations": 50, "max_episode_steps": 10, "walk_probe_every": 2, "max_env_steps": 150},
+        "walk_check": {"flat_horizon_s": 0.5},
+    })
+    curve = run_training(config, "normal", 0, tmp_path / "out", tmp_path / "ck", progress=False)
+    # 32 warm-start steps + at most 4 × 10 per generation: the budget of 150 ends it after 3–30 generations
+    assert 3 <= len(curve) < 50 and curve["env_steps"].iloc[-1] >= 150 > curve["env_steps"].iloc[-2]
+    probed = curve[curve["generation"] % 2 == 1]
+    assert probed["probe_vy_mps"].notna().all() and curve[curve["generation"] % 2 == 0]["probe_walks"].isna().all()
+    # an untrained 0.5 s rollout cannot meet the 1 m/s criterion, so no time-to-walk is recorded
+    assert (probed["probe_walks"] == 0.0).all() and (probed["probe_distance_m"].abs() < 1.0).all()
+    assert json.loads((tmp_path / "out" / "provenance.json").read_text())["time_to_walk"] is None
+    assert (curve["assist_damping"] == 0.0).all()

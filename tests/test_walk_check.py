@@ -80,6 +80,19 @@ def test_cli_on_a_trained_policy(tmp_path):
     summary = json.loads((tmp_path / "wc" / "summary.json").read_text())
     # an untrained policy falls at once: the measured verdict says so
     assert table.fell.iloc[0] and not summary["modes"]["normal"]["flat_pass"] and not summary["all_pass"]
+    assert summary["time_to_walk"] == {"normal": {"0": None}}  # the trainer's probe never passed
+
+
+def test_time_to_walk_reads_provenance(tmp_path):
+    from armswing.analysis.walk_check import time_to_walk
+
+    run = tmp_path / "normal" / "seed3"
+    run.mkdir(parents=True)
+    (run / "provenance.json").write_text(json.dumps({"time_to_walk": {"generation": 41, "wall_s": 612.5,
+                                                                      "env_steps": 9000, "vy_mps": 1.2}}))
+    got = time_to_walk(tmp_path, ["normal", "fixed"], [3])
+    assert got == {"normal": {"3": {"generation": 41, "wall_s": 612.5, "env_steps": 9000, "vy_mps": 1.2}},
+                   "fixed": {"3": None}}
 
 
 def test_filmstrip_renders_saved_states(tmp_path):

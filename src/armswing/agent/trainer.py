@@ -58,7 +58,7 @@ from armswing.agent import es
 from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
 from armswing.agent.device import resolve_device, to_cpu
 from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat_params, set_flat_params
-from armswing.agent.policy import OBS_EPS, normalize_obs, save_policy
+from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
 from armswing.io import atomic_write
@@ -67,10 +67,12 @@ from armswing.provenance import git_state
 MODES = ("normal", "anti_normal", "fixed")
 ALGORITHMS = ("es_sac", "sac", "es")
 UPDATE_SCHEMES = ("matlab", "cem_rl")
+ASSIST_SCHEDULES = ("linear", "exponential")
 HALL_OF_FAME_SIZE = 3
 CURVE_COLUMNS = (
     "generation", "env_steps", "wall_s", "pop_return_mean", "pop_return_max", "elite_return_mean",
     "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
+    "assist_damping", "probe_vy_mps", "probe_distance_m", "probe_walks",
 )
 STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch")
 
@@ -192,17 +194,26 @@ def _seed_int(seq: np.random.SeedSequence) -> int:
     return int(seq.generate_state(1, np.uint64)[0] % (2**63 - 1))
 
 
-def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float) -> float:
-    """Assist curriculum: ``init`` at generation 0, linear decay to 0 at ``anneal_fraction·generations``.
+def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float,
+                      schedule: str = "linear", final: float = 1.0) -> float:
+    """Assist curriculum: ``init`` at generation 0, decaying to 0 at ``anneal_fraction·generations``.
 
-    The torso-to-world damping (MATLAB's balance assist) lets early policies stay upright long enough
-    to discover stepping; it is gone for the last ``1 − anneal_fraction`` of training and never used
-    in evaluation (paper/DEVIATIONS.md, D-walk-1).
+    ``linear`` decays in a straight line to 0. ``exponential`` decays geometrically from ``init`` to
+    ``final`` over the same span (so every decade of damping gets the same number of generations),
+    then drops to 0. The torso-to-world damping (MATLAB's balance assist) lets early policies stay
+    upright long enough to discover stepping; it is gone for the last ``1 − anneal_fraction`` of
+    training and never used in evaluation (paper/DEVIATIONS.md, D-walk-1).
     """
+    if schedule not in ASSIST_SCHEDULES:
+        raise ValueError(f"train.assist_schedule must be one of {ASSIST_SCHEDULES}, got {schedule!r}")
     if init <= 0:
         return 0.0
     end = anneal_fraction * generations
-    return float(init * max(0.0, 1.0 - generation / end)) if end > 0 else 0.0
+    if end <= 0 or generation >= end:
+        return 0.0
+    if schedule == "linear":
+        return float(init * (1.0 - generation / end))
+    return float(init * (min(final, init) / init) ** (generation / end))
 
 
 class Trainer:
@@ -268,6 +279,7 @@ class Trainer:
         self.curve: list[dict] = []
         self.hall_of_fame: list[dict] = []
         self.warm_started = False
+        self.time_to_walk: dict | None = None  # first generation whose walk probe met the flat criterion
 
     def _new_actor(self) -> Actor:
         """A fresh actor on the CPU (the trainer moves its own SAC actor to ``train.device``)."""
@@ -335,7 +347,8 @@ class Trainer:
     def assist(self, generation: int) -> float:
         t = self.train_cfg
         return assist_damping_at(generation, self.generations, t.get("assist_damping_init", 0.0),
-                                 t.get("assist_anneal_fraction", 0.7))
+                                 t.get("assist_anneal_fraction", 0.7), t.get("assist_schedule", "linear"),
+                                 t.get("assist_damping_final", 1.0))
 
     def _apply_assist(self, generation: int) -> float:
         """Set this generation's torso-to-world damping on the population's model (base + assist)."""
@@ -346,6 +359,25 @@ class Trainer:
 
             set_torso_world_damping(model, self.config["env"].get("torso_world_damping", 0.0) + assist)
         return assist
+
+    def walk_probe(self, params: np.ndarray, obs_mean, obs_var) -> dict:
+        """Issue 4's flat criterion on one parameter vector: a deterministic, unassisted rollout of
+        ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does)."""
+        from armswing.analysis.walk_check import flat_passes, rollout_policy
+
+        with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
+            actor = self._new_actor()
+        set_flat_params(actor, torch.from_numpy(params))
+        crit = self.config["walk_check"]
+        r, _ = rollout_policy(Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode}), self.mode, 0, "flat", 0,
+                              self.config["env"], crit["flat_horizon_s"])
+        return {"probe_vy_mps": r.mean_vy_mps, "probe_distance_m": r.distance_m,
+                "probe_walks": float(flat_passes(r, crit))}
+
+    def budget_spent(self) -> bool:
+        """True once ``train.max_env_steps`` (0 = no limit) environment steps have been collected."""
+        cap = self.train_cfg.get("max_env_steps", 0)
+        return bool(cap) and self.env_steps >= cap
 
     def run_generation(self) -> dict:
         g = self.next_generation
@@ -401,14 +433,23 @@ class Trainer:
         def mean_of(key):
             return float(np.mean([u[key] for u in updates])) if updates else float("nan")
 
+        probe = {"probe_vy_mps": float("nan"), "probe_distance_m": float("nan"), "probe_walks": float("nan")}
+        every = self.train_cfg.get("walk_probe_every", 0)
+        if every and (g + 1) % every == 0 and assist == 0.0:  # the generation's best member, unassisted
+            probe = self.walk_probe(params[int(np.argmax(fitness))], obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0
+        if probe["probe_walks"] == 1.0 and self.time_to_walk is None:
+            self.time_to_walk = {"generation": g, "wall_s": self.wall_s, "env_steps": self.env_steps,
+                                 "vy_mps": probe["probe_vy_mps"]}
+            log.info(f"walks: generation {g + 1}'s best member met the flat criterion after {self.wall_s:.0f} s "
+                     f"({self.env_steps} env steps, V_y {probe['probe_vy_mps']:.2f} m/s)")
         row = {
             "generation": g, "env_steps": self.env_steps, "wall_s": self.wall_s,
             "pop_return_mean": float(fitness.mean()), "pop_return_max": float(fitness.max()),
             "elite_return_mean": float(fitness[elite_idx].mean()), "sac_return": sac_return, "q0": q0,
             "alpha": self.learner.alpha if self.learner is not None else float("nan"),
             "critic_loss": mean_of("critic_loss"), "actor_loss": mean_of("actor_loss"), "sigma": sigma,
-            "mean_episode_steps": float(roll.lengths.mean()),
+            "mean_episode_steps": float(roll.lengths.mean()), "assist_damping": float(assist), **probe,
         }
         self.curve.append(row)
         self.next_generation = g + 1
@@ -465,7 +506,7 @@ class Trainer:
             "config": self.config, "mode": self.mode, "seed": self.seed,
             "next_generation": self.next_generation, "env_steps": self.env_steps, "wall_s": self.wall_s,
             "curve": copy.deepcopy(self.curve), "hall_of_fame": copy.deepcopy(self.hall_of_fame),
-            "warm_started": self.warm_started,
+            "warm_started": self.warm_started, "time_to_walk": copy.deepcopy(self.time_to_walk),
             "actor": self.actor.state_dict(),
             "learner": self.learner.state_dict() if self.learner is not None else None,
             "es": {"scale": self.scale.copy()},
@@ -486,6 +527,7 @@ class Trainer:
         self.next_generation, self.env_steps, self.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
         self.curve, self.hall_of_fame = copy.deepcopy(state["curve"]), copy.deepcopy(state["hall_of_fame"])
         self.warm_started = state["warm_started"]
+        self.time_to_walk = copy.deepcopy(state.get("time_to_walk"))
         self.actor.load_state_dict(state["actor"])
         if self.learner is not None:
             self.learner.load_state_dict(state["learner"])
@@ -594,10 +636,11 @@ def run_training(
             trainer.warm_start()
         every, total = config["train"]["checkpoint_every"], trainer.generations
         t_session, done_session = time.perf_counter(), 0
-        while trainer.next_generation < total:
+        while trainer.next_generation < total and not trainer.budget_spent():
             row = trainer.run_generation()
             done_session += 1
-            if trainer.next_generation % every == 0 or trainer.next_generation == total:
+            if (trainer.next_generation % every == 0 or trainer.next_generation == total
+                    or trainer.budget_spent()):
                 save_checkpoint(checkpoint_dir, trainer.state_dict())
             log.info(_progress_line(row, total, time.perf_counter() - t_session, done_session))
             if on_generation is not None:
@@ -611,6 +654,10 @@ def run_training(
         atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
         prov = provenance(config, command or ["run_training", mode, str(seed)])
         prov["returned_policy"] = info
+        prov["time_to_walk"] = trainer.time_to_walk
+        if trainer.budget_spent() and trainer.next_generation < total:
+            log.info(f"stopped at generation {trainer.next_generation}: train.max_env_steps "
+                     f"({config['train']['max_env_steps']}) reached")
         atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
         return curve
     finally:

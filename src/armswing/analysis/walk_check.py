@@ -10,6 +10,9 @@ deterministically (mean action) and prints, per mode and seed:
   the arms do what the mode asks (Eq 3.7's sign convention: forward-positive hip = −θ_hip);
 - rough terrain, for each terrain seed: did the policy cover ``rough_distance_m`` (20 m) without a
   fall?
+- the time-to-walk of each run: the wall time until the trainer's walk probe (the same flat
+  criterion, on each ``train.walk_probe_every``-th generation's best member) first passed, read from
+  ``provenance.json``.
 
 It writes ``walk_check.csv`` (one row per policy × terrain), ``summary.json`` (the criteria of
 issue 4, each with its measured value and pass/fail) and side-view gait filmstrips
@@ -184,6 +187,18 @@ def summarise(rows: list[Rollout], modes: list[str], crit: dict) -> dict:
     return out
 
 
+def time_to_walk(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
+    """Per mode and seed, the trainer's first walk-probe pass (``provenance.json`` ``time_to_walk``:
+    generation, wall_s, env_steps) or None when no probe passed or the run predates the probe."""
+    out: dict = {}
+    for mode in modes:
+        out[mode] = {}
+        for seed in seeds:
+            prov = train_dir / mode / f"seed{seed}" / "provenance.json"
+            out[mode][str(seed)] = json.loads(prov.read_text()).get("time_to_walk") if prov.is_file() else None
+    return out
+
+
 def render_filmstrip(states: np.ndarray, mode: str, env_kwargs: dict, out_png: Path, every_s: float = 0.15,
                      n_frames: int = 8) -> None:
     """Render a side-view filmstrip from saved qpos states in a child process."""
@@ -231,6 +246,12 @@ def main(argv: list[str] | None = None) -> int:
                   f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
                   f"flat_pass={flat_passes(r, crit)}", flush=True)
     summary = summarise(rows, config["modes"], crit)
+    summary["time_to_walk"] = time_to_walk(args.train_dir, config["modes"], config["seeds"])
+    for mode, runs in summary["time_to_walk"].items():
+        for seed, t in runs.items():
+            print(f"time-to-walk {mode} seed {seed}: "
+                  + (f"{t['wall_s'] / 60:.1f} min (generation {t['generation'] + 1}, {t['env_steps']} env steps)"
+                     if t else "never (no walk probe met the flat criterion)"))
     args.out_dir.mkdir(parents=True, exist_ok=True)
     df = pd.DataFrame([asdict(r) for r in rows])
     df.to_csv(args.out_dir / "walk_check.csv", index=False)

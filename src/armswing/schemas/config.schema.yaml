@@ -150,8 +150,18 @@ properties:
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
+      max_env_steps:
+        description: "stop training once this many environment steps are collected (0 = only train.generations limits it); the ablation's equal budget"
+        type: integer
+        minimum: 0
+        default: 0
+      walk_probe_every:
+        description: "every this many generations, roll the generation's best member out with walk-check's flat criterion (unassisted); the first pass is the time-to-walk. 0 = off"
+        type: integer
+        minimum: 0
+        default: 10
       assist_damping_init:
-        description: "torso-to-world damping (N·s/m, N·m·s/rad) added at generation 0 and annealed linearly to 0; 0 = no assist"
+        description: "torso-to-world damping (N·s/m, N·m·s/rad) added at generation 0 and annealed to 0 (train.assist_schedule); 0 = no assist"
         $ref: "#/$defs/nonneg_number"
         default: 0.0
       assist_anneal_fraction:
@@ -160,6 +170,15 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.7
+      assist_schedule:
+        description: "how the assist decays: linear to 0, or exponential from assist_damping_init to assist_damping_final and then 0"
+        enum: [linear, exponential]
+        default: linear
+      assist_damping_final:
+        description: "exponential schedule only: the damping reached at the end of the anneal, just before the assist is switched off"
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string
