@@ -83,3 +83,11 @@ def test_walk_probe_and_env_step_budget(tmp_path):
     assert (probed["probe_walks"] == 0.0).all() and (probed["probe_distance_m"].abs() < 1.0).all()
     assert json.loads((tmp_path / "out" / "provenance.json").read_text())["time_to_walk"] is None
     assert (curve["assist_damping"] == 0.0).all()
+
+
+def test_assist_on_rotations_only_leaves_z_at_the_base_value():
+    model = load_model("normal", "flat")
+    set_torso_world_damping(model, 300.0, z_damping=0.0)
+    np.testing.assert_array_equal(model.dof_damping[2:6], [0.0, 300.0, 300.0, 300.0])
+    with pytest.raises(ValueError, match="z_damping"):
+        set_torso_world_damping(model, 1.0, z_damping=-2.0)

@@ -357,7 +357,9 @@ class Trainer:
         if model is not None and self.train_cfg.get("assist_damping_init", 0.0) > 0:
             from armswing.sim.model import set_torso_world_damping
 
-            set_torso_world_damping(model, self.config["env"].get("torso_world_damping", 0.0) + assist)
+            base = self.config["env"].get("torso_world_damping", 0.0)
+            damp_z = self.train_cfg.get("assist_dofs", "z_rotations") == "z_rotations"
+            set_torso_world_damping(model, base + assist, base + assist if damp_z else base)
         return assist
 
     def walk_probe(self, params: np.ndarray, obs_mean, obs_var) -> dict:

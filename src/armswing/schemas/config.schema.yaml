@@ -170,6 +170,10 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.7
+      assist_dofs:
+        description: "which torso DoFs the assist damps: z_rotations (MATLAB: vertical and the three rotations) or rotations (balance only; the legs carry the weight)"
+        enum: [z_rotations, rotations]
+        default: z_rotations
       assist_schedule:
         description: "how the assist decays: linear to 0, or exponential from assist_damping_init to assist_damping_final and then 0"
         enum: [linear, exponential]

@@ -366,15 +366,19 @@ def load_model(
     return model
 
 
-def set_torso_world_damping(model: mujoco.MjModel, damping: float) -> None:
+def set_torso_world_damping(model: mujoco.MjModel, damping: float, z_damping: float | None = None) -> None:
     """Damp the torso to the world in z and the three rotations (N·s/m, N·m·s/rad); 0 = off.
 
     MATLAB's humanoid example damps the torso this way as a balance assist; the trainer can anneal it
     to zero over training (``train.assist_damping_init``, an assist curriculum as in Yu, Turk & Liu 2018).
+    ``z_damping`` (default: ``damping``) sets the vertical DoF separately.
     """
-    if not damping >= 0:
-        raise ValueError(f"torso_world_damping must be >= 0, got {damping!r}")
-    model.dof_damping[2:6] = damping  # free joint DoFs: x, y, z (world), then 3 rotations
+    z = damping if z_damping is None else z_damping
+    for name, value in (("torso_world_damping", damping), ("z_damping", z)):
+        if not value >= 0:
+            raise ValueError(f"{name} must be >= 0, got {value!r}")
+    model.dof_damping[2] = z  # free joint DoFs: x, y, z (world), then 3 rotations
+    model.dof_damping[3:6] = damping
 
 
 def asset_path() -> str:
