@@ -107,6 +107,12 @@ stats:
   pairwise_correction: holm              # holm | bonferroni | none
   alpha: 0.05
 
+ablation:                                # issue 4: ES-SAC vs its halves at one env-step budget (`snakemake ablation`); not in paper
+  mode: normal
+  algorithms: [es_sac, sac, es]
+  seeds: [0, 1, 2]
+  env_steps: 1000000                     # per run; ≈ a default-config training run's collection
+
 walk_check:                              # issue 4's criteria for "it walks" (armswing walk-check); not in paper
   flat_horizon_s: 20.0                   # 800 control steps on flat ground without a fall
   rough_distance_m: 20.0                 # distance to cover on each rough terrain seed

@@ -18,6 +18,7 @@ STAGES: dict[str, tuple[str, str]] = {
     "figures": ("armswing.figures.paper_figures", "Figures 3 and 4 (PNG and PDF)"),
     "report": ("armswing.report.build", "the HTML report beside the paper's numbers"),
     "walk-check": ("armswing.analysis.walk_check", "does each returned policy walk? (measured rollouts)"),
+    "ablation": ("armswing.analysis.ablation", "ES-SAC vs plain SAC and plain ES at one env-step budget (figure, table)"),
     "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),
     "validate-config": ("armswing.config", "validate a config file against the schema"),
 }

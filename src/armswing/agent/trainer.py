@@ -676,10 +676,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", required=True, type=Path, help="folder for policy.pt, learning_curve.parquet, provenance.json")
     parser.add_argument("--checkpoint-dir", type=Path, default=None)
     parser.add_argument("--log", type=Path, default=None)
+    parser.add_argument("--algorithm", choices=ALGORITHMS, default=None,
+                        help="override agent.algorithm (the ablation runs; default: the config's)")
+    parser.add_argument("--max-env-steps", type=int, default=None,
+                        help="override train.max_env_steps (the ablation's equal env-step budget)")
     args = parser.parse_args(argv)
-    from armswing.config import load_config
+    from armswing.config import load_config, validate_config
 
     config = load_config(args.config)
+    if args.algorithm is not None or args.max_env_steps is not None:
+        config = copy.deepcopy(config)
+        if args.algorithm is not None:
+            config["agent"]["algorithm"] = args.algorithm
+        if args.max_env_steps is not None:
+            config["train"]["max_env_steps"] = args.max_env_steps
+        config = validate_config(config)
     command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
     run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
                  command=command)

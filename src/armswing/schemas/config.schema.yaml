@@ -220,6 +220,30 @@ properties:
       pairwise_correction: {type: string, enum: [holm, bonferroni, none], default: holm}
       alpha: {$ref: "#/$defs/probability", default: 0.05}
 
+  ablation:
+    description: "ES-SAC against plain SAC and plain ES at one env-step budget (issue 4; snakemake ablation); not in paper"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      mode: {enum: [normal, anti_normal, fixed], default: normal}
+      algorithms:
+        type: array
+        items: {enum: [es_sac, sac, es]}
+        minItems: 1
+        uniqueItems: true
+        default: [es_sac, sac, es]
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: [0, 1, 2]
+      env_steps:
+        description: "environment steps each run may collect (train.max_env_steps for these runs)"
+        type: integer
+        minimum: 1
+        default: 1000000
   walk_check:
     description: "issue 4's walking criteria, measured by armswing walk-check from deterministic rollouts"
     type: object
