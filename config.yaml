@@ -86,6 +86,7 @@ train:
   walk_probe_every: 10                   # not in paper: walk-check's flat criterion on each 10th generation's best member → time-to-walk
   assist_damping_init: 0.0               # not in paper: torso-to-world damping at generation 0, annealed to 0 (assist curriculum, DEVIATIONS D-walk)
   assist_anneal_fraction: 0.7            # not in paper: fraction of the generations over which the assist decays to 0
+  assist_hold_fraction: 0.0              # not in paper: fraction of the generations at full assist before the decay starts
   assist_dofs: z_rotations               # z_rotations (MATLAB's assist) | rotations (balance only); not in paper
   assist_schedule: linear                # linear | exponential (init → assist_damping_final, then 0); not in paper
   assist_damping_final: 1.0              # not in paper: exponential schedule's last value before the assist is switched off

@@ -42,8 +42,11 @@ def main() -> None:
     p.add_argument("--assist", choices=["constant", "linear", "adaptive"], default="constant",
                    help="how the env's torso_world_damping evolves: constant; linear decay to 0 over "
                         "--anneal-fraction of the time; adaptive ×0.8 whenever the centre survives the "
-                        "episode and covers ≥ 0.8 m/s × episode time")
+                        "episode and covers ≥ 0.8 m/s × episode time (--factor, --floor)")
     p.add_argument("--anneal-fraction", type=float, default=0.7)
+    p.add_argument("--factor", type=float, default=0.8, help="adaptive: damping multiplier per success")
+    p.add_argument("--floor", type=float, default=20.0, help="adaptive: below this the assist switches off")
+    p.add_argument("--rotations-only", action="store_true", help="assist the torso rotations, not z")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--save", default=None, help="npz path for the final centre policy")
     args = p.parse_args()
@@ -66,7 +69,7 @@ def main() -> None:
     while time.time() - t0 < args.minutes * 60:
         if args.assist == "linear":
             damping = d0 * max(0.0, 1 - (time.time() - t0) / (args.anneal_fraction * args.minutes * 60))
-        set_torso_world_damping(env.model, damping)
+        set_torso_world_damping(env.model, damping, 0.0 if args.rotations_only else damping)
         eps = rng.standard_normal((n, theta.size))
         params = np.concatenate([theta + args.sigma * eps, theta - args.sigma * eps])
         obs, ret, alive, seen = env.reset(), np.zeros(2 * n), np.ones(2 * n, bool), []
@@ -97,7 +100,7 @@ def main() -> None:
                 if term[0] or trunc[0]:
                     break
             if args.assist == "adaptive" and length >= args.steps and y >= 0.8 * args.steps * env.dt:
-                damping = damping * 0.8 if damping > 20 else 0.0
+                damping = damping * args.factor if damping > args.floor else 0.0
             print(f"iter {it} t={time.time() - t0:.0f}s env_steps={total} pop_return mean={ret.mean():.1f} "
                   f"max={ret.max():.1f} | damping={damping:.0f} centre return={rc:.1f} steps={length} "
                   f"y={y:.2f} m", flush=True)

@@ -91,3 +91,12 @@ def test_assist_on_rotations_only_leaves_z_at_the_base_value():
     np.testing.assert_array_equal(model.dof_damping[2:6], [0.0, 300.0, 300.0, 300.0])
     with pytest.raises(ValueError, match="z_damping"):
         set_torso_world_damping(model, 1.0, z_damping=-2.0)
+
+
+def test_assist_hold_then_decay_by_hand():
+    # hold 1000 for 20 % of 10 generations, then linear to 0 at 70 %: generations 0–2 held, 7+ off
+    values = [assist_damping_at(g, 10, 1000.0, 0.7, "linear", 1.0, 0.2) for g in range(10)]
+    expected = [1000.0, 1000.0, 1000.0, 800.0, 600.0, 400.0, 200.0, 0.0, 0.0, 0.0]
+    np.testing.assert_allclose(values, expected, rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match="assist_hold_fraction"):
+        assist_damping_at(0, 10, 1000.0, 0.7, "linear", 1.0, 0.7)

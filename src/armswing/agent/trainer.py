@@ -195,8 +195,9 @@ def _seed_int(seq: np.random.SeedSequence) -> int:
 
 
 def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float,
-                      schedule: str = "linear", final: float = 1.0) -> float:
-    """Assist curriculum: ``init`` at generation 0, decaying to 0 at ``anneal_fraction·generations``.
+                      schedule: str = "linear", final: float = 1.0, hold_fraction: float = 0.0) -> float:
+    """Assist curriculum: ``init`` until ``hold_fraction·generations``, then decaying to 0 at
+    ``anneal_fraction·generations``.
 
     ``linear`` decays in a straight line to 0. ``exponential`` decays geometrically from ``init`` to
     ``final`` over the same span (so every decade of damping gets the same number of generations),
@@ -206,14 +207,20 @@ def assist_damping_at(generation: int, generations: int, init: float, anneal_fra
     """
     if schedule not in ASSIST_SCHEDULES:
         raise ValueError(f"train.assist_schedule must be one of {ASSIST_SCHEDULES}, got {schedule!r}")
+    if not 0.0 <= hold_fraction < anneal_fraction:
+        raise ValueError(f"train.assist_hold_fraction must be in [0, train.assist_anneal_fraction), "
+                         f"got {hold_fraction!r}")
     if init <= 0:
         return 0.0
-    end = anneal_fraction * generations
+    start, end = hold_fraction * generations, anneal_fraction * generations
     if end <= 0 or generation >= end:
         return 0.0
+    if generation <= start:
+        return float(init)
+    progress = (generation - start) / (end - start)
     if schedule == "linear":
-        return float(init * (1.0 - generation / end))
-    return float(init * (min(final, init) / init) ** (generation / end))
+        return float(init * (1.0 - progress))
+    return float(init * (min(final, init) / init) ** progress)
 
 
 class Trainer:
@@ -348,7 +355,7 @@ class Trainer:
         t = self.train_cfg
         return assist_damping_at(generation, self.generations, t.get("assist_damping_init", 0.0),
                                  t.get("assist_anneal_fraction", 0.7), t.get("assist_schedule", "linear"),
-                                 t.get("assist_damping_final", 1.0))
+                                 t.get("assist_damping_final", 1.0), t.get("assist_hold_fraction", 0.0))
 
     def _apply_assist(self, generation: int) -> float:
         """Set this generation's torso-to-world damping on the population's model (base + assist)."""

@@ -170,6 +170,12 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.7
+      assist_hold_fraction:
+        description: "fraction of train.generations during which the assist stays at assist_damping_init before it starts to decay (< assist_anneal_fraction)"
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
       assist_dofs:
         description: "which torso DoFs the assist damps: z_rotations (MATLAB: vertical and the three rotations) or rotations (balance only; the legs carry the weight)"
         enum: [z_rotations, rotations]
