@@ -63,6 +63,7 @@ agent:
   target_entropy_per_action: -1.0        # not in paper: target entropy = −|A| (Eq 3.5)
   log_std_min: -5.0                      # not in paper
   log_std_max: 2.0                       # not in paper
+  actor_output_init_scale: 1.0           # not in paper: factor on the mean head's initial weights (DEVIATIONS D-walk-6)
   obs_normalization: running             # running | none (not in paper)
 
 es:

@@ -28,6 +28,34 @@ from armswing.sim.batch import BatchWalker
 from armswing.sim.model import set_torso_world_damping
 
 
+class LinearPolicy:
+    """A saved ARS centre as a walk-check policy (``reset``/``act``)."""
+
+    def __init__(self, npz: str) -> None:
+        d = np.load(npz)
+        self.mu, self.var = d["mu"], d["var"]
+        self.ad, self.od = int(d["act_dim"]), int(d["obs_dim"])
+        self.w = d["theta"][: self.ad * self.od].reshape(self.ad, self.od)
+        self.b = d["theta"][self.ad * self.od:]
+
+    def reset(self) -> None:
+        pass
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        z = np.clip((obs - self.mu) / np.sqrt(self.var + 1e-8), -5, 5)
+        return np.tanh(self.w @ z + self.b)
+
+
+def evaluate(npz: str, mode: str, env_kwargs: dict, crit: dict) -> None:
+    from armswing.analysis.walk_check import flat_passes, rollout_policy
+
+    r, _ = rollout_policy(LinearPolicy(npz), mode, 0, "flat", 0, env_kwargs, crit["flat_horizon_s"])
+    print(f"flat {r.duration_s:.2f} s: fell={r.fell} ({r.termination_reason or 'time limit'}) distance {r.distance_m:.2f} m "
+          f"V_y {r.mean_vy_mps:.2f} m/s |X| {r.mean_abs_x_m:.2f} m strikes/s {r.step_frequency_hz:.2f} "
+          f"alternation {r.alternation:.2f} corr(Rs, contra hip) {r.corr_rs_contra_hip:.2f} "
+          f"corr(Rs, ipsi hip) {r.corr_rs_ipsi_hip:.2f} walks={flat_passes(r, crit)}")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--config", default="config.yaml")
@@ -49,9 +77,14 @@ def main() -> None:
     p.add_argument("--rotations-only", action="store_true", help="assist the torso rotations, not z")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--save", default=None, help="npz path for the final centre policy")
+    p.add_argument("--evaluate", default=None, metavar="NPZ",
+                   help="train nothing: roll a saved centre policy out with walk-check's flat rollout (20 s)")
     args = p.parse_args()
 
     env_kwargs = {**load_config(args.config)["env"], **json.loads(args.env)}
+    if args.evaluate:
+        evaluate(args.evaluate, args.mode, env_kwargs, load_config(args.config)["walk_check"])
+        return
     d0 = float(env_kwargs.get("torso_world_damping", 0.0))
     n = args.directions
     env = BatchWalker(2 * n, args.mode, max_episode_steps=args.steps, seed=args.seed, **env_kwargs)

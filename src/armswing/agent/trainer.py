@@ -263,6 +263,11 @@ class Trainer:
                                 agent["network"])
         self.scale = es.parameter_scale([p.detach().numpy() for p in self.actor.parameters()],
                                         es_cfg["sigma_scale"])
+        # Shrink the mean head after the ES noise scale is fixed (so ES still explores the head at the
+        # default init's scale): the initial mean action is then ~0, i.e. hold the set-point centre.
+        with torch.no_grad():
+            self.actor.mean_head.weight.mul_(agent["actor_output_init_scale"])
+            self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
         self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
         critic.to(self.device)
         self.learner = None

@@ -121,6 +121,11 @@ properties:
       target_entropy_per_action: {type: number, default: -1.0}
       log_std_min: {type: number, default: -5.0}
       log_std_max: {type: number, default: 2.0}
+      actor_output_init_scale:
+        description: "factor on the actor's mean-head weights and bias at initialisation (1 = PyTorch's default; 0.01 makes the first policy's mean action ~0, the set-point centre); the ES noise scale keeps the default init's"
+        type: number
+        minimum: 0
+        default: 1.0
       obs_normalization: {type: string, enum: [running, none], default: running}
 
   es:
