@@ -239,3 +239,19 @@ def test_a_cuda_checkpoint_resumes_on_cpu(tmp_path):
     curve = train(tmp_path, "run", on_cpu)
     assert list(curve["generation"]) == [0, 1, 2] and curve["critic_loss"].notna().all()
     _assert_cpu_outputs(tmp_path / "run", tmp_path / "ck_run")
+
+
+def test_actor_output_init_scale_zeroes_the_first_mean_action_but_not_the_es_noise_scale():
+    from armswing.agent.trainer import Trainer
+
+    default = Trainer(tiny_config(), "normal", 0, stub_factory)
+    cfg = tiny_config()
+    cfg["agent"]["actor_output_init_scale"] = 0.0
+    shrunk = Trainer(validate_config(cfg), "normal", 0, stub_factory)
+    mean, _, _ = shrunk.actor(torch.randn(5, 1, 4))
+    assert torch.count_nonzero(mean) == 0  # a = 0: the set-point centre
+    np.testing.assert_array_equal(shrunk.scale, default.scale)  # ES still explores the head
+    # every other tensor starts as in the default run
+    for (name, a), b in zip(default.actor.named_parameters(), shrunk.actor.parameters(), strict=True):
+        if not name.startswith("mean_head"):
+            torch.testing.assert_close(a, b)
