@@ -14,9 +14,9 @@ env:
   physics_dt_s: 0.005                    # not in paper: 5 MuJoCo steps per control step
   action_mode: setpoint                  # torque | setpoint; paper §2 says torque inputs, MATLAB's example uses set-points (DEVIATIONS D3)
   torque_limit_nm: 100.0                 # not in paper: MATLAB example saturation ±100 N·m
-  setpoint_stiffness_nm_per_rad: 80.0    # not in paper: MATLAB example K
-  setpoint_damping_nms_per_rad: 1.0      # not in paper: MATLAB example B
-  setpoint_center: range_mid             # range_mid (MATLAB: a maps onto the joint range) | initial_pose (a = 0 holds the start pose)
+  setpoint_stiffness_nm_per_rad: 150.0   # not in paper: MATLAB example K = 80; 150 measured better (DEVIATIONS D-walk-6)
+  setpoint_damping_nms_per_rad: 10.0     # not in paper: MATLAB example B = 1 (hip ζ ≈ 0.1); 10 is the lever that made walking reachable (D-walk-6)
+  setpoint_center: initial_pose          # range_mid (MATLAB: a maps onto the joint range) | initial_pose (a = 0 holds the start pose; D-walk-3)
   power_penalty: signed                  # signed | absolute; Table 1 range −1000…4000 W implies signed (DEVIATIONS D4)
   duration_reward: 0.025                 # Table 1 / Table 3: r_d = 0.025 per step upright
   duration_reward_weight: 1.0            # Table 2: w_d = 1
@@ -63,7 +63,7 @@ agent:
   target_entropy_per_action: -1.0        # not in paper: target entropy = −|A| (Eq 3.5)
   log_std_min: -5.0                      # not in paper
   log_std_max: 2.0                       # not in paper
-  actor_output_init_scale: 1.0           # not in paper: factor on the mean head's initial weights (DEVIATIONS D-walk-6)
+  actor_output_init_scale: 0.01          # not in paper: factor on the mean head's initial weights: the first policy holds the start pose (D-walk-7)
   obs_normalization: running             # running | none (not in paper)
 
 es:
@@ -79,7 +79,7 @@ es:
   update_scheme: matlab                  # matlab | cem_rl (paper's literal reading, DEVIATIONS)
 
 train:
-  generations: 200                       # §4: 750 (paper); CPU budget here, see DEVIATIONS
+  generations: 400                       # §4: 750 (paper); CPU budget here (≤ 60 min a run), see DEVIATIONS
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1

@@ -85,7 +85,8 @@ def test_torque_mode_applies_a_times_limit():
 
 
 def test_setpoint_mode_maps_actions_onto_the_range_and_saturates():
-    env = WalkerEnv("normal", "flat", action_mode="setpoint")
+    env = WalkerEnv("normal", "flat", action_mode="setpoint", setpoint_center="range_mid",
+                    setpoint_stiffness_nm_per_rad=80.0, setpoint_damping_nms_per_rad=1.0)  # MATLAB's mapping and gains
     env.reset(seed=0)
     ctrl = env.core.action_to_ctrl(np.array([[-1, 1, 0, -1, 1, 0, -1, 1]], dtype=float))[0]
     assert np.degrees(ctrl) == pytest.approx([-90, 90, 0, -90, 90, 0, -30, 90])
@@ -275,7 +276,7 @@ def test_setpoint_center_initial_pose_holds_the_start_pose_at_zero_action():
     core = env.unwrapped.core
     expected = [np.radians(INITIAL_JOINT_DEG[joint_type(n)]) for n in env.unwrapped.joint_names]
     np.testing.assert_allclose(core.action_to_ctrl(np.zeros((1, 8)))[0], expected)
-    mid = gym.make("armswing/Walker-v0", arm_mode="normal", terrain="flat").unwrapped.core
+    mid = gym.make("armswing/Walker-v0", arm_mode="normal", terrain="flat", setpoint_center="range_mid").unwrapped.core
     lo, hi = mid.index.joint_range_rad.T
     np.testing.assert_allclose(mid.action_to_ctrl(np.zeros((1, 8)))[0], (lo + hi) / 2)  # MATLAB's mapping
     with pytest.raises(ValueError, match="setpoint_center"):

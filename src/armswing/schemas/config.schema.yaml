@@ -67,9 +67,9 @@ properties:
       physics_dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.005}
       action_mode: {type: string, enum: [torque, setpoint], default: setpoint}
       torque_limit_nm: {$ref: "#/$defs/pos_number", default: 100.0}
-      setpoint_stiffness_nm_per_rad: {$ref: "#/$defs/nonneg_number", default: 80.0}
-      setpoint_damping_nms_per_rad: {$ref: "#/$defs/nonneg_number", default: 1.0}
-      setpoint_center: {type: string, enum: [range_mid, initial_pose], default: range_mid}
+      setpoint_stiffness_nm_per_rad: {$ref: "#/$defs/nonneg_number", default: 150.0}
+      setpoint_damping_nms_per_rad: {$ref: "#/$defs/nonneg_number", default: 10.0}
+      setpoint_center: {type: string, enum: [range_mid, initial_pose], default: initial_pose}
       power_penalty: {type: string, enum: [signed, absolute], default: signed}
       duration_reward: {type: number, default: 0.025}
       duration_reward_weight: {$ref: "#/$defs/weight", default: 1.0}
@@ -125,7 +125,7 @@ properties:
         description: "factor on the actor's mean-head weights and bias at initialisation (1 = PyTorch's default; 0.01 makes the first policy's mean action ~0, the set-point centre); the ES noise scale keeps the default init's"
         type: number
         minimum: 0
-        default: 1.0
+        default: 0.01
       obs_normalization: {type: string, enum: [running, none], default: running}
 
   es:
@@ -151,7 +151,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      generations: {$ref: "#/$defs/pos_int", default: 200}
+      generations: {$ref: "#/$defs/pos_int", default: 400}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}

@@ -32,9 +32,9 @@ class EnvParams:
     physics_dt_s: float = 0.005
     action_mode: str = "setpoint"
     torque_limit_nm: float = 100.0
-    setpoint_stiffness_nm_per_rad: float = 80.0
-    setpoint_damping_nms_per_rad: float = 1.0
-    setpoint_center: str = "range_mid"
+    setpoint_stiffness_nm_per_rad: float = 150.0
+    setpoint_damping_nms_per_rad: float = 10.0
+    setpoint_center: str = "initial_pose"
     power_penalty: str = "signed"
     duration_reward: float = 0.025
     duration_reward_weight: float = 1.0

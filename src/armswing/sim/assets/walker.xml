@@ -127,14 +127,14 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="right_hip" joint="right_hip" kp="80" kv="1" ctrllimited="true" ctrlrange="-1.57079633 0.523598776" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_knee" joint="right_knee" kp="80" kv="1" ctrllimited="true" ctrlrange="0.0872664626 1.57079633" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_ankle" joint="right_ankle" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.34906585 0.34906585" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_hip" joint="left_hip" kp="80" kv="1" ctrllimited="true" ctrlrange="-1.57079633 0.523598776" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_knee" joint="left_knee" kp="80" kv="1" ctrllimited="true" ctrlrange="0.0872664626 1.57079633" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_ankle" joint="left_ankle" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.34906585 0.34906585" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_shoulder" joint="right_shoulder" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.523598776 1.57079633" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_shoulder" joint="left_shoulder" kp="80" kv="1" ctrllimited="true" ctrlrange="-0.523598776 1.57079633" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_hip" joint="right_hip" kp="150" kv="10" ctrllimited="true" ctrlrange="-1.57079633 0.523598776" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_knee" joint="right_knee" kp="150" kv="10" ctrllimited="true" ctrlrange="0.0872664626 1.57079633" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_ankle" joint="right_ankle" kp="150" kv="10" ctrllimited="true" ctrlrange="-0.34906585 0.34906585" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_hip" joint="left_hip" kp="150" kv="10" ctrllimited="true" ctrlrange="-1.57079633 0.523598776" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_knee" joint="left_knee" kp="150" kv="10" ctrllimited="true" ctrlrange="0.0872664626 1.57079633" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_ankle" joint="left_ankle" kp="150" kv="10" ctrllimited="true" ctrlrange="-0.34906585 0.34906585" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_shoulder" joint="right_shoulder" kp="150" kv="10" ctrllimited="true" ctrlrange="-0.523598776 1.57079633" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_shoulder" joint="left_shoulder" kp="150" kv="10" ctrllimited="true" ctrlrange="-0.523598776 1.57079633" forcelimited="true" forcerange="-100 100"/>
   </actuator>
   <sensor>
     <touch name="right_foot_touch" site="right_foot_touch"/>
