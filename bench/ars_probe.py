@@ -23,6 +23,7 @@ import time
 
 import numpy as np
 
+from armswing.agent.es import weighted_mixing
 from armswing.config import load_config
 from armswing.sim.batch import BatchWalker
 from armswing.sim.model import set_torso_world_damping
@@ -76,6 +77,9 @@ def main() -> None:
     p.add_argument("--floor", type=float, default=20.0, help="adaptive: below this the assist switches off")
     p.add_argument("--rotations-only", action="store_true", help="assist the torso rotations, not z")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--update", choices=["ars", "cem"], default="ars",
+                   help="ars: Mania et al.'s antithetic step; cem: the trainer's weighted mixing of the "
+                        "best half (the paper's ES step) with --sigma as the absolute noise")
     p.add_argument("--save", default=None, help="npz path for the final centre policy")
     p.add_argument("--evaluate", default=None, metavar="NPZ",
                    help="train nothing: roll a saved centre policy out with walk-check's flat rollout (20 s)")
@@ -119,10 +123,13 @@ def main() -> None:
         delta, new = m - mu, count + k
         mu, var = mu + delta * k / new, (var * count + v * k + delta**2 * count * k / new) / new
         count = new
-        rp, rm = ret[:n], ret[n:]
-        best = np.argsort(-np.maximum(rp, rm))[: args.top]
-        sd = np.concatenate([rp[best], rm[best]]).std() + 1e-8
-        theta = theta + args.lr / (args.top * sd) * ((rp[best] - rm[best])[:, None] * eps[best]).sum(0)
+        if args.update == "ars":
+            rp, rm = ret[:n], ret[n:]
+            best = np.argsort(-np.maximum(rp, rm))[: args.top]
+            sd = np.concatenate([rp[best], rm[best]]).std() + 1e-8
+            theta = theta + args.lr / (args.top * sd) * ((rp[best] - rm[best])[:, None] * eps[best]).sum(0)
+        else:  # the trainer's ES step: log-rank weighted mix of the best half (es.weighted_mixing)
+            theta = weighted_mixing(params, ret, 0.5, "log_rank").astype(np.float64)
         it += 1
         if it % 10 == 0:
             obs, rc, length, y = env.reset(), 0.0, 0, 0.0

@@ -78,8 +78,11 @@ def test_cli_on_a_trained_policy(tmp_path):
     table = pd.read_csv(tmp_path / "wc" / "walk_check.csv")
     assert list(table.terrain) == ["flat", "rough0"]
     summary = json.loads((tmp_path / "wc" / "summary.json").read_text())
-    # an untrained policy falls at once: the measured verdict says so
-    assert table.fell.iloc[0] and not summary["modes"]["normal"]["flat_pass"] and not summary["all_pass"]
+    # an untrained policy (mean head ×0.01: it roughly holds the start pose) does not walk: the measured
+    # verdict says so
+    flat = table.iloc[0]
+    assert flat.mean_vy_mps < 1.0 and flat.distance_m < 1.0
+    assert not summary["modes"]["normal"]["flat_pass"] and not summary["all_pass"]
     assert summary["time_to_walk"] == {"normal": {"0": None}}  # the trainer's probe never passed
 
 
