@@ -93,22 +93,30 @@ def step_row(t_s: float, info: dict[str, Any], reward: float, joints: tuple[str,
     return row
 
 
+def episode_steps(env, policy: PolicyLike, max_steps: int, reset_seed: int):
+    """Reset ``env`` (``reset_seed``) and ``policy``, then yield ``(reward, terminated, truncated, info)``
+    for each control step of the deterministic rollout, ending after the first termination or
+    truncation, or after ``max_steps``. The one rollout loop of evaluation and walk-check."""
+    obs, _ = env.reset(seed=reset_seed)
+    policy.reset()
+    for _ in range(max_steps):
+        obs, reward, terminated, truncated, info = env.step(np.asarray(policy.act(obs), dtype=np.float64))
+        yield float(reward), bool(terminated), bool(truncated), info
+        if terminated or truncated:
+            return
+
+
 def rollout(env, policy: PolicyLike, mode: str, max_steps: int) -> tuple[pd.DataFrame, str]:
     """Run ``policy`` for up to ``max_steps`` control steps; return (frame, termination reason)."""
     joints = active_joints(mode)
     if list(env.unwrapped.joint_names) != list(joints):
         raise ValueError(f"env joints {env.unwrapped.joint_names} differ from the schema's {list(joints)}")
     dt = float(env.unwrapped.dt)
-    obs, _ = env.reset(seed=EVAL_RESET_SEED)
-    policy.reset()
     rows, reason = [], "horizon"
-    for k in range(max_steps):
-        action = np.asarray(policy.act(obs), dtype=np.float64)
-        obs, reward, terminated, truncated, info = env.step(action)
-        rows.append(step_row((k + 1) * dt, info, float(reward), joints))
+    for k, (reward, terminated, truncated, info) in enumerate(episode_steps(env, policy, max_steps, EVAL_RESET_SEED)):
+        rows.append(step_row((k + 1) * dt, info, reward, joints))
         if terminated or truncated:
             reason = info.get("termination_reason") or ("truncated" if truncated else "terminated")
-            break
     return pd.DataFrame(rows), reason
 
 

@@ -95,21 +95,18 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
     import gymnasium as gym
 
     import armswing  # noqa: F401  (registers the env)
+    from armswing.analysis.evaluate import episode_steps
 
     kwargs = dict(env_kwargs)
     dt = float(kwargs.get("control_dt_s", 0.025))
     max_steps = int(round(horizon_s / dt))
     env = gym.make("armswing/Walker-v0", arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
                    max_episode_steps=max_steps, **kwargs)
-    obs, info = env.reset(seed=seed)
-    policy.reset()
     joints = list(env.unwrapped.joint_names)
     ys, xs, q, cr, cl, states = [], [], [], [], [], []
     fell, reason, steps = False, "", 0
-    y0 = float(env.unwrapped.data.qpos[1])
-    for _ in range(max_steps):
-        action = policy.act(obs)
-        obs, _, terminated, truncated, info = env.step(action)
+    y0 = float(env.unwrapped.core.index.initial_qpos[1])  # reset puts the root here (noise is on the joints)
+    for _, terminated, truncated, info in episode_steps(env, policy, max_steps, seed):
         steps += 1
         pos = info["torso_pos_m"]
         xs.append(pos[0])
