@@ -54,6 +54,7 @@ FIGURES_DIR = f"{RESULTS}/figures"
 REPORT_DIR = f"{RESULTS}/report"
 WALK_CHECK_DIR = f"{RESULTS}/walk_check"
 TUNE_DIR = f"{RESULTS}/tune"
+ABLATION_DIR = f"{RESULTS}/ablation"
 
 
 def write_resolved_config(cfg, directory):
@@ -187,3 +188,10 @@ def all_outputs():
         *FIGURES_OUTPUTS.values(),
         REPORT_OUTPUT,
     ]
+
+
+def ablation_checkpoint_dir(wildcards):
+    digest = hashlib.sha256(
+        yaml.safe_dump(sections("env", "agent", "es", "train", "ablation"), sort_keys=True).encode()
+    ).hexdigest()[:12]
+    return f"{CHECKPOINT_DIR}/ablation/{wildcards.algorithm}/seed{wildcards.seed}/{digest}"
