@@ -77,6 +77,8 @@ es:
   evaluations_per_individual: 1          # §4
   train_epochs: 50                       # §4: 50 SAC updates per generation
   update_scheme: matlab                  # matlab | cem_rl (paper's literal reading, DEVIATIONS)
+  population_update: weighted_mixing     # weighted_mixing (§4) | antithetic (OpenAI-ES/ARS-style step; not the paper's, D-walk-8)
+  step_size: 0.5                         # not in paper: antithetic only, step per generation in noise-scale units (≈ 0.3 σ, as ARS)
 
 train:
   generations: 400                       # §4: 750 (paper); CPU budget here (≤ 60 min a run), see DEVIATIONS

@@ -66,3 +66,43 @@ def test_parameter_scale_relative_and_absolute():
     assert np.allclose(es.parameter_scale(tensors, "absolute"), 1.0)
     with pytest.raises(ValueError, match="sigma_scale"):
         es.parameter_scale(tensors, "per_layer")
+
+
+def test_antithetic_pairs_mirror_the_centre():
+    from armswing.agent.es import sample_antithetic
+
+    centre, scale = np.array([1.0, -2.0, 0.5], np.float32), np.array([1.0, 2.0, 0.5], np.float32)
+    params, eps = sample_antithetic(centre, 0.1, scale, 5, np.random.default_rng(0))
+    assert params.shape == (5, 3) and eps.shape == (2, 3)
+    np.testing.assert_allclose(params[0] + params[1], 2 * centre, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(params[2] + params[3], 2 * centre, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(params[0] - centre, 0.1 * scale * eps[0], rtol=1e-6)
+    np.testing.assert_array_equal(params[4], centre)  # odd n: the centre itself
+
+
+def test_centered_ranks_by_hand():
+    from armswing.agent.es import centered_ranks
+
+    np.testing.assert_allclose(centered_ranks(np.array([3.0, -1.0, 10.0])), [0.0, -0.5, 0.5])
+    np.testing.assert_allclose(centered_ranks(np.array([5.0])), [0.0])
+
+
+def test_antithetic_step_by_hand():
+    from armswing.agent.es import antithetic_step
+
+    centre, scale = np.zeros(2, np.float32), np.array([1.0, 2.0], np.float32)
+    eps = np.array([[1.0, 0.0], [0.0, 1.0]], np.float32)
+    # pair 0: + wins (fitness 4 > 1); pair 1: − wins (0 < 3). Ranks of [4, 1, 0, 3] → [0.5, −1/6, −0.5, 1/6]
+    new = antithetic_step(centre, eps, np.array([4.0, 1.0, 0.0, 3.0]), scale, 0.3)
+    # grad = ((0.5 + 1/6)·[1, 0] + (−0.5 − 1/6)·[0, 1]) / 2 = [1/3, −1/3]; step = 0.3·scale⊙grad
+    np.testing.assert_allclose(new, [0.3 * 1.0 / 3, -0.3 * 2.0 / 3], rtol=1e-6)
+
+
+def test_antithetic_step_climbs_a_linear_fitness():
+    from armswing.agent.es import antithetic_step, sample_antithetic
+
+    rng, centre, scale = np.random.default_rng(1), np.zeros(4, np.float32), np.ones(4, np.float32)
+    for _ in range(30):
+        params, eps = sample_antithetic(centre, 0.1, scale, 16, rng)
+        centre = antithetic_step(centre, eps, params @ np.array([1.0, 0.0, 0.0, -1.0]), scale, 0.05)
+    assert centre[0] > 0.5 and centre[3] < -0.5 and abs(centre[1]) < 0.5

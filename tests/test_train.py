@@ -255,3 +255,18 @@ def test_actor_output_init_scale_zeroes_the_first_mean_action_but_not_the_es_noi
     for (name, a), b in zip(default.actor.named_parameters(), shrunk.actor.parameters(), strict=True):
         if not name.startswith("mean_head"):
             torch.testing.assert_close(a, b)
+
+
+@pytest.mark.parametrize("algorithm", ["es_sac", "es"])
+def test_antithetic_population_update_trains(tmp_path, algorithm):
+    curve = train(tmp_path, "run", tiny_config(algorithm, population_update="antithetic", step_size=0.05))
+    assert list(curve["generation"]) == [0, 1] and curve["pop_return_max"].notna().all()
+    again = train(tmp_path, "again", tiny_config(algorithm, population_update="antithetic", step_size=0.05))
+    curves_equal(curve, again)  # seeded: the same curve twice
+
+
+def test_antithetic_rejects_cem_rl():
+    from armswing.agent.trainer import Trainer
+
+    with pytest.raises(ValueError, match="population_update: antithetic needs es.update_scheme: matlab"):
+        Trainer(tiny_config(population_update="antithetic", update_scheme="cem_rl"), "normal", 0, stub_factory)

@@ -92,3 +92,52 @@ def weighted_mixing(params: np.ndarray, fitness: np.ndarray, elite_fraction: flo
     idx = elite_indices(fitness, elite_fraction)
     w = elite_weights(idx.size, weighting)
     return (w[:, None] * np.asarray(params, np.float64)[idx]).sum(0).astype(np.float32)
+
+
+# ---------------------------------------------------------------- antithetic update (an option, not the paper's)
+
+POPULATION_UPDATES = ("weighted_mixing", "antithetic")
+
+
+def sample_antithetic(
+    center: np.ndarray, sigma: float, scale: np.ndarray, n: int, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` members as mirrored pairs θ_c ± σ·scale⊙ε_k (k = 1..n//2), plus θ_c itself when n is odd.
+
+    Returns (params (n, D) float32, eps (n//2, D)): rows 2k and 2k+1 are the + and − member of pair k.
+    """
+    pairs = n // 2
+    eps = rng.standard_normal((pairs, center.size), dtype=np.float32)
+    step = (sigma * scale)[None, :] * eps
+    params = np.empty((n, center.size), np.float32)
+    params[0 : 2 * pairs : 2] = center[None, :] + step
+    params[1 : 2 * pairs : 2] = center[None, :] - step
+    if n % 2:
+        params[-1] = center
+    return params, eps
+
+
+def centered_ranks(fitness: np.ndarray) -> np.ndarray:
+    """Ranks mapped linearly onto [−0.5, 0.5] (worst −0.5, best +0.5; Salimans et al. 2017)."""
+    fitness = np.asarray(fitness, np.float64)
+    if fitness.size < 2:
+        return np.zeros_like(fitness)
+    ranks = np.empty(fitness.size)
+    ranks[np.argsort(fitness, kind="stable")] = np.arange(fitness.size)
+    return ranks / (fitness.size - 1) - 0.5
+
+
+def antithetic_step(
+    center: np.ndarray, eps: np.ndarray, fitness: np.ndarray, scale: np.ndarray, step_size: float
+) -> np.ndarray:
+    """θ_c + step_size·scale ⊙ Σ_k (u⁺_k − u⁻_k) ε_k / K, u = centered ranks of the 2K paired members.
+
+    ``fitness`` holds the pairs' returns in ``sample_antithetic`` order (+, −, +, −, …). A
+    rank-normalised, mirrored finite-difference gradient step as in OpenAI-ES / ARS (Salimans et al.
+    2017; Mania et al. 2018), instead of the paper's weighted mixing of the elites.
+    """
+    k = eps.shape[0]
+    u = centered_ranks(np.asarray(fitness, np.float64)[: 2 * k])
+    diff = u[0::2] - u[1::2]
+    grad = (diff[:, None] * eps.astype(np.float64)).sum(0) / max(k, 1)
+    return (center.astype(np.float64) + step_size * scale * grad).astype(np.float32)

@@ -234,6 +234,12 @@ class Trainer:
             raise ValueError(f"agent.algorithm must be one of {ALGORITHMS}, got {agent['algorithm']!r}")
         if es_cfg["update_scheme"] not in UPDATE_SCHEMES:
             raise ValueError(f"es.update_scheme must be one of {UPDATE_SCHEMES}, got {es_cfg['update_scheme']!r}")
+        if es_cfg.get("population_update", "weighted_mixing") not in es.POPULATION_UPDATES:
+            raise ValueError(f"es.population_update must be one of {es.POPULATION_UPDATES}, "
+                             f"got {es_cfg['population_update']!r}")
+        if es_cfg.get("population_update") == "antithetic" and es_cfg["update_scheme"] == "cem_rl":
+            raise ValueError("es.population_update: antithetic needs es.update_scheme: matlab (cem_rl's "
+                             "gradient steps on half the members would break the mirrored pairs)")
         self.config, self.mode, self.seed = config, mode, int(seed)
         self.agent_cfg, self.es_cfg, self.train_cfg = agent, es_cfg, train
         self.algorithm = agent["algorithm"]
@@ -404,13 +410,17 @@ class Trainer:
         stochastic = np.zeros(n, bool)
         updates: list[dict] = []
         scheme = self.es_cfg["update_scheme"]
+        antithetic = self.es_cfg.get("population_update", "weighted_mixing") == "antithetic"
 
         if self.algorithm == "sac":
             params = np.repeat(centre[None], n, axis=0)
             stochastic[:] = True
         else:
-            params = np.concatenate([centre[None], es.sample_population(centre, sigma, self.scale, n - 1,
-                                                                        self.es_rng)])
+            if antithetic:  # mirrored pairs around θ_c; member 0 stays θ_c (the SAC actor for es_sac)
+                members, eps = es.sample_antithetic(centre, sigma, self.scale, n - 1, self.es_rng)
+            else:
+                members = es.sample_population(centre, sigma, self.scale, n - 1, self.es_rng)
+            params = np.concatenate([centre[None], members])
             if self.algorithm == "es_sac":
                 stochastic[0] = True
                 if scheme == "cem_rl":
@@ -425,7 +435,10 @@ class Trainer:
         self._store(roll)
 
         elite_idx = es.elite_indices(fitness, self.es_cfg["elite_fraction"])
-        if self.algorithm != "sac":  # ES step: the elites' weighted mix becomes θ_c
+        if self.algorithm != "sac" and antithetic:  # ES step: a rank-normalised mirrored gradient step
+            new_centre = es.antithetic_step(centre, eps, fitness[1:], self.scale, self.es_cfg["step_size"])
+            set_flat_params(self.actor, torch.from_numpy(new_centre))
+        elif self.algorithm != "sac":  # ES step: the elites' weighted mix becomes θ_c
             new_centre = es.weighted_mixing(params, fitness, self.es_cfg["elite_fraction"],
                                             self.es_cfg["elite_weighting"])
             set_flat_params(self.actor, torch.from_numpy(new_centre))

@@ -144,6 +144,15 @@ properties:
       evaluations_per_individual: {$ref: "#/$defs/pos_int", default: 1}
       train_epochs: {$ref: "#/$defs/nonneg_int", default: 50}
       update_scheme: {type: string, enum: [matlab, cem_rl], default: matlab}
+      population_update:
+        description: "how θ_c moves: weighted_mixing of the elites (§4, the paper's) or antithetic (mirrored pairs, rank-normalised gradient step as in OpenAI-ES/ARS; not the paper's)"
+        enum: [weighted_mixing, antithetic]
+        default: weighted_mixing
+      step_size:
+        description: "antithetic only: step in units of each parameter's noise scale per generation"
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
 
   train:
     description: training budget and bookkeeping
