@@ -79,6 +79,14 @@ def sac_rate(network: str, batch: int, seq: int, updates: int) -> float:
     return updates / (time.perf_counter() - t0)
 
 
+def load_bench_config(path: str) -> dict:
+    """The config at ``path`` with early termination off, so every member runs all its steps (a fair
+    per-step rate)."""
+    config = load_config(path)
+    config["env"].update(min_dz_m=-10.0, max_tilt_rad=3.14, max_abs_x_m=100.0, no_progress_window_s=100.0)
+    return config
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--repeats", type=int, default=3)
@@ -86,9 +94,7 @@ def main() -> None:
     p.add_argument("--config", default="config.yaml")
     args = p.parse_args()
     torch.set_num_threads(args.threads)
-    config = load_config(args.config)
-    # no early termination, so every member runs all 200 steps (a fair per-step rate)
-    config["env"].update(min_dz_m=-10.0, max_tilt_rad=3.14, max_abs_x_m=100.0, no_progress_window_s=100.0)
+    config = load_bench_config(args.config)
     for network in ("mlp", "lstm"):
         rates = [population_rate(config, network, 24, 200) for _ in range(args.repeats)]
         pop_r, phys_r = statistics.median(r[0] for r in rates), statistics.median(r[1] for r in rates)

@@ -85,9 +85,10 @@ def main() -> None:
                    help="train nothing: roll a saved centre policy out with walk-check's flat rollout (20 s)")
     args = p.parse_args()
 
-    env_kwargs = {**load_config(args.config)["env"], **json.loads(args.env)}
+    config = load_config(args.config)
+    env_kwargs = {**config["env"], **json.loads(args.env)}
     if args.evaluate:
-        evaluate(args.evaluate, args.mode, env_kwargs, load_config(args.config)["walk_check"])
+        evaluate(args.evaluate, args.mode, env_kwargs, config["walk_check"])
         return
     d0 = float(env_kwargs.get("torso_world_damping", 0.0))
     n = args.directions

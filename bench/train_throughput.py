@@ -39,7 +39,6 @@ from armswing.agent.networks import (
 from armswing.agent.policy import normalize_obs
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, actor_loss, alpha_loss, critic_loss, polyak_update, soft_target
-from armswing.config import load_config
 
 OBS, ACT, HID, BATCH = 37, 8, 256, 256
 TARGETS = {"rollout": 0.75, "mlp": 2.0, "lstm": 3.0}
@@ -213,11 +212,11 @@ def main() -> None:
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--config", default="config.yaml")
     args = p.parse_args()
+    from agent_speed import load_bench_config  # bench/ is on sys.path when this script runs
+
     torch.set_num_threads(args.threads)
     med = statistics.median
-    config = load_config(args.config)
-    # no early termination, so every member runs all 200 steps (a fair per-step rate)
-    config["env"].update(min_dz_m=-10.0, max_tilt_rad=3.14, max_abs_x_m=100.0, no_progress_window_s=100.0)
+    config = load_bench_config(args.config)
     print(f"torch {torch.__version__}, {args.threads} thread(s), medians of {args.repeats} repeats")
 
     rates = [rollout_ratio(config) for _ in range(args.repeats)]
