@@ -234,10 +234,10 @@ class Trainer:
             raise ValueError(f"agent.algorithm must be one of {ALGORITHMS}, got {agent['algorithm']!r}")
         if es_cfg["update_scheme"] not in UPDATE_SCHEMES:
             raise ValueError(f"es.update_scheme must be one of {UPDATE_SCHEMES}, got {es_cfg['update_scheme']!r}")
-        if es_cfg.get("population_update", "weighted_mixing") not in es.POPULATION_UPDATES:
+        if es_cfg["population_update"] not in es.POPULATION_UPDATES:
             raise ValueError(f"es.population_update must be one of {es.POPULATION_UPDATES}, "
                              f"got {es_cfg['population_update']!r}")
-        if es_cfg.get("population_update") == "antithetic" and es_cfg["update_scheme"] == "cem_rl":
+        if es_cfg["population_update"] == "antithetic" and es_cfg["update_scheme"] == "cem_rl":
             raise ValueError("es.population_update: antithetic needs es.update_scheme: matlab (cem_rl's "
                              "gradient steps on half the members would break the mirrored pairs)")
         self.config, self.mode, self.seed = config, mode, int(seed)
@@ -364,19 +364,18 @@ class Trainer:
     # ------------------------------------------------------------------ one generation
     def assist(self, generation: int) -> float:
         t = self.train_cfg
-        return assist_damping_at(generation, self.generations, t.get("assist_damping_init", 0.0),
-                                 t.get("assist_anneal_fraction", 0.7), t.get("assist_schedule", "linear"),
-                                 t.get("assist_damping_final", 1.0), t.get("assist_hold_fraction", 0.0))
+        return assist_damping_at(generation, self.generations, t["assist_damping_init"], t["assist_anneal_fraction"],
+                                 t["assist_schedule"], t["assist_damping_final"], t["assist_hold_fraction"])
 
     def _apply_assist(self, generation: int) -> float:
         """Set this generation's torso-to-world damping on the population's model (base + assist)."""
         assist = self.assist(generation)
         model = getattr(self.env, "model", None)
-        if model is not None and self.train_cfg.get("assist_damping_init", 0.0) > 0:
+        if model is not None and self.train_cfg["assist_damping_init"] > 0:
             from armswing.sim.model import set_torso_world_damping
 
-            base = self.config["env"].get("torso_world_damping", 0.0)
-            damp_z = self.train_cfg.get("assist_dofs", "z_rotations") == "z_rotations"
+            base = self.config["env"]["torso_world_damping"]
+            damp_z = self.train_cfg["assist_dofs"] == "z_rotations"
             set_torso_world_damping(model, base + assist, base + assist if damp_z else base)
         return assist
 
@@ -396,7 +395,7 @@ class Trainer:
 
     def budget_spent(self) -> bool:
         """True once ``train.max_env_steps`` (0 = no limit) environment steps have been collected."""
-        cap = self.train_cfg.get("max_env_steps", 0)
+        cap = self.train_cfg["max_env_steps"]
         return bool(cap) and self.env_steps >= cap
 
     def run_generation(self) -> dict:
@@ -410,7 +409,7 @@ class Trainer:
         stochastic = np.zeros(n, bool)
         updates: list[dict] = []
         scheme = self.es_cfg["update_scheme"]
-        antithetic = self.es_cfg.get("population_update", "weighted_mixing") == "antithetic"
+        antithetic = self.es_cfg["population_update"] == "antithetic"
 
         if self.algorithm == "sac":
             params = np.repeat(centre[None], n, axis=0)
@@ -461,7 +460,7 @@ class Trainer:
             return float(np.mean([u[key] for u in updates])) if updates else float("nan")
 
         probe = {"probe_vy_mps": float("nan"), "probe_distance_m": float("nan"), "probe_walks": float("nan")}
-        every = self.train_cfg.get("walk_probe_every", 0)
+        every = self.train_cfg["walk_probe_every"]
         if every and (g + 1) % every == 0 and assist == 0.0:  # the generation's best member, unassisted
             probe = self.walk_probe(params[int(np.argmax(fitness))], obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0
