@@ -129,9 +129,13 @@ def train_sections():
     return sections("env", "agent", "es", "train")
 
 
+def settings_digest(settings):
+    """12 hex digits of the settings' content: a checkpoint folder per distinct training setting."""
+    return hashlib.sha256(yaml.safe_dump(settings, sort_keys=True).encode()).hexdigest()[:12]
+
+
 def train_checkpoint_dir(wildcards):
-    digest = hashlib.sha256(yaml.safe_dump(train_sections(), sort_keys=True).encode()).hexdigest()[:12]
-    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
+    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{settings_digest(train_sections())}"
 
 
 def parent_dir(path, levels=1):
@@ -191,7 +195,5 @@ def all_outputs():
 
 
 def ablation_checkpoint_dir(wildcards):
-    digest = hashlib.sha256(
-        yaml.safe_dump(sections("env", "agent", "es", "train", "ablation"), sort_keys=True).encode()
-    ).hexdigest()[:12]
+    digest = settings_digest(sections("env", "agent", "es", "train", "ablation"))
     return f"{CHECKPOINT_DIR}/ablation/{wildcards.algorithm}/seed{wildcards.seed}/{digest}"
