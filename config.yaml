@@ -101,6 +101,7 @@ evaluate:
 
 metrics:
   steady_state_skip_s: 2.0               # not in paper: drop the first 2 s (gait start-up)
+  contact_debounce_s: 0.05               # not in paper: foot-contact gaps and blips ≤ 50 ms are chatter, not steps (D-walk-9)
   gait_cycle_points: 101                 # 0..100 % of the stride
   phase_portrait_max_samples: 4000
 

@@ -47,10 +47,11 @@ class LinearPolicy:
         return np.tanh(self.w @ z + self.b)
 
 
-def evaluate(npz: str, mode: str, env_kwargs: dict, crit: dict) -> None:
+def evaluate(npz: str, mode: str, env_kwargs: dict, crit: dict, debounce_s: float) -> None:
     from armswing.analysis.walk_check import flat_passes, rollout_policy
 
-    r, _ = rollout_policy(LinearPolicy(npz), mode, 0, "flat", 0, env_kwargs, crit["flat_horizon_s"])
+    r, _ = rollout_policy(LinearPolicy(npz), mode, 0, "flat", 0, env_kwargs, crit["flat_horizon_s"],
+                          contact_debounce_s=debounce_s)
     print(f"flat {r.duration_s:.2f} s: fell={r.fell} ({r.termination_reason or 'time limit'}) distance {r.distance_m:.2f} m "
           f"V_y {r.mean_vy_mps:.2f} m/s |X| {r.mean_abs_x_m:.2f} m strikes/s {r.step_frequency_hz:.2f} "
           f"alternation {r.alternation:.2f} corr(Rs, contra hip) {r.corr_rs_contra_hip:.2f} "
@@ -88,7 +89,7 @@ def main() -> None:
     config = load_config(args.config)
     env_kwargs = {**config["env"], **json.loads(args.env)}
     if args.evaluate:
-        evaluate(args.evaluate, args.mode, env_kwargs, config["walk_check"])
+        evaluate(args.evaluate, args.mode, env_kwargs, config["walk_check"], config["metrics"]["contact_debounce_s"])
         return
     d0 = float(env_kwargs.get("torso_world_damping", 0.0))
     n = args.directions

@@ -23,13 +23,14 @@ def main() -> None:
     p.add_argument("--damping", type=float, nargs="+", default=[1000.0, 300.0, 100.0, 30.0, 10.0, 0.0])
     p.add_argument("--horizon-s", type=float, default=20.0)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--debounce-s", type=float, default=0.05, help="foot-contact debounce (config metrics.contact_debounce_s)")
     args = p.parse_args()
     policy = load_policy(args.policy)
     env_kwargs = dict(policy.meta["env_kwargs"])
     mode = policy.meta["arm_mode"]
     for d in args.damping:
         r, _ = rollout_policy(policy, mode, args.seed, "flat", 0, {**env_kwargs, "torso_world_damping": d},
-                              args.horizon_s)
+                              args.horizon_s, contact_debounce_s=args.debounce_s)
         print(f"damping {d:7.1f}: {r.steps:4d} steps ({r.duration_s:5.2f} s) distance {r.distance_m:6.2f} m "
               f"V_y {r.mean_vy_mps:5.2f} m/s end: {r.termination_reason or 'time limit'} "
               f"strikes/s {r.step_frequency_hz:4.2f} alternation {r.alternation:.2f}", flush=True)

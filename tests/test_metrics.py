@@ -49,6 +49,23 @@ def test_heel_strikes_are_rising_edges():
     assert metrics.heel_strikes(np.array([0, 1], bool)).tolist() == [1]
 
 
+def test_debounce_fills_short_gaps_then_drops_short_contacts():
+    # stance with a 1-sample dropout, swing with a 1-sample toe scuff, then a 3-sample gap (a real swing)
+    contact = np.array([1, 1, 1, 0, 1, 1, 0, 0, 1, 0, 0, 1, 1, 1, 0, 0, 0, 1, 1, 1], dtype=bool)
+    clean = metrics.debounce_contact(contact, 2)
+    # the 1-gap at 3 and the 2-gap at 6..7 are filled (contact on both sides); the 2-gap at 9..10 too;
+    # so 0..13 is one stance; the 3-gap at 14..16 stays
+    assert clean.astype(int).tolist() == [1] * 14 + [0, 0, 0] + [1, 1, 1]
+    assert metrics.heel_strikes(contact).tolist() == [4, 8, 11, 17]
+    assert metrics.heel_strikes(contact, 2).tolist() == [17]
+    scuff = np.array([0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1], dtype=bool)  # a 1-sample blip in swing
+    assert metrics.debounce_contact(scuff, 2).astype(int).tolist() == [0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1]
+    assert metrics.heel_strikes(scuff, 2).tolist() == [7]
+    assert metrics.debounce_contact(contact, 0).tolist() == contact.tolist()
+    edge = np.array([0, 1, 1, 1], dtype=bool)  # a gap at the start has no contact before it: kept
+    assert metrics.debounce_contact(edge, 2).tolist() == edge.tolist()
+
+
 def test_constant_speed_known_torques_give_exact_metrics():
     df, meta = constant_frame()
     m = metrics.rollout_metrics(df, meta, skip_s=2.0)

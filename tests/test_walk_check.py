@@ -29,6 +29,12 @@ def test_heel_strikes_and_alternation_by_hand():
     assert alternation_fraction(hop, hop) == 0.0  # both feet together: no alternation
     assert alternation_fraction(np.zeros(5, bool), np.zeros(5, bool)) == 0.0
 
+    # the same R-L gait with a one-sample contact dropout in each right stance: raw R R L R R L …
+    right = np.array([1, 0, 1, 1, 0, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 0, 1], bool)
+    left = np.array([0, 0, 0, 0, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 1, 0], bool)
+    assert alternation_fraction(right, left) == 0.8  # R2 L4 R8 R10 L12 R16: 4 of 5 switch
+    assert alternation_fraction(right, left, debounce_steps=1) == 1.0
+
 
 def walker(**kw):
     base = dict(mode="normal", seed=0, terrain="flat", steps=800, duration_s=20.0, fell=False,

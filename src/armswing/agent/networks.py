@@ -2,7 +2,9 @@
 
 Shapes: every network takes sequences ``(batch, time, features)``. The ``mlp`` variant (a CPU-budget
 deviation, see paper/deviations/agent.md) drops the LSTM layers and treats each time step
-independently, so the same training code serves both variants.
+independently, so the same training code serves both variants. The ``linear`` variant (DEVIATIONS
+D-walk-9) is the actor's only: its two heads read the normalised observation directly (no hidden
+layers, as Mania et al. 2018's linear policies), while the critics stay the ``mlp`` network.
 
 Actor (Figure 1a): obs → FC(H)–ReLU → FC(H)–ReLU → [LSTM(Hl)] → mean head, log-std head.
 The policy is a tanh-squashed Gaussian: ``u ~ N(mean, exp(log_std)^2)``, ``a = tanh(u)`` in
@@ -22,7 +24,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-NETWORKS = ("lstm", "mlp")
+NETWORKS = ("lstm", "mlp", "linear")
 LOG2 = math.log(2.0)
 
 
@@ -70,9 +72,11 @@ class Actor(nn.Module):
         self.obs_dim, self.act_dim, self.network = obs_dim, act_dim, network
         self.hidden_size, self.lstm_hidden_size = hidden_size, lstm_hidden_size
         self.log_std_min, self.log_std_max = log_std_min, log_std_max
-        self.fc1 = nn.Linear(obs_dim, hidden_size)
-        self.fc2 = nn.Linear(hidden_size, hidden_size)
-        feat = hidden_size
+        feat = obs_dim
+        if network != "linear":
+            self.fc1 = nn.Linear(obs_dim, hidden_size)
+            self.fc2 = nn.Linear(hidden_size, hidden_size)
+            feat = hidden_size
         if network == "lstm":
             self.lstm = nn.LSTM(hidden_size, lstm_hidden_size, batch_first=True)
             feat = lstm_hidden_size
@@ -85,7 +89,7 @@ class Actor(nn.Module):
 
     def forward(self, obs: torch.Tensor, hidden=None):
         """obs (B, T, obs_dim) → mean (B, T, act_dim), log_std (B, T, act_dim), hidden (h, c) or None."""
-        x = F.relu(self.fc2(F.relu(self.fc1(obs))))
+        x = obs if self.network == "linear" else F.relu(self.fc2(F.relu(self.fc1(obs))))
         if self.recurrent:
             x, hidden = self.lstm(x, hidden)
         log_std = bound_log_std(self.log_std_head(x), self.log_std_min, self.log_std_max)
@@ -100,6 +104,7 @@ class Critic(nn.Module):
     ) -> None:
         super().__init__()
         _check_network(network)
+        network = "mlp" if network == "linear" else network  # a linear actor keeps Figure 1(b)'s MLP critics
         self.network, self.hidden_size = network, hidden_size
         self.fc_state = nn.Linear(obs_dim, hidden_size)
         self.fc_action = nn.Linear(act_dim, hidden_size)
@@ -188,6 +193,7 @@ class PopulationActor:
             raise ValueError(f"flat_params must have shape (N, {n_params}), got {tuple(flat_params.shape)}")
         self.n = flat_params.shape[0]
         self.recurrent = template.recurrent
+        self.hidden_layers = template.network != "linear"
         self.lstm_hidden_size = template.lstm_hidden_size
         self.log_std_min, self.log_std_max = template.log_std_min, template.log_std_max
         sl = param_slices(template)
@@ -199,7 +205,8 @@ class PopulationActor:
         def linear(prefix):  # weight transposed to (N, in, out), bias (N, 1, out)
             return get(prefix + ".weight").transpose(1, 2).contiguous(), get(prefix + ".bias").unsqueeze(1)
 
-        self.fc1, self.fc2 = linear("fc1"), linear("fc2")
+        if self.hidden_layers:
+            self.fc1, self.fc2 = linear("fc1"), linear("fc2")
         # both heads in one matmul: (N, feat, 2·act)
         wm, bm = linear("mean_head")
         ws, bs = linear("log_std_head")
@@ -221,8 +228,9 @@ class PopulationActor:
     def __call__(self, obs: torch.Tensor, state=None):
         """obs (N, obs_dim) → mean (N, act_dim), log_std (N, act_dim), new state."""
         x = obs.unsqueeze(1)
-        x = torch.relu(torch.baddbmm(self.fc1[1], x, self.fc1[0]))
-        x = torch.relu(torch.baddbmm(self.fc2[1], x, self.fc2[0]))
+        if self.hidden_layers:
+            x = torch.relu(torch.baddbmm(self.fc1[1], x, self.fc1[0]))
+            x = torch.relu(torch.baddbmm(self.fc2[1], x, self.fc2[0]))
         if self.recurrent:
             h, c = state
             gates = torch.baddbmm(self.lstm_b, torch.cat([x, h], dim=2), self.lstm_w)

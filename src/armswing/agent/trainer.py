@@ -389,7 +389,8 @@ class Trainer:
         set_flat_params(actor, torch.from_numpy(params))
         crit = self.config["walk_check"]
         r, _ = rollout_policy(Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode}), self.mode, 0, "flat", 0,
-                              self.config["env"], crit["flat_horizon_s"])
+                              self.config["env"], crit["flat_horizon_s"],
+                              contact_debounce_s=self.config["metrics"]["contact_debounce_s"])
         return {"probe_vy_mps": r.mean_vy_mps, "probe_distance_m": r.distance_m,
                 "probe_walks": float(flat_passes(r, crit))}
 

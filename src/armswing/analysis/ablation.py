@@ -114,7 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for (alg, seed), run in curves.groupby(["algorithm", "seed"], sort=False):
         policy = load_policy(run_dir(args.runs_dir, alg, seed) / "policy.pt")
-        r, _ = rollout_policy(policy, abl["mode"], int(seed), "flat", 0, config["env"], crit["flat_horizon_s"])
+        r, _ = rollout_policy(policy, abl["mode"], int(seed), "flat", 0, config["env"], crit["flat_horizon_s"],
+                              contact_debounce_s=config["metrics"]["contact_debounce_s"])
         rows.append({
             "algorithm": alg, "seed": int(seed), "generations": len(run),
             "env_steps": int(run["env_steps"].iloc[-1]), "wall_s": float(run["wall_s"].iloc[-1]),

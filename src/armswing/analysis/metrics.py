@@ -45,12 +45,39 @@ from armswing.analysis.schema import (
 GRAVITY_MPS2 = 9.81
 
 
-def heel_strikes(contact: np.ndarray) -> np.ndarray:
-    """Indices of heel strikes: rising edges (False -> True) of a foot's contact flag.
+def _runs(c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Run-length encoding of a boolean series: (starts, lengths, values)."""
+    edges = np.flatnonzero(c[1:] != c[:-1]) + 1
+    starts = np.concatenate([[0], edges])
+    lengths = np.diff(np.concatenate([starts, [c.size]]))
+    return starts, lengths, c[starts]
+
+
+def debounce_contact(contact: np.ndarray, min_steps: int) -> np.ndarray:
+    """A foot-contact series without chatter (D-walk-9): gaps of ≤ ``min_steps`` samples inside a
+    stance are filled first, then contacts of ≤ ``min_steps`` samples (a toe scuff in swing) are
+    dropped. ``min_steps`` = 0 returns the series unchanged."""
+    c = np.asarray(contact, dtype=bool).copy()
+    if min_steps <= 0 or c.size == 0:
+        return c
+    starts, lengths, values = _runs(c)
+    for s, n, v in zip(starts, lengths, values, strict=True):
+        if not v and n <= min_steps and s > 0 and s + n < c.size:  # a gap with contact on both sides
+            c[s : s + n] = True
+    starts, lengths, values = _runs(c)
+    for s, n, v in zip(starts, lengths, values, strict=True):
+        if v and n <= min_steps:
+            c[s : s + n] = False
+    return c
+
+
+def heel_strikes(contact: np.ndarray, min_steps: int = 0) -> np.ndarray:
+    """Indices of heel strikes: rising edges (False -> True) of a foot's contact flag, after
+    ``debounce_contact(contact, min_steps)`` (0 = the raw flag).
 
     A foot already on the ground at index 0 is not a strike.
     """
-    c = np.asarray(contact, dtype=bool)
+    c = debounce_contact(contact, min_steps)
     return np.flatnonzero(c[1:] & ~c[:-1]) + 1
 
 
@@ -108,7 +135,8 @@ def rollout_metrics(df: pd.DataFrame, meta: dict[str, Any], skip_s: float) -> di
     out["abs_tau_per_V_y"] = _ratio(out["abs_tau"], out["V_y"])
     work_j = float(np.trapezoid(p_abs, t))
     dy = float(win["y_m"].iloc[-1] - win["y_m"].iloc[0])
-    right, left = window_strikes(df, "contact_right", skip_s), window_strikes(df, "contact_left", skip_s)
+    k = debounce_steps(meta)
+    right, left = window_strikes(df, "contact_right", skip_s, k), window_strikes(df, "contact_left", skip_s, k)
     strikes = np.union1d(right, left)
     t_all, y_all = df["t_s"].to_numpy(), df["y_m"].to_numpy()
     out["step_count"] = float(len(strikes))
@@ -129,9 +157,10 @@ def rollout_metrics(df: pd.DataFrame, meta: dict[str, Any], skip_s: float) -> di
     return out
 
 
-def window_strikes(df: pd.DataFrame, contact_column: str, skip_s: float) -> np.ndarray:
-    """Row indices of a foot's heel strikes (found on the whole rollout) inside the window."""
-    hs = heel_strikes(df[contact_column].to_numpy())
+def window_strikes(df: pd.DataFrame, contact_column: str, skip_s: float, debounce_steps: int = 0) -> np.ndarray:
+    """Row indices of a foot's heel strikes (found on the whole rollout, debounced over
+    ``debounce_steps`` rows) inside the window."""
+    hs = heel_strikes(df[contact_column].to_numpy(), debounce_steps)
     return hs[window_mask(df["t_s"].to_numpy()[hs], skip_s)] if len(hs) else hs
 
 
@@ -147,10 +176,16 @@ def _per_row_quantities(df: pd.DataFrame, meta: dict[str, Any]) -> dict[str, np.
     }
 
 
-def right_strides(df: pd.DataFrame, skip_s: float) -> list[tuple[int, int]]:
+def debounce_steps(meta: dict[str, Any]) -> int:
+    """Rows of contact debouncing: ``meta["contact_debounce_steps"]`` (set by ``compute_all`` from
+    ``metrics.contact_debounce_s``), 0 when absent."""
+    return int(meta.get("contact_debounce_steps", 0))
+
+
+def right_strides(df: pd.DataFrame, skip_s: float, debounce: int = 0) -> list[tuple[int, int]]:
     """(start, end) row indices of complete right-foot strides (heel strike to next heel strike)
     that start inside the steady-state window."""
-    hs = window_strikes(df, "contact_right", skip_s)
+    hs = window_strikes(df, "contact_right", skip_s, debounce)
     return list(zip(hs[:-1].tolist(), hs[1:].tolist(), strict=True))
 
 
@@ -158,7 +193,7 @@ def gait_cycle_series(df: pd.DataFrame, meta: dict[str, Any], skip_s: float, n_p
     """Mean over the rollout's right strides of each quantity resampled to ``n_points`` cycle % values."""
     if n_points < 2:
         raise ValueError(f"metrics.gait_cycle_points must be >= 2, got {n_points}")
-    strides = right_strides(df, skip_s)
+    strides = right_strides(df, skip_s, debounce_steps(meta))
     pct = np.linspace(0.0, 100.0, n_points)
     cols: dict[str, Any] = {"cycle_pct": pct, "n_strides": np.full(n_points, len(strides), dtype=np.int64)}
     if not strides:
@@ -178,7 +213,7 @@ def phase_portrait_samples(df: pd.DataFrame, meta: dict[str, Any], skip_s: float
     """Joint angle and velocity of every row inside complete right strides, aligned by cycle %."""
     t = df["t_s"].to_numpy()
     frames = []
-    for k, (a, b) in enumerate(right_strides(df, skip_s)):
+    for k, (a, b) in enumerate(right_strides(df, skip_s, debounce_steps(meta))):
         phase = 100.0 * (t[a:b] - t[a]) / (t[b] - t[a])
         for j in meta["joints"]:
             frames.append(pd.DataFrame({
@@ -230,6 +265,8 @@ def compute_all(eval_paths: list[str | Path], curve_paths: list[str | Path],
     rows, cycles, portraits = [], [], []
     for path in eval_paths:
         df, meta = read_parquet(path)
+        meta = {**meta, "contact_debounce_steps": int(round(float(mcfg["contact_debounce_s"])
+                                                              / float(meta["control_dt_s"])))}
         keys = {"mode": str(meta["mode"]), "seed": int(meta["seed"]), "terrain": str(meta["terrain"])}
         rows.append({**keys, "terrain_seed": int(meta.get("terrain_seed", -1)),
                      **rollout_metrics(df, meta, skip_s)})

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from armswing.analysis.metrics import heel_strikes
 from armswing.config import load_config
 
 #: issue 4's criteria live in config.yaml's ``walk_check:`` section (schema defaults)
@@ -58,19 +59,14 @@ class Rollout:
     shoulder_range_rad: float
 
 
-def heel_strikes(contact: np.ndarray) -> np.ndarray:
-    """Indices where a boolean contact series rises (swing → stance)."""
-    c = np.asarray(contact, dtype=bool)
-    return np.flatnonzero(c[1:] & ~c[:-1]) + 1
-
-
-def alternation_fraction(right: np.ndarray, left: np.ndarray, same_step: int = 1) -> float:
+def alternation_fraction(right: np.ndarray, left: np.ndarray, same_step: int = 1, debounce_steps: int = 0) -> float:
     """Fraction of consecutive heel-strike events that switch feet (1.0 = perfect R-L-R-L).
 
     Strikes of both feet within ``same_step`` control steps merge into one two-footed event (a hop),
-    which never counts as alternating.
+    which never counts as alternating. Contacts are debounced first (``metrics.debounce_contact``).
     """
-    events = sorted([(int(i), "R") for i in heel_strikes(right)] + [(int(i), "L") for i in heel_strikes(left)])
+    events = sorted([(int(i), "R") for i in heel_strikes(right, debounce_steps)]
+                    + [(int(i), "L") for i in heel_strikes(left, debounce_steps)])
     merged: list[tuple[int, str]] = []
     for i, foot in events:
         if merged and i - merged[-1][0] <= same_step and merged[-1][1] not in (foot, "both"):
@@ -90,8 +86,12 @@ def _corr(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int, env_kwargs: dict,
-                   horizon_s: float, stop_at_y_m: float | None = None, record_states: bool = False):
-    """Roll out ``policy`` deterministically; return a Rollout and (optionally) the qpos history."""
+                   horizon_s: float, stop_at_y_m: float | None = None, record_states: bool = False,
+                   contact_debounce_s: float = 0.0):
+    """Roll out ``policy`` deterministically; return a Rollout and (optionally) the qpos history.
+
+    Heel strikes (step frequency, alternation) are counted on contacts debounced over
+    ``contact_debounce_s`` (config ``metrics.contact_debounce_s``; 0 = the raw contact flags)."""
     import gymnasium as gym
 
     import armswing  # noqa: F401  (registers the env)
@@ -126,7 +126,8 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
     q = np.array(q)
     duration = steps * dt
     distance = (ys[-1] - y0) if ys else 0.0
-    strikes = len(heel_strikes(np.array(cr))) + len(heel_strikes(np.array(cl)))
+    k = int(round(contact_debounce_s / dt))
+    strikes = len(heel_strikes(np.array(cr), k)) + len(heel_strikes(np.array(cl), k))
     col = {name: i for i, name in enumerate(joints)}
     corr_contra = corr_ipsi = float("nan")
     shoulder_range = 0.0
@@ -142,7 +143,7 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
         mean_vy_mps=float(distance / duration) if duration > 0 else 0.0,
         mean_abs_x_m=float(np.mean(np.abs(xs))) if xs else float("nan"),
         step_frequency_hz=float(strikes / duration) if duration > 0 else 0.0,
-        alternation=alternation_fraction(np.array(cr), np.array(cl)),
+        alternation=alternation_fraction(np.array(cr), np.array(cl), debounce_steps=k),
         corr_rs_contra_hip=corr_contra, corr_rs_ipsi_hip=corr_ipsi, shoulder_range_rad=shoulder_range,
     )
     return result, (np.array(states) if record_states else None)
@@ -221,6 +222,7 @@ def main(argv: list[str] | None = None) -> int:
     config = load_config(args.config)
     env_kwargs = dict(config["env"])
     crit = config["walk_check"]
+    debounce = config["metrics"]["contact_debounce_s"]
     rows: list[Rollout] = []
     film_states: dict[str, np.ndarray] = {}
     for mode in config["modes"]:
@@ -230,13 +232,13 @@ def main(argv: list[str] | None = None) -> int:
                 raise FileNotFoundError(f"--train-dir: no policy at {path} (train {mode} seed {seed} first)")
             policy = load_policy(path)
             r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, crit["flat_horizon_s"],
-                                       record_states=(seed == config["seeds"][0]))
+                                       record_states=(seed == config["seeds"][0]), contact_debounce_s=debounce)
             rows.append(r)
             if states is not None:
                 film_states[mode] = states
             for ts in config["terrain_seeds"]:
                 rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, crit["rough_max_s"],
-                                       stop_at_y_m=crit["rough_distance_m"])
+                                       stop_at_y_m=crit["rough_distance_m"], contact_debounce_s=debounce)
                 rows.append(rr)
             print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
                   f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "

@@ -101,7 +101,7 @@ properties:
     default: {}
     properties:
       algorithm: {type: string, enum: [es_sac, sac, es], default: es_sac}
-      network: {type: string, enum: [lstm, mlp], default: mlp}
+      network: {type: string, enum: [lstm, mlp, linear], default: mlp}
       hidden_size: {$ref: "#/$defs/pos_int", default: 256}
       lstm_hidden_size: {$ref: "#/$defs/pos_int", default: 256}
       sequence_length: {$ref: "#/$defs/pos_int", default: 8}
@@ -225,6 +225,7 @@ properties:
     default: {}
     properties:
       steady_state_skip_s: {$ref: "#/$defs/nonneg_number", default: 2.0}
+      contact_debounce_s: {$ref: "#/$defs/nonneg_number", default: 0.05}
       gait_cycle_points: {type: integer, minimum: 2, default: 101}
       phase_portrait_max_samples: {$ref: "#/$defs/pos_int", default: 4000}
 
