@@ -79,6 +79,7 @@ es:
   update_scheme: matlab                  # matlab | cem_rl (paper's literal reading, DEVIATIONS)
   population_update: weighted_mixing     # weighted_mixing (§4) | antithetic (OpenAI-ES/ARS-style step; not the paper's, D-walk-8)
   step_size: 0.5                         # not in paper: antithetic only, step per generation in noise-scale units (≈ 0.3 σ, as ARS)
+  top_directions: 0                      # not in paper: antithetic only; 0 = centred ranks of all pairs, b > 0 = ARS's b best pairs
 
 train:
   generations: 400                       # §4: 750 (paper); CPU budget here (≤ 60 min a run), see DEVIATIONS

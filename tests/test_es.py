@@ -98,6 +98,21 @@ def test_antithetic_step_by_hand():
     np.testing.assert_allclose(new, [0.3 * 1.0 / 3, -0.3 * 2.0 / 3], rtol=1e-6)
 
 
+def test_ars_top_directions_step_by_hand():
+    from armswing.agent.es import antithetic_step
+
+    centre, scale = np.zeros(2, np.float32), np.array([1.0, 2.0], np.float32)
+    eps = np.array([[1.0, 0.0], [0.0, 1.0]], np.float32)
+    fitness = np.array([4.0, 1.0, 0.0, 3.0])  # pair 0 (+4, −1), pair 1 (+0, −3)
+    # b = 1: pair 0 has the larger max(r+, r−) = 4; σ_R = std([4, 1]) = 1.5; step 0.3·(4 − 1)/1.5·ε_0
+    np.testing.assert_allclose(antithetic_step(centre, eps, fitness, scale, 0.3, 1), [0.6, 0.0], rtol=1e-6)
+    # b = 2: σ_R = std([4, 1, 0, 3]) = √2.5; grad = [3, −3]/(2√2.5) = ±0.948683
+    np.testing.assert_allclose(antithetic_step(centre, eps, fitness, scale, 0.3, 2),
+                               [0.3 * 0.948683, -0.3 * 2.0 * 0.948683], rtol=1e-5)
+    with pytest.raises(ValueError, match="top_directions"):
+        antithetic_step(centre, eps, fitness, scale, 0.3, -1)
+
+
 def test_antithetic_step_climbs_a_linear_fitness():
     from armswing.agent.es import antithetic_step, sample_antithetic
 

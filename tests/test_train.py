@@ -36,7 +36,7 @@ def curves_equal(a, b):
     pd.testing.assert_frame_equal(a[cols], b[cols])
 
 
-@pytest.mark.parametrize("network", ["mlp", "lstm"])
+@pytest.mark.parametrize("network", ["mlp", "lstm", "linear"])
 @pytest.mark.parametrize("algorithm", ["es_sac", "sac", "es"])
 def test_two_generations_each_algorithm_and_network(tmp_path, algorithm, network):
     curve = train(tmp_path, "run", tiny_config(algorithm, network))
@@ -270,3 +270,60 @@ def test_antithetic_rejects_cem_rl():
 
     with pytest.raises(ValueError, match="population_update: antithetic needs es.update_scheme: matlab"):
         Trainer(tiny_config(population_update="antithetic", update_scheme="cem_rl"), "normal", 0, stub_factory)
+
+
+def _one_generation_with_fitness(monkeypatch, member0_fitness):
+    """An injection trainer's first generation, with member 0's fitness forced to ``member0_fitness``;
+    returns (trainer, the generation's params, its mirrored noise, the centre it started from)."""
+    from armswing.agent import es as es_mod
+    from armswing.agent.trainer import Trainer
+
+    trainer = Trainer(tiny_config(update_scheme="injection", population_update="antithetic", step_size=0.05),
+                      "normal", 0, stub_factory)
+    trainer.warm_start()
+    seen = {}
+    sample, evaluate = es_mod.sample_antithetic, trainer.evaluate
+
+    def record_sample(*args, **kw):
+        seen["members"], seen["eps"] = sample(*args, **kw)
+        return seen["members"], seen["eps"]
+
+    def forced(params, stochastic, obs_mean, obs_var):
+        roll, fitness = evaluate(params, stochastic, obs_mean, obs_var)
+        seen["params"] = params.copy()
+        fitness = fitness.copy()
+        fitness[0] = member0_fitness
+        seen["fitness"] = fitness
+        return roll, fitness
+
+    monkeypatch.setattr(es_mod, "sample_antithetic", record_sample)
+    monkeypatch.setattr(trainer, "evaluate", forced)
+    start = trainer.es_centre()
+    trainer.run_generation()
+    return trainer, seen, start
+
+
+def test_injection_keeps_the_es_step_unless_the_sac_actor_beats_every_member(monkeypatch):
+    from armswing.agent import es as es_mod
+
+    trainer, seen, start = _one_generation_with_fitness(monkeypatch, -1e9)  # SAC member loses
+    assert trainer.curve[-1]["pop_return_mean"] < -1e8  # the curve saw the forced fitness
+    np.testing.assert_array_equal(seen["params"][0], start)  # generation 0: the SAC actor starts at θ_c
+    # θ_c moved by the antithetic step on members 1.. only; the SAC actor was then refined away from it
+    expected = es_mod.antithetic_step(start, seen["eps"], seen["fitness"][1:], trainer.scale, 0.05, 0)
+    np.testing.assert_array_equal(trainer.es_centre(), expected)
+    assert not np.array_equal(expected, start)
+    sac_params = torch.cat([p.detach().reshape(-1) for p in trainer.actor.parameters()]).numpy()
+    assert not np.allclose(sac_params, trainer.es_centre())
+
+    trainer, seen, _ = _one_generation_with_fitness(monkeypatch, 1e9)  # SAC member wins: it becomes θ_c
+    np.testing.assert_array_equal(trainer.es_centre(), seen["params"][0])
+
+
+def test_injection_scheme_is_seeded_and_resumes(tmp_path):
+    config = tiny_config(generations=4, update_scheme="injection", population_update="antithetic", step_size=0.05)
+    full = train(tmp_path, "full", config)
+    curves_equal(full, train(tmp_path, "again", config))
+    with pytest.raises(Killed):
+        train(tmp_path, "resumed", config, on_generation=kill_after_second)
+    curves_equal(full, train(tmp_path, "resumed", config))

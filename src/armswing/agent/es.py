@@ -128,16 +128,31 @@ def centered_ranks(fitness: np.ndarray) -> np.ndarray:
 
 
 def antithetic_step(
-    center: np.ndarray, eps: np.ndarray, fitness: np.ndarray, scale: np.ndarray, step_size: float
+    center: np.ndarray, eps: np.ndarray, fitness: np.ndarray, scale: np.ndarray, step_size: float,
+    top_directions: int = 0,
 ) -> np.ndarray:
-    """θ_c + step_size·scale ⊙ Σ_k (u⁺_k − u⁻_k) ε_k / K, u = centered ranks of the 2K paired members.
+    """One mirrored finite-difference step on θ_c; ``fitness`` holds the pairs' returns in
+    ``sample_antithetic`` order (+, −, +, −, …). Instead of the paper's weighted mixing of the elites:
 
-    ``fitness`` holds the pairs' returns in ``sample_antithetic`` order (+, −, +, −, …). A
-    rank-normalised, mirrored finite-difference gradient step as in OpenAI-ES / ARS (Salimans et al.
-    2017; Mania et al. 2018), instead of the paper's weighted mixing of the elites.
+    - ``top_directions`` = 0 (OpenAI-ES, Salimans et al. 2017): θ_c + step_size·scale ⊙ Σ_k (u⁺_k − u⁻_k) ε_k / K,
+      u = centered ranks of the 2K paired members;
+    - ``top_directions`` = b > 0 (ARS V2-t, Mania et al. 2018): only the b pairs with the largest
+      max(r⁺_k, r⁻_k) step, by their raw return differences over the standard deviation σ_R of
+      those 2b returns: θ_c + step_size·scale ⊙ Σ_{k∈top b} (r⁺_k − r⁻_k) ε_k / (b·σ_R).
     """
     k = eps.shape[0]
-    u = centered_ranks(np.asarray(fitness, np.float64)[: 2 * k])
-    diff = u[0::2] - u[1::2]
-    grad = (diff[:, None] * eps.astype(np.float64)).sum(0) / max(k, 1)
+    f = np.asarray(fitness, np.float64)[: 2 * k]
+    if top_directions < 0:
+        raise ValueError(f"es.top_directions must be >= 0, got {top_directions}")
+    if top_directions:
+        b = min(int(top_directions), k)
+        rp, rm = f[0::2], f[1::2]
+        best = np.argsort(-np.maximum(rp, rm), kind="stable")[:b]
+        sd = float(np.concatenate([rp[best], rm[best]]).std())
+        diff = (rp[best] - rm[best]) / (b * sd if sd > 0 else b)
+        grad = (diff[:, None] * eps[best].astype(np.float64)).sum(0)
+    else:
+        u = centered_ranks(f)
+        diff = u[0::2] - u[1::2]
+        grad = (diff[:, None] * eps.astype(np.float64)).sum(0) / max(k, 1)
     return (center.astype(np.float64) + step_size * scale * grad).astype(np.float32)

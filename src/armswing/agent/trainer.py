@@ -66,7 +66,7 @@ from armswing.provenance import git_state
 
 MODES = ("normal", "anti_normal", "fixed")
 ALGORITHMS = ("es_sac", "sac", "es")
-UPDATE_SCHEMES = ("matlab", "cem_rl")
+UPDATE_SCHEMES = ("matlab", "cem_rl", "injection")
 ASSIST_SCHEDULES = ("linear", "exponential")
 HALL_OF_FAME_SIZE = 3
 CURVE_COLUMNS = (
@@ -274,6 +274,8 @@ class Trainer:
         with torch.no_grad():
             self.actor.mean_head.weight.mul_(agent["actor_output_init_scale"])
             self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
+        # θ_c: the SAC actor itself (matlab, cem_rl) or, for injection, a vector of its own
+        self.centre = get_flat_params(self.actor).numpy().copy()
         self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
         critic.to(self.device)
         self.learner = None
@@ -394,6 +396,13 @@ class Trainer:
         return {"probe_vy_mps": r.mean_vy_mps, "probe_distance_m": r.distance_m,
                 "probe_walks": float(flat_passes(r, crit))}
 
+    def es_centre(self) -> np.ndarray:
+        """θ_c: the SAC actor's parameters, except under ``update_scheme: injection`` (es_sac), where
+        θ_c is kept apart and the SAC actor is a candidate that replaces it only by beating every member."""
+        if self.es_cfg["update_scheme"] == "injection" and self.algorithm == "es_sac":
+            return self.centre.copy()
+        return get_flat_params(self.actor).numpy()
+
     def budget_spent(self) -> bool:
         """True once ``train.max_env_steps`` (0 = no limit) environment steps have been collected."""
         cap = self.train_cfg["max_env_steps"]
@@ -405,11 +414,12 @@ class Trainer:
         assist = self._apply_assist(g)
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
-        centre = get_flat_params(self.actor).numpy()
+        scheme = self.es_cfg["update_scheme"]
+        injection = scheme == "injection" and self.algorithm == "es_sac"
+        centre = self.es_centre()
         sigma = self.sigma(g) if self.algorithm != "sac" else float("nan")
         stochastic = np.zeros(n, bool)
         updates: list[dict] = []
-        scheme = self.es_cfg["update_scheme"]
         antithetic = self.es_cfg["population_update"] == "antithetic"
 
         if self.algorithm == "sac":
@@ -423,6 +433,8 @@ class Trainer:
             params = np.concatenate([centre[None], members])
             if self.algorithm == "es_sac":
                 stochastic[0] = True
+                if injection:  # member 0: the SAC actor, refined from the last θ_c
+                    params[0] = get_flat_params(self.actor).numpy()
                 if scheme == "cem_rl":
                     params[0] = es.sample_population(centre, sigma, self.scale, 1, self.es_rng)[0]
                     for i in range(n // 2):  # the gradient half: SAC updates before evaluation
@@ -436,13 +448,18 @@ class Trainer:
 
         elite_idx = es.elite_indices(fitness, self.es_cfg["elite_fraction"])
         if self.algorithm != "sac" and antithetic:  # ES step: a rank-normalised mirrored gradient step
-            new_centre = es.antithetic_step(centre, eps, fitness[1:], self.scale, self.es_cfg["step_size"])
+            new_centre = es.antithetic_step(centre, eps, fitness[1:], self.scale, self.es_cfg["step_size"],
+                                            self.es_cfg["top_directions"])
+            if injection and fitness[0] > fitness[1:].max():  # the SAC actor beat every ES member
+                new_centre = params[0].copy()
             set_flat_params(self.actor, torch.from_numpy(new_centre))
         elif self.algorithm != "sac":  # ES step: the elites' weighted mix becomes θ_c
             new_centre = es.weighted_mixing(params, fitness, self.es_cfg["elite_fraction"],
                                             self.es_cfg["elite_weighting"])
             set_flat_params(self.actor, torch.from_numpy(new_centre))
-        if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme == "matlab"):
+        if self.algorithm != "sac":
+            self.centre = np.asarray(new_centre, np.float32).copy()
+        if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme in ("matlab", "injection")):
             updates += self.sac_phase(obs_mean, obs_var)
 
         if assist == 0.0:  # assisted returns are not comparable with the unassisted task
@@ -497,7 +514,7 @@ class Trainer:
         """Re-evaluate the hall of fame and the final θ_c deterministically; the best mean wins."""
         obs_mean, obs_var = self.obs_stats()
         final = {"fitness": float("nan"), "generation": self.next_generation - 1, "member": -1,
-                 "params": get_flat_params(self.actor).numpy(), "obs_mean": obs_mean, "obs_var": obs_var}
+                 "params": self.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var}
         cands = [*self.hall_of_fame, final]
         reps = max(1, self.n_members // 4)
         env = self.env_factory(len(cands) * reps, int(self.env_rng.integers(2**31)))
@@ -536,7 +553,7 @@ class Trainer:
             "warm_started": self.warm_started, "time_to_walk": copy.deepcopy(self.time_to_walk),
             "actor": self.actor.state_dict(),
             "learner": self.learner.state_dict() if self.learner is not None else None,
-            "es": {"scale": self.scale.copy()},
+            "es": {"scale": self.scale.copy(), "centre": self.centre.copy()},
             "replay": self.replay.state_dict(),
             "rng": {
                 "env": self.env_rng.bit_generator.state, "es_noise": self.es_rng.bit_generator.state,
@@ -559,6 +576,7 @@ class Trainer:
         if self.learner is not None:
             self.learner.load_state_dict(state["learner"])
         self.scale = state["es"]["scale"].copy()
+        self.centre = state["es"]["centre"].copy()
         self.replay.load_state_dict(state["replay"])
         rng = state["rng"]
         self.env_rng.bit_generator.state = rng["env"]

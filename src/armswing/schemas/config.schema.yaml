@@ -143,7 +143,7 @@ properties:
       elite_weighting: {type: string, enum: [log_rank, uniform], default: log_rank}
       evaluations_per_individual: {$ref: "#/$defs/pos_int", default: 1}
       train_epochs: {$ref: "#/$defs/nonneg_int", default: 50}
-      update_scheme: {type: string, enum: [matlab, cem_rl], default: matlab}
+      update_scheme: {type: string, enum: [matlab, cem_rl, injection], default: matlab}
       population_update:
         description: "how θ_c moves: weighted_mixing of the elites (§4, the paper's) or antithetic (mirrored pairs, rank-normalised gradient step as in OpenAI-ES/ARS; not the paper's)"
         enum: [weighted_mixing, antithetic]
@@ -153,6 +153,11 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 0.5
+      top_directions:
+        description: "antithetic only: 0 = every pair by centred ranks (OpenAI-ES); b > 0 = the b best pairs by raw return differences over their std (ARS V2-t)"
+        type: integer
+        minimum: 0
+        default: 0
 
   train:
     description: training budget and bookkeeping
