@@ -43,7 +43,7 @@ env:
 
 agent:
   algorithm: es_sac                      # es_sac | sac | es (ablations under the same budget)
-  network: mlp                           # lstm (paper §3.3, Figure 1) | mlp (CPU-budget variant, DEVIATIONS)
+  network: linear                        # lstm (paper §3.3, Figure 1) | mlp | linear (actor heads on the observation, MLP critics; the CPU budget's, D-walk-9)
   hidden_size: 256                       # §3.3: FC256
   lstm_hidden_size: 256                  # §3.3: LSTM256
   sequence_length: 8                     # not in paper: recurrent replay window (DEVIATIONS)
@@ -67,22 +67,22 @@ agent:
   obs_normalization: running             # running | none (not in paper)
 
 es:
-  population_size: 24                    # §4: 50 % elites = 12 individuals → 24
+  population_size: 65                    # §4: 24 (50 % elites = 12); 65 = θ_c/SAC member + 32 mirrored pairs (D-walk-9)
   elite_fraction: 0.5                    # §4: elite fraction 50 %
-  sigma_init: 0.25                       # §4: initial standard deviation 0.25
-  sigma_final: 0.02                      # not in paper: "narrowed near the end" (§3.1)
+  sigma_init: 0.5                        # §4: initial standard deviation 0.25; 0.5 escapes the one-step plateau (D-walk-9)
+  sigma_final: 0.5                       # not in paper: §3.1 "narrowed near the end"; held constant here (D-walk-9)
   sigma_schedule: exponential            # linear | exponential (not in paper)
   sigma_scale: relative                  # absolute | relative to each tensor's init scale (DEVIATIONS)
   elite_weighting: log_rank              # log_rank | uniform: "weighted mixing" (§4), CEM-RL weights
   evaluations_per_individual: 1          # §4
-  train_epochs: 50                       # §4: 50 SAC updates per generation
-  update_scheme: matlab                  # matlab | cem_rl (paper's literal reading, DEVIATIONS)
-  population_update: weighted_mixing     # weighted_mixing (§4) | antithetic (OpenAI-ES/ARS-style step; not the paper's, D-walk-8)
-  step_size: 0.5                         # not in paper: antithetic only, step per generation in noise-scale units (≈ 0.3 σ, as ARS)
-  top_directions: 0                      # not in paper: antithetic only; 0 = centred ranks of all pairs, b > 0 = ARS's b best pairs
+  train_epochs: 10                       # §4: 50 SAC updates per generation; 10 = MATLAB's default, the budget split (D-walk-9)
+  update_scheme: injection               # matlab (SAC actor = θ_c) | cem_rl | injection (SAC actor replaces θ_c only by beating every member, D-walk-9)
+  population_update: antithetic          # weighted_mixing (§4, plateaus here) | antithetic (mirrored pairs, OpenAI-ES/ARS step; D-walk-8, D-walk-9)
+  step_size: 0.33                        # not in paper: antithetic only, step in noise-scale units (ARS: α/ν = 0.67, × σ 0.5)
+  top_directions: 16                     # not in paper: antithetic only; 0 = centred ranks of all pairs, b > 0 = ARS V2-t's b best pairs
 
 train:
-  generations: 400                       # §4: 750 (paper); CPU budget here (≤ 60 min a run), see DEVIATIONS
+  generations: 300                       # §4: 750 (paper); CPU budget here (≈ 17 min a run, two side by side), D-walk-9
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1

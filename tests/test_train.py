@@ -308,6 +308,7 @@ def test_injection_keeps_the_es_step_unless_the_sac_actor_beats_every_member(mon
 
     trainer, seen, start = _one_generation_with_fitness(monkeypatch, -1e9)  # SAC member loses
     assert trainer.curve[-1]["pop_return_mean"] < -1e8  # the curve saw the forced fitness
+    assert trainer.curve[-1]["sac_injected"] == 0.0
     np.testing.assert_array_equal(seen["params"][0], start)  # generation 0: the SAC actor starts at θ_c
     # θ_c moved by the antithetic step on members 1.. only; the SAC actor was then refined away from it
     expected = es_mod.antithetic_step(start, seen["eps"], seen["fitness"][1:], trainer.scale, 0.05, 0)
@@ -318,6 +319,7 @@ def test_injection_keeps_the_es_step_unless_the_sac_actor_beats_every_member(mon
 
     trainer, seen, _ = _one_generation_with_fitness(monkeypatch, 1e9)  # SAC member wins: it becomes θ_c
     np.testing.assert_array_equal(trainer.es_centre(), seen["params"][0])
+    assert trainer.curve[-1]["sac_injected"] == 1.0
 
 
 def test_injection_scheme_is_seeded_and_resumes(tmp_path):

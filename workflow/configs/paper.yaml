@@ -76,6 +76,9 @@ es:
   evaluations_per_individual: 1          # §4
   train_epochs: 50                       # §4: 50 SAC updates per generation
   update_scheme: matlab                  # matlab | cem_rl (paper's literal reading, DEVIATIONS)
+  population_update: weighted_mixing     # paper: §4 "weighted mixing" (config.yaml: antithetic, D-walk-9)
+  step_size: 0.5                         # antithetic only (unused here)
+  top_directions: 0                      # antithetic only (unused here)
 
 train:
   generations: 750                       # paper: §4, 750 generations per condition

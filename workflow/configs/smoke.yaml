@@ -10,7 +10,7 @@ seeds: [0, 1]                            # 2 seeds per mode (the tests need >= 2
 terrain_seeds: [0, 1]                    # flat + rough0, rough1
 
 agent:
-  network: mlp                           # the default config's network; tiny sizes for both kinds
+  network: linear                        # the default config's actor (its MLP critics get the tiny sizes)
   hidden_size: 16
   lstm_hidden_size: 16
   sequence_length: 4

@@ -72,7 +72,7 @@ HALL_OF_FAME_SIZE = 3
 CURVE_COLUMNS = (
     "generation", "env_steps", "wall_s", "pop_return_mean", "pop_return_max", "elite_return_mean",
     "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
-    "assist_damping", "probe_vy_mps", "probe_distance_m", "probe_walks",
+    "assist_damping", "probe_vy_mps", "probe_distance_m", "probe_walks", "sac_injected",
 )
 STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch")
 
@@ -421,6 +421,7 @@ class Trainer:
         stochastic = np.zeros(n, bool)
         updates: list[dict] = []
         antithetic = self.es_cfg["population_update"] == "antithetic"
+        injected = 0.0 if injection and antithetic else float("nan")  # weighted mixing has no gate
 
         if self.algorithm == "sac":
             params = np.repeat(centre[None], n, axis=0)
@@ -452,6 +453,7 @@ class Trainer:
                                             self.es_cfg["top_directions"])
             if injection and fitness[0] > fitness[1:].max():  # the SAC actor beat every ES member
                 new_centre = params[0].copy()
+                injected = 1.0
             set_flat_params(self.actor, torch.from_numpy(new_centre))
         elif self.algorithm != "sac":  # ES step: the elites' weighted mix becomes θ_c
             new_centre = es.weighted_mixing(params, fitness, self.es_cfg["elite_fraction"],
@@ -494,6 +496,7 @@ class Trainer:
             "alpha": self.learner.alpha if self.learner is not None else float("nan"),
             "critic_loss": mean_of("critic_loss"), "actor_loss": mean_of("actor_loss"), "sigma": sigma,
             "mean_episode_steps": float(roll.lengths.mean()), "assist_damping": float(assist), **probe,
+            "sac_injected": injected,
         }
         self.curve.append(row)
         self.next_generation = g + 1

@@ -183,6 +183,7 @@ CURVE_COLUMNS: list[tuple[str, str, str, str]] = [
     ("probe_vy_mps", "float64", "m/s", "walk probe: forward speed of the generation's best member (NaN = no probe)"),
     ("probe_distance_m", "float64", "m", "walk probe: distance covered in the flat rollout"),
     ("probe_walks", "float64", "-", "walk probe: 1 if it met walk-check's flat criterion, 0 if not, NaN = no probe"),
+    ("sac_injected", "float64", "-", "update_scheme injection: 1 if the SAC actor replaced θ_c this generation, else 0; NaN otherwise"),
 ]
 LEARNING_CURVE = Schema("learning_curve", tuple(Column(*c) for c in CURVE_COLUMNS))
 LEARNING_CURVES = Schema(
