@@ -101,7 +101,7 @@ properties:
     default: {}
     properties:
       algorithm: {type: string, enum: [es_sac, sac, es], default: es_sac}
-      network: {type: string, enum: [lstm, mlp, linear], default: mlp}
+      network: {type: string, enum: [lstm, mlp, linear], default: linear}
       hidden_size: {$ref: "#/$defs/pos_int", default: 256}
       lstm_hidden_size: {$ref: "#/$defs/pos_int", default: 256}
       sequence_length: {$ref: "#/$defs/pos_int", default: 8}
@@ -134,30 +134,30 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      population_size: {type: integer, minimum: 2, default: 24}
+      population_size: {type: integer, minimum: 2, default: 65}
       elite_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
-      sigma_init: {$ref: "#/$defs/nonneg_number", default: 0.25}
-      sigma_final: {$ref: "#/$defs/nonneg_number", default: 0.02}
+      sigma_init: {$ref: "#/$defs/nonneg_number", default: 0.5}
+      sigma_final: {$ref: "#/$defs/nonneg_number", default: 0.5}
       sigma_schedule: {type: string, enum: [linear, exponential], default: exponential}
       sigma_scale: {type: string, enum: [absolute, relative], default: relative}
       elite_weighting: {type: string, enum: [log_rank, uniform], default: log_rank}
       evaluations_per_individual: {$ref: "#/$defs/pos_int", default: 1}
-      train_epochs: {$ref: "#/$defs/nonneg_int", default: 50}
-      update_scheme: {type: string, enum: [matlab, cem_rl, injection], default: matlab}
+      train_epochs: {$ref: "#/$defs/nonneg_int", default: 10}
+      update_scheme: {type: string, enum: [matlab, cem_rl, injection], default: injection}
       population_update:
         description: "how θ_c moves: weighted_mixing of the elites (§4, the paper's) or antithetic (mirrored pairs, rank-normalised gradient step as in OpenAI-ES/ARS; not the paper's)"
         enum: [weighted_mixing, antithetic]
-        default: weighted_mixing
+        default: antithetic
       step_size:
         description: "antithetic only: step in units of each parameter's noise scale per generation"
         type: number
         exclusiveMinimum: 0
-        default: 0.5
+        default: 0.33
       top_directions:
         description: "antithetic only: 0 = every pair by centred ranks (OpenAI-ES); b > 0 = the b best pairs by raw return differences over their std (ARS V2-t)"
         type: integer
         minimum: 0
-        default: 0
+        default: 16
 
   train:
     description: training budget and bookkeeping
@@ -165,7 +165,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      generations: {$ref: "#/$defs/pos_int", default: 400}
+      generations: {$ref: "#/$defs/pos_int", default: 300}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
