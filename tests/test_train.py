@@ -21,7 +21,9 @@ def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides
         "agent": {"algorithm": algorithm, "network": network, "hidden_size": 8, "lstm_hidden_size": 8,
                   "sequence_length": 4, "burn_in": 2, "batch_size": 16, "warm_start_steps": 32,
                   "replay_size": 5000},
-        "es": {"population_size": 4, "train_epochs": 2, **es_overrides},
+        # the paper's ES step (§4) unless a test asks otherwise; the default config's is tested below
+        "es": {"population_size": 4, "train_epochs": 2, "population_update": "weighted_mixing",
+               "update_scheme": "matlab", "sigma_init": 0.25, "sigma_final": 0.02, **es_overrides},
         "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1},
     })
 
@@ -268,7 +270,7 @@ def test_antithetic_population_update_trains(tmp_path, algorithm):
 def test_antithetic_rejects_cem_rl():
     from armswing.agent.trainer import Trainer
 
-    with pytest.raises(ValueError, match="population_update: antithetic needs es.update_scheme: matlab"):
+    with pytest.raises(ValueError, match="population_update: antithetic needs es.update_scheme: matlab or injection"):
         Trainer(tiny_config(population_update="antithetic", update_scheme="cem_rl"), "normal", 0, stub_factory)
 
 
@@ -311,7 +313,8 @@ def test_injection_keeps_the_es_step_unless_the_sac_actor_beats_every_member(mon
     assert trainer.curve[-1]["sac_injected"] == 0.0
     np.testing.assert_array_equal(seen["params"][0], start)  # generation 0: the SAC actor starts at θ_c
     # θ_c moved by the antithetic step on members 1.. only; the SAC actor was then refined away from it
-    expected = es_mod.antithetic_step(start, seen["eps"], seen["fitness"][1:], trainer.scale, 0.05, 0)
+    expected = es_mod.antithetic_step(start, seen["eps"], seen["fitness"][1:], trainer.scale, 0.05,
+                                      trainer.es_cfg["top_directions"])
     np.testing.assert_array_equal(trainer.es_centre(), expected)
     assert not np.array_equal(expected, start)
     sac_params = torch.cat([p.detach().reshape(-1) for p in trainer.actor.parameters()]).numpy()
@@ -329,3 +332,13 @@ def test_injection_scheme_is_seeded_and_resumes(tmp_path):
     with pytest.raises(Killed):
         train(tmp_path, "resumed", config, on_generation=kill_after_second)
     curves_equal(full, train(tmp_path, "resumed", config))
+
+
+def test_the_default_es_settings_train_and_log_injections(tmp_path):
+    defaults = validate_config({})
+    es_keys = ("population_update", "update_scheme", "sigma_init", "sigma_final", "top_directions", "step_size")
+    config = tiny_config(network=defaults["agent"]["network"], **{k: defaults["es"][k] for k in es_keys})
+    assert config["es"]["update_scheme"] == "injection" and config["agent"]["network"] == "linear"
+    curve = train(tmp_path, "run", config)
+    assert curve["sac_injected"].isin([0.0, 1.0]).all()
+    assert train(tmp_path, "matlab", tiny_config())["sac_injected"].isna().all()  # no gate, no column values

@@ -238,7 +238,7 @@ class Trainer:
             raise ValueError(f"es.population_update must be one of {es.POPULATION_UPDATES}, "
                              f"got {es_cfg['population_update']!r}")
         if es_cfg["population_update"] == "antithetic" and es_cfg["update_scheme"] == "cem_rl":
-            raise ValueError("es.population_update: antithetic needs es.update_scheme: matlab (cem_rl's "
+            raise ValueError("es.population_update: antithetic needs es.update_scheme: matlab or injection (cem_rl's "
                              "gradient steps on half the members would break the mirrored pairs)")
         self.config, self.mode, self.seed = config, mode, int(seed)
         self.agent_cfg, self.es_cfg, self.train_cfg = agent, es_cfg, train
