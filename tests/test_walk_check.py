@@ -6,6 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 import yaml
+import pytest
 
 from armswing.analysis.walk_check import (
     Rollout,
@@ -64,6 +65,10 @@ def test_summary_counts_seeds_and_rough_pairs():
     out = summarise(rows, ["normal"], CRIT)
     assert out["modes"]["normal"]["flat_passing_seeds"] == [0, 1, 2, 3] and out["modes"]["normal"]["flat_pass"]
     assert out["rough_success_fraction"] == 0.5 and not out["rough_pass"] and not out["all_pass"]
+    # two trained seeds that both walk, of five configured: 2 < 4 passing seeds, so the mode fails
+    two = summarise([walker(seed=0), walker(seed=1)], ["normal"], CRIT, n_seeds=5, missing=["a", "b", "c"])
+    assert two["modes"]["normal"]["flat_passing_seeds"] == [0, 1] and not two["modes"]["normal"]["flat_pass"]
+    assert two["modes"]["normal"]["flat_trained_seeds"] == [0, 1] and two["missing_policies"] == ["a", "b", "c"]
 
 
 def test_cli_on_a_trained_policy(tmp_path):
@@ -90,6 +95,16 @@ def test_cli_on_a_trained_policy(tmp_path):
     assert flat.mean_vy_mps < 1.0 and flat.distance_m < 1.0
     assert not summary["modes"]["normal"]["flat_pass"] and not summary["all_pass"]
     assert summary["time_to_walk"] == {"normal": {"0": None}}  # the trainer's probe never passed
+
+    # a config naming an untrained seed: an error, or with --skip-missing a listed, non-walking seed
+    cfg_path.write_text(yaml.safe_dump({**config, "seeds": [0, 1]}))
+    args = ["--config", str(cfg_path), "--train-dir", str(tmp_path / "train"), "--out-dir", str(tmp_path / "wc2"),
+            "--no-filmstrip"]
+    with pytest.raises(FileNotFoundError, match="seed1"):
+        main(args)
+    assert main([*args, "--skip-missing"]) == 0
+    summary = json.loads((tmp_path / "wc2" / "summary.json").read_text())
+    assert summary["missing_policies"] == [str(tmp_path / "train" / "normal" / "seed1" / "policy.pt")]
 
 
 def test_time_to_walk_reads_provenance(tmp_path):

@@ -16,7 +16,7 @@ deterministically (mean action) and prints, per mode and seed:
 
 It writes ``walk_check.csv`` (one row per policy × terrain), ``summary.json`` (the criteria of
 issue 4, each with its measured value and pass/fail) and side-view gait filmstrips
-``filmstrip_{mode}.png`` for the first seed of each mode (rendered in a child process from saved
+``filmstrip_{mode}.png`` for the first (checked) seed of each mode (rendered in a child process from saved
 states: rendering beside torch in one process has segfaulted on these machines).
 """
 
@@ -162,15 +162,21 @@ def flat_passes(r: Rollout, crit: dict) -> bool:
             and r.alternation >= crit["min_alternation"] and arms_ok)
 
 
-def summarise(rows: list[Rollout], modes: list[str], crit: dict) -> dict:
+def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | None = None,
+              missing: list[str] | None = None) -> dict:
+    """Issue 4's verdicts. A mode passes when ``min_passing_seeds`` of its seeds walk, counted against
+    ``n_seeds`` configured seeds (default: the rolled-out ones), so untrained (``missing``) seeds count as
+    not walking."""
     df = pd.DataFrame([asdict(r) for r in rows])
-    out: dict = {"criteria": dict(crit), "modes": {}}
+    out: dict = {"criteria": dict(crit), "modes": {}, "missing_policies": list(missing or [])}
     for mode in modes:
         flat = [r for r in rows if r.mode == mode and r.terrain == "flat"]
         passing = [r.seed for r in flat if flat_passes(r, crit)]
+        configured = len(flat) if n_seeds is None else n_seeds
         out["modes"][mode] = {
             "flat_passing_seeds": passing,
-            "flat_pass": len(passing) >= min(crit["min_passing_seeds"], len(flat)) and len(flat) > 0,
+            "flat_trained_seeds": sorted(r.seed for r in flat),
+            "flat_pass": len(passing) >= min(crit["min_passing_seeds"], configured) and len(flat) > 0,
             "median_vy_mps": float(np.median([r.mean_vy_mps for r in flat])) if flat else float("nan"),
             "median_step_frequency_hz": float(np.median([r.step_frequency_hz for r in flat])) if flat else float("nan"),
         }
@@ -216,6 +222,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--train-dir", required=True, type=Path)
     parser.add_argument("--out-dir", required=True, type=Path)
     parser.add_argument("--no-filmstrip", action="store_true", help="skip the rendered filmstrips")
+    parser.add_argument("--skip-missing", action="store_true",
+                        help="check the policies that exist and list the missing ones (they count as not walking)")
     args = parser.parse_args(argv)
     from armswing.agent.policy import load_policy
 
@@ -225,14 +233,19 @@ def main(argv: list[str] | None = None) -> int:
     debounce = config["metrics"]["contact_debounce_s"]
     rows: list[Rollout] = []
     film_states: dict[str, np.ndarray] = {}
+    missing: list[str] = []
     for mode in config["modes"]:
         for seed in config["seeds"]:
             path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
+            if not path.is_file() and args.skip_missing:
+                missing.append(str(path))
+                print(f"{mode:<12} seed {seed}: no policy at {path} (not trained; counts as not walking)")
+                continue
             if not path.is_file():
                 raise FileNotFoundError(f"--train-dir: no policy at {path} (train {mode} seed {seed} first)")
             policy = load_policy(path)
             r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, crit["flat_horizon_s"],
-                                       record_states=(seed == config["seeds"][0]), contact_debounce_s=debounce)
+                                       record_states=(mode not in film_states), contact_debounce_s=debounce)
             rows.append(r)
             if states is not None:
                 film_states[mode] = states
@@ -244,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
                   f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
                   f"flat_pass={flat_passes(r, crit)}", flush=True)
-    summary = summarise(rows, config["modes"], crit)
+    summary = summarise(rows, config["modes"], crit, n_seeds=len(config["seeds"]), missing=missing)
     summary["time_to_walk"] = time_to_walk(args.train_dir, config["modes"], config["seeds"])
     for mode, runs in summary["time_to_walk"].items():
         for seed, t in runs.items():
