@@ -5,8 +5,8 @@ from dataclasses import replace
 
 import numpy as np
 import pandas as pd
-import yaml
 import pytest
+import yaml
 
 from armswing.analysis.walk_check import (
     Rollout,
