@@ -16,8 +16,9 @@ deterministically (mean action) and prints, per mode and seed:
 
 It writes ``walk_check.csv`` (one row per policy × terrain), ``summary.json`` (the criteria of
 issue 4, each with its measured value and pass/fail) and side-view gait filmstrips
-``filmstrip_{mode}.png`` for the first (checked) seed of each mode (rendered in a child process from saved
-states: rendering beside torch in one process has segfaulted on these machines).
+``filmstrip_{mode}.png`` for the first walking seed of each mode, else its first checked seed
+(``summary.json`` ``filmstrip_seeds``; rendered in a child process from saved states: rendering
+beside torch in one process has segfaulted on these machines).
 """
 
 from __future__ import annotations
@@ -233,6 +234,8 @@ def main(argv: list[str] | None = None) -> int:
     debounce = config["metrics"]["contact_debounce_s"]
     rows: list[Rollout] = []
     film_states: dict[str, np.ndarray] = {}
+    film_walks: set[str] = set()
+    film_seed: dict[str, int] = {}
     missing: list[str] = []
     for mode in config["modes"]:
         for seed in config["seeds"]:
@@ -245,10 +248,13 @@ def main(argv: list[str] | None = None) -> int:
                 raise FileNotFoundError(f"--train-dir: no policy at {path} (train {mode} seed {seed} first)")
             policy = load_policy(path)
             r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, crit["flat_horizon_s"],
-                                       record_states=(mode not in film_states), contact_debounce_s=debounce)
+                                       record_states=mode not in film_walks, contact_debounce_s=debounce)
             rows.append(r)
-            if states is not None:
-                film_states[mode] = states
+            if states is not None and (mode not in film_states or flat_passes(r, crit)):
+                film_states[mode] = states  # the first walking seed's gait, else the first seed's
+                film_seed[mode] = seed
+                if flat_passes(r, crit):
+                    film_walks.add(mode)
             for ts in config["terrain_seeds"]:
                 rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, crit["rough_max_s"],
                                        stop_at_y_m=crit["rough_distance_m"], contact_debounce_s=debounce)
@@ -259,6 +265,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"flat_pass={flat_passes(r, crit)}", flush=True)
     summary = summarise(rows, config["modes"], crit, n_seeds=len(config["seeds"]), missing=missing)
     summary["time_to_walk"] = time_to_walk(args.train_dir, config["modes"], config["seeds"])
+    summary["filmstrip_seeds"] = film_seed
     for mode, runs in summary["time_to_walk"].items():
         for seed, t in runs.items():
             print(f"time-to-walk {mode} seed {seed}: "
