@@ -110,7 +110,9 @@ def test_resolved_config_holds_the_merged_config(tmp_path):
     config = yaml.safe_load(resolved.read_text())
     assert config["seeds"] == [0, 1]  # from smoke.yaml
     assert config["es"]["population_size"] == 4  # from smoke.yaml
-    assert config["es"]["sigma_init"] == 0.25  # from config.yaml, merged under smoke.yaml
+    top = yaml.safe_load((REPO / "config.yaml").read_text())
+    assert "sigma_init" not in yaml.safe_load((REPO / "workflow/configs/smoke.yaml").read_text())["es"]
+    assert config["es"]["sigma_init"] == top["es"]["sigma_init"]  # from config.yaml, merged under smoke.yaml
 
 
 # ---------------------------------------------------------------------------- what reruns after a change
