@@ -117,7 +117,7 @@ ablation:                                # issue 4: ES-SAC vs its halves at one 
   mode: normal
   algorithms: [es_sac, sac, es]
   seeds: [0, 1, 2]
-  env_steps: 1000000                     # per run; ≈ a default-config training run's collection
+  env_steps: 1500000                     # per run; ≈ what a default-config run needs to walk (1.1–1.3 M env steps for normal seeds 0–1)
 
 walk_check:                              # issue 4's criteria for "it walks" (armswing walk-check); not in paper
   flat_horizon_s: 20.0                   # 800 control steps on flat ground without a fall

@@ -269,7 +269,7 @@ properties:
         description: "environment steps each run may collect (train.max_env_steps for these runs)"
         type: integer
         minimum: 1
-        default: 1000000
+        default: 1500000
   walk_check:
     description: "issue 4's walking criteria, measured by armswing walk-check from deterministic rollouts"
     type: object
