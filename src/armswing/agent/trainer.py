@@ -243,6 +243,8 @@ class Trainer:
         self.config, self.mode, self.seed = config, mode, int(seed)
         self.agent_cfg, self.es_cfg, self.train_cfg = agent, es_cfg, train
         self.algorithm = agent["algorithm"]
+        # injection: θ_c is a vector of its own, the SAC actor only a candidate member (es_sac only)
+        self.injection = es_cfg["update_scheme"] == "injection" and self.algorithm == "es_sac"
         self.n_members = es_cfg["population_size"]
         self.evals = es_cfg["evaluations_per_individual"]
         self.max_steps = train["max_episode_steps"]
@@ -274,7 +276,7 @@ class Trainer:
         with torch.no_grad():
             self.actor.mean_head.weight.mul_(agent["actor_output_init_scale"])
             self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
-        # θ_c: the SAC actor itself (matlab, cem_rl) or, for injection, a vector of its own
+        # θ_c under injection (``es_centre``); the other schemes read θ_c from the SAC actor
         self.centre = get_flat_params(self.actor).numpy().copy()
         self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
         critic.to(self.device)
@@ -399,7 +401,7 @@ class Trainer:
     def es_centre(self) -> np.ndarray:
         """θ_c: the SAC actor's parameters, except under ``update_scheme: injection`` (es_sac), where
         θ_c is kept apart and the SAC actor is a candidate that replaces it only by beating every member."""
-        if self.es_cfg["update_scheme"] == "injection" and self.algorithm == "es_sac":
+        if self.injection:
             return self.centre.copy()
         return get_flat_params(self.actor).numpy()
 
@@ -415,13 +417,12 @@ class Trainer:
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
         scheme = self.es_cfg["update_scheme"]
-        injection = scheme == "injection" and self.algorithm == "es_sac"
         centre = self.es_centre()
         sigma = self.sigma(g) if self.algorithm != "sac" else float("nan")
         stochastic = np.zeros(n, bool)
         updates: list[dict] = []
         antithetic = self.es_cfg["population_update"] == "antithetic"
-        injected = 0.0 if injection and antithetic else float("nan")  # weighted mixing has no gate
+        injected = 0.0 if self.injection and antithetic else float("nan")  # weighted mixing has no gate
 
         if self.algorithm == "sac":
             params = np.repeat(centre[None], n, axis=0)
@@ -434,7 +435,7 @@ class Trainer:
             params = np.concatenate([centre[None], members])
             if self.algorithm == "es_sac":
                 stochastic[0] = True
-                if injection:  # member 0: the SAC actor, refined from the last θ_c
+                if self.injection:  # member 0: the SAC actor, refined from the last θ_c
                     params[0] = get_flat_params(self.actor).numpy()
                 if scheme == "cem_rl":
                     params[0] = es.sample_population(centre, sigma, self.scale, 1, self.es_rng)[0]
@@ -448,19 +449,19 @@ class Trainer:
         self._store(roll)
 
         elite_idx = es.elite_indices(fitness, self.es_cfg["elite_fraction"])
-        if self.algorithm != "sac" and antithetic:  # ES step: a rank-normalised mirrored gradient step
-            new_centre = es.antithetic_step(centre, eps, fitness[1:], self.scale, self.es_cfg["step_size"],
-                                            self.es_cfg["top_directions"])
-            if injection and fitness[0] > fitness[1:].max():  # the SAC actor beat every ES member
-                new_centre = params[0].copy()
-                injected = 1.0
-            set_flat_params(self.actor, torch.from_numpy(new_centre))
-        elif self.algorithm != "sac":  # ES step: the elites' weighted mix becomes θ_c
-            new_centre = es.weighted_mixing(params, fitness, self.es_cfg["elite_fraction"],
-                                            self.es_cfg["elite_weighting"])
-            set_flat_params(self.actor, torch.from_numpy(new_centre))
         if self.algorithm != "sac":
-            self.centre = np.asarray(new_centre, np.float32).copy()
+            if antithetic:  # ES step: a mirrored finite-difference step
+                new_centre = es.antithetic_step(centre, eps, fitness[1:], self.scale, self.es_cfg["step_size"],
+                                                self.es_cfg["top_directions"])
+                if self.injection and fitness[0] > fitness[1:].max():  # the SAC actor beat every ES member
+                    new_centre = params[0].copy()
+                    injected = 1.0
+            else:  # ES step: the elites' weighted mix becomes θ_c
+                new_centre = es.weighted_mixing(params, fitness, self.es_cfg["elite_fraction"],
+                                                self.es_cfg["elite_weighting"])
+            set_flat_params(self.actor, torch.from_numpy(new_centre))  # the SAC actor restarts from θ_c
+            if self.injection:
+                self.centre = np.asarray(new_centre, np.float32).copy()
         if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme in ("matlab", "injection")):
             updates += self.sac_phase(obs_mean, obs_var)
 

@@ -53,6 +53,11 @@ def _runs(c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return starts, lengths, c[starts]
 
 
+def debounce_samples(debounce_s: float, dt_s: float) -> int:
+    """``metrics.contact_debounce_s`` in samples of a series sampled every ``dt_s`` seconds."""
+    return int(round(float(debounce_s) / float(dt_s)))
+
+
 def debounce_contact(contact: np.ndarray, min_steps: int) -> np.ndarray:
     """A foot-contact series without chatter (D-walk-9): gaps of ≤ ``min_steps`` samples inside a
     stance are filled first, then contacts of ≤ ``min_steps`` samples (a toe scuff in swing) are
@@ -265,8 +270,7 @@ def compute_all(eval_paths: list[str | Path], curve_paths: list[str | Path],
     rows, cycles, portraits = [], [], []
     for path in eval_paths:
         df, meta = read_parquet(path)
-        meta = {**meta, "contact_debounce_steps": int(round(float(mcfg["contact_debounce_s"])
-                                                              / float(meta["control_dt_s"])))}
+        meta = {**meta, "contact_debounce_steps": debounce_samples(mcfg["contact_debounce_s"], meta["control_dt_s"])}
         keys = {"mode": str(meta["mode"]), "seed": int(meta["seed"]), "terrain": str(meta["terrain"])}
         rows.append({**keys, "terrain_seed": int(meta.get("terrain_seed", -1)),
                      **rollout_metrics(df, meta, skip_s)})

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from armswing.analysis.metrics import heel_strikes
+from armswing.analysis.metrics import debounce_samples, heel_strikes
 from armswing.config import load_config
 
 #: issue 4's criteria live in config.yaml's ``walk_check:`` section (schema defaults)
@@ -127,7 +127,7 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
     q = np.array(q)
     duration = steps * dt
     distance = (ys[-1] - y0) if ys else 0.0
-    k = int(round(contact_debounce_s / dt))
+    k = debounce_samples(contact_debounce_s, dt)
     strikes = len(heel_strikes(np.array(cr), k)) + len(heel_strikes(np.array(cl), k))
     col = {name: i for i, name in enumerate(joints)}
     corr_contra = corr_ipsi = float("nan")
@@ -250,10 +250,11 @@ def main(argv: list[str] | None = None) -> int:
             r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, crit["flat_horizon_s"],
                                        record_states=mode not in film_walks, contact_debounce_s=debounce)
             rows.append(r)
-            if states is not None and (mode not in film_states or flat_passes(r, crit)):
+            walks = flat_passes(r, crit)
+            if states is not None and (mode not in film_states or walks):
                 film_states[mode] = states  # the first walking seed's gait, else the first seed's
                 film_seed[mode] = seed
-                if flat_passes(r, crit):
+                if walks:
                     film_walks.add(mode)
             for ts in config["terrain_seeds"]:
                 rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, crit["rough_max_s"],
@@ -262,7 +263,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
                   f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
                   f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
-                  f"flat_pass={flat_passes(r, crit)}", flush=True)
+                  f"flat_pass={walks}", flush=True)
     summary = summarise(rows, config["modes"], crit, n_seeds=len(config["seeds"]), missing=missing)
     summary["time_to_walk"] = time_to_walk(args.train_dir, config["modes"], config["seeds"])
     summary["filmstrip_seeds"] = film_seed
