@@ -82,7 +82,7 @@ es:
   top_directions: 16                     # not in paper: antithetic only; 0 = centred ranks of all pairs, b > 0 = ARS V2-t's b best pairs
 
 train:
-  generations: 300                       # §4: 750 (paper); CPU budget here (≈ 17 min a run, two side by side), D-walk-9
+  generations: 450                       # §4: 750 (paper); CPU budget here (≤ 60 min a run, two side by side), D-walk-9. σ is constant, so raising it extends finished runs (D-walk-11)
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1
@@ -118,6 +118,7 @@ ablation:                                # issue 4: ES-SAC vs its halves at one 
   algorithms: [es_sac, sac, es]
   seeds: [0, 1, 2]
   env_steps: 1500000                     # per run; ≈ what a default-config run needs to walk (1.1–1.3 M env steps for normal seeds 0–1)
+  generations: 3000                      # generation cap for these runs: high, so every algorithm stops on env_steps (plain SAC collects ~1,900 steps a generation)
 
 walk_check:                              # issue 4's criteria for "it walks" (armswing walk-check); not in paper
   flat_horizon_s: 20.0                   # 800 control steps on flat ground without a fall

@@ -108,6 +108,56 @@ def test_resume_refuses_a_different_config(tmp_path):
                      progress=False, env_factory=stub_factory)
 
 
+def horizon_free_config(generations):
+    return tiny_config(generations=generations, update_scheme="injection", population_update="antithetic",
+                       step_size=0.05, sigma_init=0.3, sigma_final=0.3)
+
+
+def test_raising_generations_extends_a_finished_run_to_the_longer_run(tmp_path):
+    """σ constant, no assist: a 2-generation run extended to 4 equals a 4-generation run, bit for bit."""
+    longer = train(tmp_path, "longer", horizon_free_config(4))
+    train(tmp_path, "ext", horizon_free_config(2))
+    extended = train(tmp_path, "ext", horizon_free_config(4))
+    assert len(extended) == 4
+    curves_equal(longer, extended)
+    p_long, p_ext = load_policy(tmp_path / "longer" / "policy.pt"), load_policy(tmp_path / "ext" / "policy.pt")
+    for k, v in p_long.actor.state_dict().items():
+        assert np.array_equal(v.numpy(), p_ext.actor.state_dict()[k].numpy())
+
+
+def test_a_run_cannot_be_shortened_or_extended_when_sigma_depends_on_the_horizon(tmp_path):
+    train(tmp_path, "x", horizon_free_config(3))
+    with pytest.raises(ValueError, match="train.generations is 2 but the checkpoint has already run 3"):
+        train(tmp_path, "x", horizon_free_config(2))
+    train(tmp_path, "paper", tiny_config(generations=2))  # σ 0.25 → 0.02 over the run: G is part of it
+    with pytest.raises(ValueError, match="different config"):
+        train(tmp_path, "paper", tiny_config(generations=3))
+
+
+def test_checkpoint_settings_drop_generations_only_when_nothing_depends_on_them():
+    from armswing.config import checkpoint_settings, horizon_free
+
+    free, paper = horizon_free_config(2), tiny_config()
+    assert horizon_free(free) and not horizon_free(paper)
+    assert "generations" not in checkpoint_settings(free)["train"]
+    assert checkpoint_settings(paper)["train"]["generations"] == 2
+    assert all("device" not in checkpoint_settings(c)["train"] for c in (free, paper))
+    assert set(checkpoint_settings(free)) == {"env", "agent", "es", "train"}
+    assisted = copy.deepcopy(free)
+    assisted["train"]["assist_damping_init"] = 5.0
+    assert not horizon_free(assisted)
+
+
+def test_resume_ignores_sections_that_do_not_change_training(tmp_path):
+    config = tiny_config(generations=4)
+    full = train(tmp_path, "full", config)
+    with pytest.raises(Killed):
+        train(tmp_path, "resumed", config, on_generation=kill_after_second)
+    edited = copy.deepcopy(config)
+    edited["stats"]["alpha"] = 0.01
+    curves_equal(full, train(tmp_path, "resumed", validate_config(edited)))
+
+
 def test_bad_mode_raises(tmp_path):
     with pytest.raises(ValueError, match="mode"):
         run_training(tiny_config(), "walking", 0, tmp_path, tmp_path / "ck", progress=False,

@@ -76,6 +76,37 @@ def load_config(path: str | Path) -> dict[str, Any]:
     return validate_config(raw)
 
 
+def horizon_free(config: dict[str, Any]) -> bool:
+    """True when nothing in a training run depends on ``train.generations``.
+
+    σ held constant (``es.sigma_init == es.sigma_final``) and no assist curriculum
+    (``train.assist_damping_init == 0``): generation g then does the same work in a run of G
+    generations as in one of G' > G, so a finished run's checkpoint can be extended by raising
+    ``train.generations`` and the result is the run that had G' from the start.
+    """
+    return (config["es"]["sigma_init"] == config["es"]["sigma_final"]
+            and config["train"]["assist_damping_init"] <= 0)
+
+
+#: the config sections that determine a training run's dynamics (its checkpoint must match them)
+TRAINING_SECTIONS = ("env", "agent", "es", "train")
+
+
+def checkpoint_settings(config: dict[str, Any]) -> dict[str, Any]:
+    """The settings a training checkpoint must match to be resumed (they key its folder too).
+
+    The training sections (:data:`TRAINING_SECTIONS`) of ``config``, minus ``train.device`` (a
+    checkpoint resumes on another device) and, when :func:`horizon_free`, minus
+    ``train.generations`` (raising it extends the run). Other sections (stats, walk_check, ...) do
+    not change what a generation does, so editing them never invalidates a checkpoint; the walk
+    probe's readings are taken with the ``walk_check`` criteria in force at the time.
+    """
+    drop = {"device"} | ({"generations"} if horizon_free(config) else set())
+    out = {key: config[key] for key in TRAINING_SECTIONS if key in config}
+    out["train"] = {k: v for k, v in config["train"].items() if k not in drop}
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="armswing validate-config", description=__doc__)
     parser.add_argument("--config", required=True)

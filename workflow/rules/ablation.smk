@@ -19,6 +19,7 @@ rule train_ablation:
         sections=sections("env", "agent", "es", "train", "ablation"),
         mode=config["ablation"]["mode"],
         budget=config["ablation"]["env_steps"],
+        generations=config["ablation"]["generations"] or config["train"]["generations"],
     log:
         "logs/ablation/{algorithm}/seed{seed}.log",
     benchmark:
@@ -31,6 +32,7 @@ rule train_ablation:
     shell:
         "armswing train --config {params.config_file} --mode {params.mode} --seed {wildcards.seed}"
         " --algorithm {wildcards.algorithm} --max-env-steps {params.budget}"
+        " --generations {params.generations}"
         " --out {params.out_dir} --checkpoint-dir {params.checkpoint_dir} > {log} 2>&1"
 
 

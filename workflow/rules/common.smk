@@ -20,6 +20,7 @@ import tempfile
 from glob import glob
 
 import yaml
+from armswing.config import checkpoint_settings
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -134,8 +135,17 @@ def settings_digest(settings):
     return hashlib.sha256(yaml.safe_dump(settings, sort_keys=True).encode()).hexdigest()[:12]
 
 
+def checkpoint_digest(*keys):
+    """The checkpoint folder's key: the training sections as armswing.config.checkpoint_settings sees
+    them (no train.device; no train.generations when no schedule depends on it, so raising it
+    extends finished runs instead of restarting them)."""
+    chosen = sections(*keys)
+    settings = {**chosen, **checkpoint_settings(chosen)}
+    return settings_digest(canonical(settings))
+
+
 def train_checkpoint_dir(wildcards):
-    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{settings_digest(train_sections())}"
+    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{checkpoint_digest('env', 'agent', 'es', 'train')}"
 
 
 def parent_dir(path, levels=1):
@@ -195,5 +205,5 @@ def all_outputs():
 
 
 def ablation_checkpoint_dir(wildcards):
-    digest = settings_digest(sections("env", "agent", "es", "train", "ablation"))
+    digest = checkpoint_digest("env", "agent", "es", "train", "ablation")
     return f"{CHECKPOINT_DIR}/ablation/{wildcards.algorithm}/seed{wildcards.seed}/{digest}"

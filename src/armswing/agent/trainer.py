@@ -61,6 +61,7 @@ from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat
 from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
+from armswing.config import checkpoint_settings
 from armswing.io import atomic_write
 from armswing.provenance import git_state
 
@@ -567,11 +568,15 @@ class Trainer:
         })
 
     def load_state_dict(self, state: dict) -> None:
-        for key, mine, theirs in (("config", _without_device(self.config), _without_device(state["config"])),
+        for key, mine, theirs in (("config", checkpoint_settings(self.config), checkpoint_settings(state["config"])),
                                   ("mode", self.mode, state["mode"]), ("seed", self.seed, state["seed"])):
             if theirs != mine:
                 raise ValueError(f"the checkpoint was written with a different {key}; delete the checkpoint "
                                  "folder or pass another --checkpoint-dir")
+        if state["next_generation"] > self.generations:
+            raise ValueError(f"train.generations is {self.generations} but the checkpoint has already run "
+                             f"{state['next_generation']} generations; a run can be extended, not shortened: raise "
+                             "train.generations or pass another --checkpoint-dir")
         self.next_generation, self.env_steps, self.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
         self.curve, self.hall_of_fame = copy.deepcopy(state["curve"]), copy.deepcopy(state["hall_of_fame"])
         self.warm_started = state["warm_started"]
@@ -594,12 +599,6 @@ class Trainer:
             log.warning(f"checkpoint written on {saved_device}, resuming on {self.device}: torch noise streams "
                         "re-seeded, so the run continues but not bit-identically to an uninterrupted one")
         torch.set_rng_state(rng["torch_global"])
-
-
-def _without_device(config: dict) -> dict:
-    """The config minus ``train.device``: a checkpoint may resume on another device."""
-    train = {k: v for k, v in config["train"].items() if k != "device"}
-    return {**config, "train": train}
 
 
 # ------------------------------------------------------------------------------------ outputs
@@ -727,16 +726,20 @@ def main(argv: list[str] | None = None) -> int:
                         help="override agent.algorithm (the ablation runs; default: the config's)")
     parser.add_argument("--max-env-steps", type=int, default=None,
                         help="override train.max_env_steps (the ablation's equal env-step budget)")
+    parser.add_argument("--generations", type=int, default=None,
+                        help="override train.generations (the ablation's cap, so that the env-step budget binds)")
     args = parser.parse_args(argv)
     from armswing.config import load_config, validate_config
 
     config = load_config(args.config)
-    if args.algorithm is not None or args.max_env_steps is not None:
+    if args.algorithm is not None or args.max_env_steps is not None or args.generations is not None:
         config = copy.deepcopy(config)
         if args.algorithm is not None:
             config["agent"]["algorithm"] = args.algorithm
         if args.max_env_steps is not None:
             config["train"]["max_env_steps"] = args.max_env_steps
+        if args.generations is not None:
+            config["train"]["generations"] = args.generations
         config = validate_config(config)
     command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
     run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,

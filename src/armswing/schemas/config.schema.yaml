@@ -165,7 +165,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      generations: {$ref: "#/$defs/pos_int", default: 300}
+      generations: {$ref: "#/$defs/pos_int", default: 450}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
@@ -270,6 +270,11 @@ properties:
         type: integer
         minimum: 1
         default: 1500000
+      generations:
+        description: "generation cap for these runs (train.generations for them); 0 = train.generations. Set it high so that env_steps, not the cap, ends every run"
+        type: integer
+        minimum: 0
+        default: 3000
   walk_check:
     description: "issue 4's walking criteria, measured by armswing walk-check from deterministic rollouts"
     type: object
