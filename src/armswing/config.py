@@ -102,7 +102,7 @@ def checkpoint_settings(config: dict[str, Any]) -> dict[str, Any]:
     probe's readings are taken with the ``walk_check`` criteria in force at the time.
     """
     drop = {"device"} | ({"generations"} if horizon_free(config) else set())
-    out = {key: config[key] for key in TRAINING_SECTIONS if key in config}
+    out = {key: config[key] for key in TRAINING_SECTIONS}
     out["train"] = {k: v for k, v in config["train"].items() if k not in drop}
     return out
 

@@ -16,7 +16,7 @@ rule train_ablation:
         config_file=resolved_config,
         out_dir=lambda wildcards, output: parent_dir(output.policy),
         checkpoint_dir=ablation_checkpoint_dir,
-        sections=sections("env", "agent", "es", "train", "ablation"),
+        sections=sections(*TRAINING_SECTIONS, "ablation"),
         mode=config["ablation"]["mode"],
         budget=config["ablation"]["env_steps"],
         generations=config["ablation"]["generations"] or config["train"]["generations"],

@@ -20,7 +20,7 @@ import tempfile
 from glob import glob
 
 import yaml
-from armswing.config import checkpoint_settings
+from armswing.config import TRAINING_SECTIONS, checkpoint_settings
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -127,7 +127,7 @@ def sections(*keys):
 
 def train_sections():
     """The config sections that determine a training run (its rerun trigger)."""
-    return sections("env", "agent", "es", "train")
+    return sections(*TRAINING_SECTIONS)
 
 
 def settings_digest(settings):
@@ -145,7 +145,7 @@ def checkpoint_digest(*keys):
 
 
 def train_checkpoint_dir(wildcards):
-    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{checkpoint_digest('env', 'agent', 'es', 'train')}"
+    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{checkpoint_digest(*TRAINING_SECTIONS)}"
 
 
 def parent_dir(path, levels=1):
@@ -205,5 +205,5 @@ def all_outputs():
 
 
 def ablation_checkpoint_dir(wildcards):
-    digest = checkpoint_digest("env", "agent", "es", "train", "ablation")
+    digest = checkpoint_digest(*TRAINING_SECTIONS, "ablation")
     return f"{CHECKPOINT_DIR}/ablation/{wildcards.algorithm}/seed{wildcards.seed}/{digest}"
