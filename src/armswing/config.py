@@ -91,17 +91,25 @@ def horizon_free(config: dict[str, Any]) -> bool:
 #: the config sections that determine a training run's dynamics (its checkpoint must match them)
 TRAINING_SECTIONS = ("env", "agent", "es", "train")
 
+#: ``train`` keys that act only on the arm reward terms, which are exactly 0 in fixed mode: a fixed-arms
+#: run neither depends on them nor is keyed by them (changing them never retrains fixed mode)
+ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations")
 
-def checkpoint_settings(config: dict[str, Any]) -> dict[str, Any]:
+
+def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The settings a training checkpoint must match to be resumed (they key its folder too).
 
     The training sections (:data:`TRAINING_SECTIONS`) of ``config``, minus ``train.device`` (a
     checkpoint resumes on another device) and, when :func:`horizon_free`, minus
     ``train.generations`` (raising it extends the run). Other sections (stats, walk_check, ...) do
     not change what a generation does, so editing them never invalidates a checkpoint; the walk
-    probe's readings are taken with the ``walk_check`` criteria in force at the time.
+    probe's readings are taken with the ``walk_check`` criteria in force at the time. With
+    ``mode="fixed"`` the arm-reward curriculum keys (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left
+    out too: they cannot change a fixed-arms run.
     """
     drop = {"device"} | ({"generations"} if horizon_free(config) else set())
+    if mode == "fixed":
+        drop |= set(ARM_REWARD_CURRICULUM_KEYS)
     out = {key: config[key] for key in TRAINING_SECTIONS}
     out["train"] = {k: v for k, v in config["train"].items() if k not in drop}
     return out

@@ -20,7 +20,7 @@ import tempfile
 from glob import glob
 
 import yaml
-from armswing.config import TRAINING_SECTIONS, checkpoint_settings
+from armswing.config import ARM_REWARD_CURRICULUM_KEYS, TRAINING_SECTIONS, checkpoint_settings
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -125,9 +125,13 @@ def sections(*keys):
     return canonical({key: config[key] for key in keys})
 
 
-def train_sections():
-    """The config sections that determine a training run (its rerun trigger)."""
-    return sections(*TRAINING_SECTIONS)
+def train_sections(mode=None):
+    """The config sections that determine a training run of `mode` (its rerun trigger): fixed
+    mode leaves out the arm-reward curriculum keys, which cannot change it."""
+    chosen = sections(*TRAINING_SECTIONS)
+    if mode == "fixed":
+        chosen["train"] = {k: v for k, v in chosen["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
+    return chosen
 
 
 def settings_digest(settings):
@@ -135,17 +139,18 @@ def settings_digest(settings):
     return hashlib.sha256(yaml.safe_dump(settings, sort_keys=True).encode()).hexdigest()[:12]
 
 
-def checkpoint_digest(*keys):
+def checkpoint_digest(*keys, mode=None):
     """The checkpoint folder's key: the training sections as armswing.config.checkpoint_settings sees
-    them (no train.device; no train.generations when no schedule depends on it, so raising it
-    extends finished runs instead of restarting them)."""
+    them for `mode` (no train.device; no train.generations when no schedule depends on it, so raising
+    it extends finished runs instead of restarting them; no arm-reward curriculum for fixed mode)."""
     chosen = sections(*keys)
-    settings = {**chosen, **checkpoint_settings(chosen)}
+    settings = {**chosen, **checkpoint_settings(chosen, mode)}
     return settings_digest(canonical(settings))
 
 
 def train_checkpoint_dir(wildcards):
-    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{checkpoint_digest(*TRAINING_SECTIONS)}"
+    digest = checkpoint_digest(*TRAINING_SECTIONS, mode=wildcards.mode)
+    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
 
 
 def parent_dir(path, levels=1):

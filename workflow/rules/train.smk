@@ -15,7 +15,7 @@ rule train:
         config_file=resolved_config,
         out_dir=lambda wildcards, output: parent_dir(output.policy),
         checkpoint_dir=train_checkpoint_dir,
-        sections=train_sections(),
+        sections=lambda wildcards: train_sections(wildcards.mode),
     log:
         "logs/train/{mode}/seed{seed}.log",
     benchmark:

@@ -195,6 +195,24 @@ def _seed_int(seq: np.random.SeedSequence) -> int:
     return int(seq.generate_state(1, np.uint64)[0] % (2**63 - 1))
 
 
+def arm_reward_scale_at(generation: int, warmup: int, ramp: int) -> float:
+    """Arm-reward curriculum: the factor on w_a1 and w_a2 (Table 2) in generation ``generation``.
+
+    0 for the first ``warmup`` generations, then ``ramp`` generations rising in equal steps,
+    (g − warmup + 1)/(ramp + 1), then 1 (the paper's weights) from generation warmup + ramp on.
+    ``warmup = 0`` and ``ramp = 0`` (the default) is the paper's reward throughout. Set in absolute
+    generations, so it does not depend on ``train.generations`` (paper/DEVIATIONS.md, D-walk-12).
+    """
+    if warmup < 0 or ramp < 0:
+        raise ValueError(f"train.arm_reward_warmup_generations and train.arm_reward_ramp_generations must be "
+                         f">= 0, got {warmup!r} and {ramp!r}")
+    if generation < warmup:
+        return 0.0
+    if generation >= warmup + ramp:
+        return 1.0
+    return (generation - warmup + 1) / (ramp + 1)
+
+
 def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float,
                       schedule: str = "linear", final: float = 1.0, hold_fraction: float = 0.0) -> float:
     """Assist curriculum: ``init`` until ``hold_fraction·generations``, then decaying to 0 at
@@ -384,6 +402,22 @@ class Trainer:
             set_torso_world_damping(model, base + assist, base + assist if damp_z else base)
         return assist
 
+    def arm_reward_scale(self, generation: int) -> float:
+        """This generation's factor on the arm reward weights (always 1 in fixed mode: no arm terms)."""
+        if self.mode == "fixed":
+            return 1.0
+        t = self.train_cfg
+        return arm_reward_scale_at(generation, t["arm_reward_warmup_generations"], t["arm_reward_ramp_generations"])
+
+    def _apply_arm_reward_scale(self, generation: int) -> float:
+        """Set this generation's arm reward weights (scale × Table 2's w_a1, w_a2) on the population's env."""
+        scale = self.arm_reward_scale(generation)
+        weights = getattr(getattr(self.env, "core", None), "weights", None)
+        if weights is not None:
+            for key in ("arm_antiphase_weight", "arm_symmetry_weight"):
+                weights[key] = scale * self.config["env"][key]
+        return scale
+
     def walk_probe(self, params: np.ndarray, obs_mean, obs_var) -> dict:
         """Issue 4's flat criterion on one parameter vector: a deterministic, unassisted rollout of
         ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does)."""
@@ -415,6 +449,7 @@ class Trainer:
         g = self.next_generation
         t0 = time.perf_counter()
         assist = self._apply_assist(g)
+        arm_scale = self._apply_arm_reward_scale(g)
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
         scheme = self.es_cfg["update_scheme"]
@@ -466,7 +501,7 @@ class Trainer:
         if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme in ("matlab", "injection")):
             updates += self.sac_phase(obs_mean, obs_var)
 
-        if assist == 0.0:  # assisted returns are not comparable with the unassisted task
+        if assist == 0.0 and arm_scale == 1.0:  # assisted or reshaped returns are not the paper's task
             self._update_hall_of_fame(params, fitness, g, obs_mean, obs_var)
         sac_return = float("nan")
         if self.algorithm == "sac":
@@ -568,7 +603,8 @@ class Trainer:
         })
 
     def load_state_dict(self, state: dict) -> None:
-        for key, mine, theirs in (("config", checkpoint_settings(self.config), checkpoint_settings(state["config"])),
+        for key, mine, theirs in (("config", checkpoint_settings(self.config, self.mode),
+                                   checkpoint_settings(state["config"], self.mode)),
                                   ("mode", self.mode, state["mode"]), ("seed", self.seed, state["seed"])):
             if theirs != mine:
                 raise ValueError(f"the checkpoint was written with a different {key}; delete the checkpoint "
