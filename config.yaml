@@ -94,6 +94,8 @@ train:
   assist_dofs: z_rotations               # z_rotations (MATLAB's assist) | rotations (balance only); not in paper
   assist_schedule: linear                # linear | exponential (init → assist_damping_final, then 0); not in paper
   assist_damping_final: 1.0              # not in paper: exponential schedule's last value before the assist is switched off
+  arm_reward_warmup_generations: 200     # not in paper: Table 2's w_a1, w_a2 × 0 for generations 0–199 (legs first), D-walk-12; no effect in fixed mode
+  arm_reward_ramp_generations: 50        # not in paper: then × 1/51 … 50/51, and the paper's weights (× 1) from generation 250 on (D-walk-12)
   device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 
 evaluate:

@@ -2,6 +2,7 @@
 
 import copy
 
+import pandas as pd
 import pytest
 
 from armswing.agent.trainer import arm_reward_scale_at
@@ -55,3 +56,19 @@ def test_fixed_mode_ignores_the_arm_curriculum():
     assert checkpoint_settings(config, "fixed") == checkpoint_settings(other, "fixed")
     assert checkpoint_settings(config, "normal") != checkpoint_settings(other, "normal")
     assert not set(ARM_REWARD_CURRICULUM_KEYS) & set(checkpoint_settings(config, "fixed")["train"])
+
+
+def test_a_warm_up_that_spans_the_run_is_the_run_without_arm_terms(tmp_path):
+    """Arm weights × 0 for every generation (warm-up included) trains exactly as w_a1 = w_a2 = 0."""
+    from armswing.agent.trainer import CURVE_COLUMNS, run_training
+
+    curves = []
+    for name, train, env in (("warm", {"arm_reward_warmup_generations": 5}, {}),
+                             ("zero", {"arm_reward_warmup_generations": 0, "arm_reward_ramp_generations": 0},
+                              {"arm_antiphase_weight": 0.0, "arm_symmetry_weight": 0.0})):
+        config = tiny({"generations": 2, **train})
+        config["env"].update(env)
+        run_training(config, "normal", 0, tmp_path / name, checkpoint_dir=tmp_path / f"{name}_ck")
+        curves.append(pd.read_parquet(tmp_path / name / "learning_curve.parquet"))
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(curves[0][cols], curves[1][cols])

@@ -36,7 +36,8 @@ def test_trainer_applies_assist_and_keeps_assisted_candidates_out_of_the_hall_of
                   "replay_size": 5000},
         "es": {"population_size": 4, "train_epochs": 1},
         "train": {"generations": 4, "max_episode_steps": 10, "assist_damping_init": 800.0,
-                  "assist_anneal_fraction": 0.5},
+                  "assist_anneal_fraction": 0.5, "arm_reward_warmup_generations": 0,
+                  "arm_reward_ramp_generations": 0},
     })
     trainer = Trainer(config, "normal", 0, make_batch_walker(config, "normal"))
     seen = []

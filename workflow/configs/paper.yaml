@@ -85,6 +85,8 @@ train:
   max_episode_steps: 2400                # paper: 60 s episodes / 0.025 s (MATLAB example Tf = 60 s; §4 "episode length = horizon / sample time")
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 2                       # not in paper: per training job (set threads with --set-threads train=N)
+  arm_reward_warmup_generations: 0       # paper: Table 2's arm weights from the first generation (no curriculum)
+  arm_reward_ramp_generations: 0         # paper: no curriculum
   device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu
 
 evaluate:

@@ -27,6 +27,8 @@ train:
   generations: 3
   max_episode_steps: 40                  # 1 s episodes
   checkpoint_every: 1
+  arm_reward_warmup_generations: 1       # exercises the arm-reward curriculum: × 0, × 0.5, × 1
+  arm_reward_ramp_generations: 1
 
 evaluate:
   horizon_s: 2.0                         # 80 control steps

@@ -345,7 +345,9 @@ class Trainer:
         self.env_steps += int(roll.lengths.sum())
 
     def warm_start(self) -> None:
-        """``agent.warm_start_steps`` uniform random-action steps into the replay (Table 4)."""
+        """``agent.warm_start_steps`` uniform random-action steps into the replay (Table 4), rewarded
+        as the first generation is (the arm-reward curriculum's generation-0 weights)."""
+        self._apply_arm_reward_scale(self.next_generation)
         collected = 0
         while collected < self.agent_cfg["warm_start_steps"]:
             roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim, None,

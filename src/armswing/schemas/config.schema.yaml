@@ -212,12 +212,12 @@ properties:
         description: "arm-reward curriculum (not in paper, DEVIATIONS D-walk-12): generations at the start of training with the arm terms w_a1, w_a2 switched off (0 = the paper's reward from the start); no effect in fixed mode"
         type: integer
         minimum: 0
-        default: 0
+        default: 200
       arm_reward_ramp_generations:
         description: "arm-reward curriculum: generations after the warm-up over which the arm weights rise in equal steps to Table 2's values"
         type: integer
         minimum: 0
-        default: 0
+        default: 50
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string
