@@ -16,7 +16,7 @@ rule train_ablation:
         config_file=resolved_config,
         out_dir=lambda wildcards, output: parent_dir(output.policy),
         checkpoint_dir=ablation_checkpoint_dir,
-        sections=sections(*TRAINING_SECTIONS, "ablation"),
+        settings=ablation_run_settings,
         mode=config["ablation"]["mode"],
         budget=config["ablation"]["env_steps"],
         generations=config["ablation"]["generations"] or config["train"]["generations"],

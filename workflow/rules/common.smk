@@ -209,6 +209,24 @@ def all_outputs():
     ]
 
 
+def ablation_run_sections(algorithm):
+    """The training sections one ablation run trains with: config's, with `armswing train`'s
+    --algorithm, --max-env-steps and --generations overrides applied (what the run's checkpoint stores)."""
+    run = sections(*TRAINING_SECTIONS)
+    run["agent"]["algorithm"] = algorithm
+    run["train"]["max_env_steps"] = config["ablation"]["env_steps"]
+    run["train"]["generations"] = config["ablation"]["generations"] or config["train"]["generations"]
+    return canonical(run)
+
+
+def ablation_run_settings(wildcards):
+    """An ablation run's rerun trigger: its mode and the settings its checkpoint must match
+    (armswing.config.checkpoint_settings of the run's sections). So raising ablation.generations,
+    like train.generations, extends finished runs, and editing ablation.seeds reruns no other seed."""
+    return canonical({"mode": config["ablation"]["mode"],
+                      **checkpoint_settings(ablation_run_sections(wildcards.algorithm), config["ablation"]["mode"])})
+
+
 def ablation_checkpoint_dir(wildcards):
-    digest = checkpoint_digest(*TRAINING_SECTIONS, "ablation")
+    digest = settings_digest(ablation_run_settings(wildcards))
     return f"{CHECKPOINT_DIR}/ablation/{wildcards.algorithm}/seed{wildcards.seed}/{digest}"
