@@ -119,7 +119,7 @@ ablation:                                # issue 4: ES-SAC vs its halves at one 
   mode: normal
   algorithms: [es_sac, sac, es]
   seeds: [0, 1, 2]
-  env_steps: 1500000                     # per run; ≈ what a default-config run needs to walk (1.1–1.3 M env steps for normal seeds 0–1)
+  env_steps: 4500000                     # per run; covers the arm-reward warm-up and ramp (ES–SAC normal runs reach generation 250 at 2.9–4.4 M env steps, D-walk-12)
   generations: 3000                      # generation cap for these runs: high, so every algorithm stops on env_steps (plain SAC collects ~1,900 steps a generation)
 
 walk_check:                              # issue 4's criteria for "it walks" (armswing walk-check); not in paper

@@ -279,7 +279,7 @@ properties:
         description: "environment steps each run may collect (train.max_env_steps for these runs)"
         type: integer
         minimum: 1
-        default: 1500000
+        default: 4500000
       generations:
         description: "generation cap for these runs (train.generations for them); 0 = train.generations. Set it high so that env_steps, not the cap, ends every run"
         type: integer
