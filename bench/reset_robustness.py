@@ -10,40 +10,24 @@ horizon without a fall.
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
-from armswing.agent.policy import load_policy
+from _policies import policy_parser, trained_policies
 from armswing.analysis.walk_check import rollout_policy
-from armswing.config import load_config
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--config", required=True)
-    parser.add_argument("--train-dir", required=True, type=Path)
-    parser.add_argument("--modes", help="comma-separated (default: the config's modes)")
-    parser.add_argument("--seeds", help="comma-separated (default: the config's seeds)")
+    parser = policy_parser(__doc__)
     parser.add_argument("--resets", type=int, default=10, help="reset seeds 0..n-1 (default 10)")
     args = parser.parse_args(argv)
-    config = load_config(args.config)
+    config, policies = trained_policies(args)
     horizon = config["walk_check"]["flat_horizon_s"]
-    modes = args.modes.split(",") if args.modes else config["modes"]
-    seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else config["seeds"]
-    for mode in modes:
-        for seed in seeds:
-            path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
-            if not path.is_file():
-                print(f"{mode:<12} seed {seed}: no policy at {path}")
-                continue
-            policy = load_policy(path)
-            cells, full = [], 0
-            for reset in range(args.resets):
-                r, _ = rollout_policy(policy, mode, reset, "flat", 0, config["env"], horizon,
-                                      contact_debounce_s=config["metrics"]["contact_debounce_s"])
-                full += int(not r.fell and r.duration_s >= horizon - 1e-6)
-                cells.append(f"{r.duration_s:4.1f}s/{r.distance_m:4.1f}m")
-            print(f"{mode:<12} seed {seed}: {full}/{args.resets} reach {horizon:.0f} s | " + " ".join(cells), flush=True)
+    for mode, seed, policy in policies:
+        cells, full = [], 0
+        for reset in range(args.resets):
+            r, _ = rollout_policy(policy, mode, reset, "flat", 0, config["env"], horizon,
+                                  contact_debounce_s=config["metrics"]["contact_debounce_s"])
+            full += int(not r.fell and r.duration_s >= horizon - 1e-6)
+            cells.append(f"{r.duration_s:4.1f}s/{r.distance_m:4.1f}m")
+        print(f"{mode:<12} seed {seed}: {full}/{args.resets} reach {horizon:.0f} s | " + " ".join(cells), flush=True)
     return 0
 
 

@@ -11,16 +11,12 @@ large ``arm_antiphase`` sum with small joint-angle stds: the split stance of DEV
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
 import gymnasium as gym
 import numpy as np
 
 import armswing  # noqa: F401  (registers the env)
-from armswing.agent.policy import load_policy
+from _policies import policy_parser, trained_policies
 from armswing.analysis.evaluate import episode_steps
-from armswing.config import load_config
 from armswing.sim.reward import TERM_NAMES
 
 
@@ -41,28 +37,16 @@ def breakdown(policy, mode: str, seed: int, config: dict) -> tuple[int, dict[str
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--config", required=True)
-    parser.add_argument("--train-dir", required=True, type=Path)
-    parser.add_argument("--modes", help="comma-separated (default: the config's modes)")
-    parser.add_argument("--seeds", help="comma-separated (default: the config's seeds)")
-    args = parser.parse_args(argv)
-    config = load_config(args.config)
-    modes = args.modes.split(",") if args.modes else config["modes"]
-    seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else config["seeds"]
-    for mode in modes:
-        for seed in seeds:
-            path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
-            if not path.is_file():
-                print(f"{mode:<12} seed {seed}: no policy at {path}")
-                continue
-            n, sums, names, q = breakdown(load_policy(path), mode, seed, config)
-            total = sum(sums.values())
-            terms = " ".join(f"{k.removeprefix('reward_')} {v:7.1f}" for k, v in sums.items())
-            print(f"{mode:<12} seed {seed}: {n:3d} steps  return {total:7.1f} | {terms}")
-            pose = " ".join(f"{j} {np.degrees(q[:, i].mean()):+4.0f}±{np.degrees(q[:, i].std()):2.0f}"
-                            for i, j in enumerate(names))
-            print(f"{'':<12}   joint angles (deg, mean±std): {pose}")
+    args = policy_parser(__doc__).parse_args(argv)
+    config, policies = trained_policies(args)
+    for mode, seed, policy in policies:
+        n, sums, names, q = breakdown(policy, mode, seed, config)
+        total = sum(sums.values())
+        terms = " ".join(f"{k.removeprefix('reward_')} {v:7.1f}" for k, v in sums.items())
+        print(f"{mode:<12} seed {seed}: {n:3d} steps  return {total:7.1f} | {terms}")
+        pose = " ".join(f"{j} {np.degrees(q[:, i].mean()):+4.0f}±{np.degrees(q[:, i].std()):2.0f}"
+                        for i, j in enumerate(names))
+        print(f"{'':<12}   joint angles (deg, mean±std): {pose}")
     return 0
 
 

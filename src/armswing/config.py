@@ -96,22 +96,42 @@ TRAINING_SECTIONS = ("env", "agent", "es", "train")
 ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations")
 
 
+def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
+    """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
+    depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
+    (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run."""
+    out = {key: config[key] for key in TRAINING_SECTIONS}
+    if mode == "fixed":
+        out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
+    return out
+
+
 def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The settings a training checkpoint must match to be resumed (they key its folder too).
 
-    The training sections (:data:`TRAINING_SECTIONS`) of ``config``, minus ``train.device`` (a
-    checkpoint resumes on another device) and, when :func:`horizon_free`, minus
-    ``train.generations`` (raising it extends the run). Other sections (stats, walk_check, ...) do
-    not change what a generation does, so editing them never invalidates a checkpoint; the walk
-    probe's readings are taken with the ``walk_check`` criteria in force at the time. With
-    ``mode="fixed"`` the arm-reward curriculum keys (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left
-    out too: they cannot change a fixed-arms run.
+    :func:`training_settings` of ``config`` for ``mode``, minus ``train.device`` (a checkpoint
+    resumes on another device) and, when :func:`horizon_free`, minus ``train.generations`` (raising
+    it extends the run). Other sections (stats, walk_check, ...) do not change what a generation
+    does, so editing them never invalidates a checkpoint; the walk probe's readings are taken with
+    the ``walk_check`` criteria in force at the time.
     """
     drop = {"device"} | ({"generations"} if horizon_free(config) else set())
-    if mode == "fixed":
-        drop |= set(ARM_REWARD_CURRICULUM_KEYS)
-    out = {key: config[key] for key in TRAINING_SECTIONS}
-    out["train"] = {k: v for k, v in config["train"].items() if k not in drop}
+    out = training_settings(config, mode)
+    out["train"] = {k: v for k, v in out["train"].items() if k not in drop}
+    return out
+
+
+def with_run_overrides(config: dict[str, Any], *, algorithm: str | None = None, max_env_steps: int | None = None,
+                       generations: int | None = None) -> dict[str, Any]:
+    """A copy of ``config`` with ``armswing train``'s overrides applied (the ablation runs' settings):
+    ``agent.algorithm``, ``train.max_env_steps``, ``train.generations``; ``None`` keeps the config's."""
+    out = copy.deepcopy(config)
+    if algorithm is not None:
+        out["agent"]["algorithm"] = algorithm
+    if max_env_steps is not None:
+        out["train"]["max_env_steps"] = max_env_steps
+    if generations is not None:
+        out["train"]["generations"] = generations
     return out
 
 

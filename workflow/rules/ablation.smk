@@ -19,7 +19,7 @@ rule train_ablation:
         settings=ablation_run_settings,
         mode=config["ablation"]["mode"],
         budget=config["ablation"]["env_steps"],
-        generations=config["ablation"]["generations"] or config["train"]["generations"],
+        generations=ablation_generations(),
     log:
         "logs/ablation/{algorithm}/seed{seed}.log",
     benchmark:

@@ -20,7 +20,7 @@ import tempfile
 from glob import glob
 
 import yaml
-from armswing.config import ARM_REWARD_CURRICULUM_KEYS, TRAINING_SECTIONS, checkpoint_settings
+from armswing.config import TRAINING_SECTIONS, checkpoint_settings, training_settings, with_run_overrides
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -126,12 +126,9 @@ def sections(*keys):
 
 
 def train_sections(mode=None):
-    """The config sections that determine a training run of `mode` (its rerun trigger): fixed
-    mode leaves out the arm-reward curriculum keys, which cannot change it."""
-    chosen = sections(*TRAINING_SECTIONS)
-    if mode == "fixed":
-        chosen["train"] = {k: v for k, v in chosen["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
-    return chosen
+    """The config sections that determine a training run of `mode` (its rerun trigger):
+    armswing.config.training_settings (fixed mode leaves out the arm-reward curriculum keys)."""
+    return canonical(training_settings(config, mode))
 
 
 def settings_digest(settings):
@@ -209,13 +206,16 @@ def all_outputs():
     ]
 
 
+def ablation_generations():
+    """The ablation runs' generation cap (`armswing train --generations`): 0 means train.generations."""
+    return config["ablation"]["generations"] or config["train"]["generations"]
+
+
 def ablation_run_sections(algorithm):
-    """The training sections one ablation run trains with: config's, with `armswing train`'s
-    --algorithm, --max-env-steps and --generations overrides applied (what the run's checkpoint stores)."""
-    run = sections(*TRAINING_SECTIONS)
-    run["agent"]["algorithm"] = algorithm
-    run["train"]["max_env_steps"] = config["ablation"]["env_steps"]
-    run["train"]["generations"] = config["ablation"]["generations"] or config["train"]["generations"]
+    """The training sections one ablation run trains with: config's, with the `armswing train`
+    overrides train_ablation passes (armswing.config.with_run_overrides; what its checkpoint stores)."""
+    run = with_run_overrides(sections(*TRAINING_SECTIONS), algorithm=algorithm,
+                             max_env_steps=config["ablation"]["env_steps"], generations=ablation_generations())
     return canonical(run)
 
 

@@ -767,18 +767,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--generations", type=int, default=None,
                         help="override train.generations (the ablation's cap, so that the env-step budget binds)")
     args = parser.parse_args(argv)
-    from armswing.config import load_config, validate_config
+    from armswing.config import load_config, validate_config, with_run_overrides
 
     config = load_config(args.config)
     if args.algorithm is not None or args.max_env_steps is not None or args.generations is not None:
-        config = copy.deepcopy(config)
-        if args.algorithm is not None:
-            config["agent"]["algorithm"] = args.algorithm
-        if args.max_env_steps is not None:
-            config["train"]["max_env_steps"] = args.max_env_steps
-        if args.generations is not None:
-            config["train"]["generations"] = args.generations
-        config = validate_config(config)
+        config = validate_config(with_run_overrides(config, algorithm=args.algorithm,
+                                                    max_env_steps=args.max_env_steps,
+                                                    generations=args.generations))
     command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
     run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
                  command=command)
