@@ -98,6 +98,12 @@ train:
   arm_reward_ramp_generations: 50        # not in paper: then × 1/51 … 50/51, and the paper's weights (× 1) from generation 250 on (D-walk-12)
   device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 
+select:                                  # the returned policy (§4: "highest-performing policy at the end of training"); not a training section
+  method: survival                       # training_return (hall of fame + final θ_c, best mean 10 s return) | survival (D-walk-13)
+  probe_candidates: 8                    # not in paper: walk-probed members kept as extra candidates (best probe distance)
+  episodes: 8                            # not in paper: 20 s flat rollouts per candidate, own reset-noise draws
+  horizon_s: 20.0                        # not in paper: = evaluate.horizon_s; most full-length episodes wins, mean return breaks ties
+
 evaluate:
   horizon_s: 20.0                        # not in paper: 800 control steps per evaluation rollout
   deterministic: true                    # mean action (§4 returned policy)

@@ -89,6 +89,9 @@ train:
   arm_reward_ramp_generations: 0         # paper: no curriculum
   device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu
 
+select:
+  method: training_return                # §4: "the highest-performing policy at the end of training" (best return)
+
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)
   deterministic: true                    # mean action (§4 returned policy)

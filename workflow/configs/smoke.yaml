@@ -30,6 +30,10 @@ train:
   arm_reward_warmup_generations: 1       # exercises the arm-reward curriculum: × 0, × 0.5, × 1
   arm_reward_ramp_generations: 1
 
+select:
+  episodes: 2                            # survival choice over 2 rollouts of 1 s per candidate
+  horizon_s: 1.0
+
 evaluate:
   horizon_s: 2.0                         # 80 control steps
 

@@ -16,6 +16,8 @@ rule train:
         out_dir=lambda wildcards, output: parent_dir(output.policy),
         checkpoint_dir=train_checkpoint_dir,
         sections=lambda wildcards: train_sections(wildcards.mode),
+        # the returned policy's choice: a change re-runs only that step (the checkpoint is reused)
+        selection=sections("select"),
     log:
         "logs/train/{mode}/seed{seed}.log",
     benchmark:

@@ -31,9 +31,14 @@ Checkpoints and policy.pt hold CPU tensors only; a checkpoint resumes on another
 the same device type; across types the learner's and rollout's torch Generators are re-seeded,
 since CPU and CUDA Generator states differ). Same-seed determinism is promised on the CPU only.
 
-Returned policy: a hall of fame keeps the 3 individuals with the best single-episode fitness ever
-seen (with their observation statistics); at the end they and the final θ_c are re-evaluated
-deterministically, ⌊N/4⌋ episodes each, and the best mean return is saved as policy.pt.
+Returned policy (``select`` section, DEVIATIONS D-walk-13): a hall of fame keeps the 3 individuals
+with the best single-episode fitness ever seen under the paper's reward (with their observation
+statistics), and a probe archive the ``select.probe_candidates`` walk-probed members with the longest
+probe distance. ``select.method: training_return`` re-evaluates the hall of fame and the final θ_c
+deterministically, ⌊N/4⌋ episodes of the training horizon each, and saves the best mean return as
+policy.pt. ``survival`` rolls every candidate (hall of fame, probe archive, final θ_c) out
+``select.episodes`` times for ``select.horizon_s`` on flat ground from fresh reset-noise draws; the
+most episodes that reach the horizon wins, the mean return breaks ties.
 """
 
 from __future__ import annotations
@@ -191,6 +196,25 @@ def rollout(
 # ------------------------------------------------------------------------------------ trainer
 
 
+def probe_archive_rank(candidate: dict) -> tuple:
+    """Sort key of the probe archive: probes that met the flat criterion first, then the longest probe
+    distance, then the earlier generation."""
+    distance = candidate["probe_distance_m"]
+    return (-candidate["probe_walks"], -(distance if np.isfinite(distance) else -np.inf), candidate["generation"])
+
+
+def select_best(returns: np.ndarray, survived: np.ndarray | None = None) -> int:
+    """Index of the returned policy: the highest mean return, or with ``survived`` (fraction of the
+    re-evaluation episodes that reached the horizon) the most survived, the mean return breaking
+    ties; a remaining tie goes to the first candidate."""
+    returns = np.asarray(returns, float)
+    if survived is None:
+        return int(np.argmax(returns))
+    survived = np.asarray(survived, float)
+    top = np.flatnonzero(survived == survived.max())
+    return int(top[np.argmax(returns[top])])
+
+
 def _seed_int(seq: np.random.SeedSequence) -> int:
     return int(seq.generate_state(1, np.uint64)[0] % (2**63 - 1))
 
@@ -319,6 +343,7 @@ class Trainer:
         self.wall_s = 0.0
         self.curve: list[dict] = []
         self.hall_of_fame: list[dict] = []
+        self.probe_archive: list[dict] = []  # walk-probed members: extra candidates for select.method survival
         self.warm_started = False
         self.time_to_walk: dict | None = None  # first generation whose walk probe met the flat criterion
 
@@ -521,7 +546,10 @@ class Trainer:
         probe = {"probe_vy_mps": float("nan"), "probe_distance_m": float("nan"), "probe_walks": float("nan")}
         every = self.train_cfg["walk_probe_every"]
         if every and (g + 1) % every == 0 and assist == 0.0:  # the generation's best member, unassisted
-            probe = self.walk_probe(params[int(np.argmax(fitness))], obs_mean, obs_var)
+            best = int(np.argmax(fitness))
+            probe = self.walk_probe(params[best], obs_mean, obs_var)
+            if arm_scale == 1.0:
+                self._update_probe_archive(params[best], float(fitness[best]), g, best, probe, obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0
         if probe["probe_walks"] == 1.0 and self.time_to_walk is None:
             self.time_to_walk = {"generation": g, "wall_s": self.wall_s, "env_steps": self.env_steps,
@@ -551,15 +579,36 @@ class Trainer:
         self.hall_of_fame.sort(key=lambda c: (-c["fitness"], c["generation"]))
         del self.hall_of_fame[HALL_OF_FAME_SIZE:]
 
+    def _update_probe_archive(self, params, fitness, generation, member, probe, obs_mean, obs_var) -> None:
+        keep = self.config["select"]["probe_candidates"]
+        if not keep:
+            return
+        self.probe_archive.append({
+            "fitness": fitness, "generation": generation, "member": member, "params": params.copy(),
+            "probe_distance_m": float(probe["probe_distance_m"]), "probe_walks": float(probe["probe_walks"]),
+            "obs_mean": None if obs_mean is None else obs_mean.copy(),
+            "obs_var": None if obs_var is None else obs_var.copy(),
+        })
+        self.probe_archive.sort(key=probe_archive_rank)
+        del self.probe_archive[keep:]
+
     # ------------------------------------------------------------------ the returned policy
     def select_returned_policy(self) -> tuple[Actor, dict]:
-        """Re-evaluate the hall of fame and the final θ_c deterministically; the best mean wins."""
+        """The returned policy among the run's candidates, by ``select.method`` (module docstring)."""
+        sel = self.config["select"]
         obs_mean, obs_var = self.obs_stats()
         final = {"fitness": float("nan"), "generation": self.next_generation - 1, "member": -1,
-                 "params": self.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var}
-        cands = [*self.hall_of_fame, final]
-        reps = max(1, self.n_members // 4)
+                 "params": self.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var, "source": "final_centre"}
+        cands = [{**c, "source": "hall_of_fame"} for c in self.hall_of_fame]
+        if sel["method"] == "survival":
+            cands += [{**c, "source": "probe_archive"} for c in self.probe_archive]
+            reps = sel["episodes"]
+            steps = max(1, int(round(sel["horizon_s"] / self.config["env"]["control_dt_s"])))
+        else:
+            reps, steps = max(1, self.n_members // 4), self.max_steps
+        cands.append(final)
         env = self.env_factory(len(cands) * reps, int(self.env_rng.integers(2**31)))
+        env.max_episode_steps = steps
         params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
         dim = self.obs_dim
 
@@ -568,19 +617,24 @@ class Trainer:
                                        for c in cands]), reps, axis=0)
 
         norm = self.agent_cfg["obs_normalization"] != "none"
-        roll = rollout(env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim,
+        roll = rollout(env, int(self.env_rng.integers(2**31)), steps, self.act_dim,
                        PopulationActor(self.actor, torch.from_numpy(params)),
                        stat("obs_mean", 0.0) if norm else None, stat("obs_var", 1.0 - OBS_EPS) if norm else None)
         scores = roll.returns.reshape(len(cands), reps).mean(1)
-        best = int(np.argmax(scores))
+        survived = (roll.lengths >= steps).reshape(len(cands), reps).mean(1)
+        best = select_best(scores, survived if sel["method"] == "survival" else None)
         chosen = cands[best]
         actor = self._new_actor()
         set_flat_params(actor, torch.from_numpy(chosen["params"]))
         info = {
-            "chosen": "final_centre" if chosen is final else "hall_of_fame",
+            "method": sel["method"], "chosen": chosen["source"],
             "generation": int(chosen["generation"]), "member": int(chosen["member"]),
             "training_fitness": chosen["fitness"], "reevaluation_return_mean": float(scores[best]),
-            "reevaluation_episodes": reps, "candidates_reevaluation_return": [float(s) for s in scores],
+            "reevaluation_survived_fraction": float(survived[best]),
+            "reevaluation_episodes": reps, "reevaluation_steps": steps,
+            "candidates": [{"source": c["source"], "generation": int(c["generation"]),
+                            "return_mean": float(sc), "survived_fraction": float(sv)}
+                           for c, sc, sv in zip(cands, scores, survived, strict=True)],
         }
         self.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
         return actor, info
@@ -592,6 +646,7 @@ class Trainer:
             "config": self.config, "mode": self.mode, "seed": self.seed,
             "next_generation": self.next_generation, "env_steps": self.env_steps, "wall_s": self.wall_s,
             "curve": copy.deepcopy(self.curve), "hall_of_fame": copy.deepcopy(self.hall_of_fame),
+            "probe_archive": copy.deepcopy(self.probe_archive),
             "warm_started": self.warm_started, "time_to_walk": copy.deepcopy(self.time_to_walk),
             "actor": self.actor.state_dict(),
             "learner": self.learner.state_dict() if self.learner is not None else None,
@@ -617,6 +672,7 @@ class Trainer:
                              "train.generations or pass another --checkpoint-dir")
         self.next_generation, self.env_steps, self.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
         self.curve, self.hall_of_fame = copy.deepcopy(state["curve"]), copy.deepcopy(state["hall_of_fame"])
+        self.probe_archive = copy.deepcopy(state.get("probe_archive", []))
         self.warm_started = state["warm_started"]
         self.time_to_walk = copy.deepcopy(state.get("time_to_walk"))
         self.actor.load_state_dict(state["actor"])

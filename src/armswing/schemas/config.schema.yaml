@@ -224,6 +224,33 @@ properties:
         enum: [cpu, cuda, auto]
         default: cpu
 
+  select:
+    description: >
+      how the returned policy (§4: "the highest-performing policy at the end of training") is chosen
+      among the training run's candidates (not in paper, DEVIATIONS D-walk-13). Not a training section:
+      it never changes what a generation does, so editing it re-runs only the choice at the end of the
+      train rule (the run resumes from its finished checkpoint).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      method:
+        description: "training_return: hall of fame + final θ_c, re-evaluated on ⌊N/4⌋ episodes of the training horizon, best mean return; survival: hall of fame + probe archive + final θ_c, each rolled out select.episodes times for select.horizon_s on flat ground, most episodes survived wins, mean return breaks ties"
+        enum: [training_return, survival]
+        default: survival
+      probe_candidates:
+        description: "walk-probed members (every train.walk_probe_every generations, unassisted, paper reward) kept as extra candidates, the best by probe distance; survival only"
+        $ref: "#/$defs/nonneg_int"
+        default: 8
+      episodes:
+        description: "survival only: deterministic flat-ground rollouts per candidate, each from its own reset-noise draw (not the evaluation's seeds)"
+        $ref: "#/$defs/pos_int"
+        default: 8
+      horizon_s:
+        description: "survival only: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
+        $ref: "#/$defs/pos_number"
+        default: 20.0
+
   evaluate:
     description: evaluation rollouts of the returned policies
     type: object
