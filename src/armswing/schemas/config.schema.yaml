@@ -93,6 +93,10 @@ properties:
       terrain_feature_height_m: {$ref: "#/$defs/nonneg_number", default: 0.03}
       terrain_feature_radius_m: {$ref: "#/$defs/pos_number", default: 0.3}
       terrain_resolution_m: {$ref: "#/$defs/pos_number", default: 0.05}
+      flat_ground:
+        description: "how flat ground is modelled: plane (a MuJoCo plane) or heightfield (the rough track's height field with every height 0, so flat and rough ground share one contact model; DEVIATIONS D-walk-14)"
+        enum: [plane, heightfield]
+        default: heightfield
 
   agent:
     description: SAC agent and networks (§3.2–3.3, Table 4)

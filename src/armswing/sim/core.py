@@ -58,6 +58,7 @@ class EnvParams:
     terrain_feature_height_m: float = 0.03
     terrain_feature_radius_m: float = 0.3
     terrain_resolution_m: float = 0.05
+    flat_ground: str = "heightfield"
 
     @classmethod
     def from_kwargs(cls, kwargs: dict) -> EnvParams:
@@ -75,6 +76,7 @@ class EnvParams:
         model_mod.check_choice("action_mode", self.action_mode, model_mod.ACTION_MODES)
         model_mod.check_choice("power_penalty", self.power_penalty, reward_mod.POWER_PENALTIES)
         model_mod.check_choice("setpoint_center", self.setpoint_center, SETPOINT_CENTERS)
+        model_mod.check_choice("flat_ground", self.flat_ground, model_mod.FLAT_GROUNDS)
         for name in (
             "control_dt_s",
             "physics_dt_s",
@@ -114,7 +116,7 @@ class EnvParams:
         keys = (
             "physics_dt_s action_mode torque_limit_nm setpoint_stiffness_nm_per_rad setpoint_damping_nms_per_rad "
             "torso_world_damping terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
-            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m"
+            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m flat_ground"
         ).split()
         return {k: getattr(self, k) for k in keys}
 

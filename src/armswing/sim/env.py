@@ -84,6 +84,8 @@ class WalkerEnv(gym.Env):
     terrain_rms_height_m, terrain_correlation_length_m, terrain_feature_density_per_m2,
         terrain_feature_height_m, terrain_feature_radius_m, terrain_resolution_m: rough-terrain
         statistics (``terrain.make_heightmap``).
+    flat_ground: "plane" (a MuJoCo plane) or "heightfield" (the rough track's height field with all
+        heights 0: the same contact model as terrain="rough", DEVIATIONS D-walk-14).
     render_mode: None or "rgb_array" (offscreen, side camera tracking the torso from the robot's left).
     render_width, render_height: image size in pixels.
 
@@ -136,6 +138,7 @@ class WalkerEnv(gym.Env):
         terrain_feature_height_m: float = _P.terrain_feature_height_m,
         terrain_feature_radius_m: float = _P.terrain_feature_radius_m,
         terrain_resolution_m: float = _P.terrain_resolution_m,
+        flat_ground: str = _P.flat_ground,
         render_mode: str | None = None,
         render_width: int = 640,
         render_height: int = 480,

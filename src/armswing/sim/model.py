@@ -33,6 +33,9 @@ from armswing.sim import terrain as terrain_mod
 
 ARM_MODES = ("normal", "anti_normal", "fixed")
 TERRAINS = ("flat", "rough")
+FLAT_GROUNDS = ("plane", "heightfield")
+"""How terrain="flat" is modelled: a plane, or the rough track's height field with every height 0 (the
+same sphere–height-field contacts as rough ground; DEVIATIONS D-walk-14)."""
 ACTION_MODES = ("torque", "setpoint")
 
 LEG_JOINTS = ("right_hip", "right_knee", "right_ankle", "left_hip", "left_knee", "left_ankle")
@@ -254,6 +257,7 @@ def build_mjcf(
     terrain_feature_radius_m: float = 0.3,
     terrain_resolution_m: float = 0.05,
     track_length_m: float = 50.0,
+    flat_ground: str = "plane",
 ) -> str:
     """Return the MJCF text of the walker for one arm mode, terrain and actuation.
 
@@ -262,11 +266,14 @@ def build_mjcf(
     the joint range, force = K(θ0 − θ) − Bθ̇ clipped at ±torque_limit_nm (MATLAB's stiffness
     controller, evaluated by MuJoCo at every physics step). ``torso_world_damping`` (N·s/m and
     N·m·s/rad) is stored as custom numeric data and applied by ``load_model`` to the torso's z and
-    rotational DoFs. ``terrain_seed`` is ignored for flat terrain.
+    rotational DoFs. ``terrain_seed`` is ignored for flat terrain. ``flat_ground`` (FLAT_GROUNDS)
+    models flat terrain as a plane (this function's default, and the shipped walker.xml) or as the
+    rough track's height field with every height 0 (the env's default, DEVIATIONS D-walk-14).
     """
     check_choice("arm_mode", arm_mode, ARM_MODES)
     check_choice("terrain", terrain, TERRAINS)
     check_choice("action_mode", action_mode, ACTION_MODES)
+    check_choice("flat_ground", flat_ground, FLAT_GROUNDS)
     if not (physics_dt_s > 0):
         raise ValueError(f"physics_dt_s must be > 0, got {physics_dt_s!r}")
     if not (torque_limit_nm > 0):
@@ -274,7 +281,7 @@ def build_mjcf(
     if torso_world_damping < 0:
         raise ValueError(f"torso_world_damping must be >= 0, got {torso_world_damping!r}")
     heights = meta = None
-    if terrain == "rough":
+    if terrain == "rough" or flat_ground == "heightfield":
         heights, meta = terrain_mod.make_heightmap(
             terrain_seed,
             length_m=track_length_m,
@@ -286,7 +293,9 @@ def build_mjcf(
             feature_height_m=terrain_feature_height_m,
             feature_radius_m=terrain_feature_radius_m,
         )
-    hfield_asset, ground = _ground(terrain, heights, meta)
+        if terrain == "flat":  # the rough track's grid and contacts, every height 0
+            heights = np.zeros_like(heights)
+    hfield_asset, ground = _ground("rough" if heights is not None else "flat", heights, meta)
     actuated_arms = arm_mode != "fixed"
     pitch = math.radians(TORSO_PITCH_DEG)
     quat = (math.cos(pitch / 2), -math.sin(pitch / 2), 0.0, 0.0)  # forward lean = rotation about −x
