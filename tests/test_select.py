@@ -101,3 +101,15 @@ def test_a_changed_choice_reuses_the_finished_checkpoint(tmp_path):
 def test_bad_method_names_the_field_and_the_choices():
     with pytest.raises(ConfigError, match=r"select\.method.*training_return.*survival"):
         validate_config({"select": {"method": "best"}})
+
+
+def test_a_key_added_later_keys_the_checkpoint_only_away_from_its_older_value():
+    from armswing.config import KEYS_ADDED_LATER
+
+    assert KEYS_ADDED_LATER["env"]["flat_ground"] == "plane"
+    new = validate_config({})
+    old = copy.deepcopy(new)
+    del old["env"]["flat_ground"]  # a checkpoint written before env.flat_ground existed
+    assert checkpoint_settings(new, "normal") == checkpoint_settings(old, "normal")
+    new["env"]["flat_ground"] = "heightfield"
+    assert checkpoint_settings(new, "normal") != checkpoint_settings(old, "normal")

@@ -96,6 +96,11 @@ TRAINING_SECTIONS = ("env", "agent", "es", "train")
 ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations")
 
 
+#: keys added to a training section after checkpoints existed, with the value that reproduces the older
+#: runs: at that value they are left out of the checkpoint's key, so those checkpoints stay valid
+KEYS_ADDED_LATER = {"env": {"flat_ground": "plane"}}
+
+
 def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
@@ -111,13 +116,15 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
 
     :func:`training_settings` of ``config`` for ``mode``, minus ``train.device`` (a checkpoint
     resumes on another device) and, when :func:`horizon_free`, minus ``train.generations`` (raising
-    it extends the run). Other sections (stats, walk_check, ...) do not change what a generation
+    it extends the run), minus the :data:`KEYS_ADDED_LATER` at their older value. Other sections (stats, walk_check, ...) do not change what a generation
     does, so editing them never invalidates a checkpoint; the walk probe's readings are taken with
     the ``walk_check`` criteria in force at the time.
     """
     drop = {"device"} | ({"generations"} if horizon_free(config) else set())
     out = training_settings(config, mode)
     out["train"] = {k: v for k, v in out["train"].items() if k not in drop}
+    for section, added in KEYS_ADDED_LATER.items():
+        out[section] = {k: v for k, v in out[section].items() if not (k in added and v == added[k])}
     return out
 
 

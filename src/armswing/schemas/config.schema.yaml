@@ -96,7 +96,7 @@ properties:
       flat_ground:
         description: "how flat ground is modelled: plane (a MuJoCo plane) or heightfield (the rough track's height field with every height 0, so flat and rough ground share one contact model; DEVIATIONS D-walk-14)"
         enum: [plane, heightfield]
-        default: heightfield
+        default: plane
 
   agent:
     description: SAC agent and networks (§3.2–3.3, Table 4)

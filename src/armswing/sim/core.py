@@ -58,7 +58,7 @@ class EnvParams:
     terrain_feature_height_m: float = 0.03
     terrain_feature_radius_m: float = 0.3
     terrain_resolution_m: float = 0.05
-    flat_ground: str = "heightfield"
+    flat_ground: str = "plane"
 
     @classmethod
     def from_kwargs(cls, kwargs: dict) -> EnvParams:
