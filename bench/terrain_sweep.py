@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections import Counter
 
 from _policies import policy_parser, trained_policies
-from armswing.analysis.walk_check import rollout_policy
+from armswing.analysis.walk_check import rollout_policy, rough_covers
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -33,7 +33,7 @@ def main(argv: list[str] | None = None) -> int:
                 r, _ = rollout_policy(policy, mode, seed, "rough", t, env, crit["rough_max_s"],
                                       stop_at_y_m=crit["rough_distance_m"],
                                       contact_debounce_s=config["metrics"]["contact_debounce_s"])
-                covered += int(not r.fell and r.distance_m >= crit["rough_distance_m"] - 1e-6)
+                covered += int(rough_covers(r, crit))
                 dist.append(r.distance_m)
                 reasons[r.termination_reason or "none"] += 1
             print(f"{mode:<12} seed {seed} rms {rms * 100:4.1f} cm: {covered}/{args.terrains} cover "

@@ -116,9 +116,10 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
 
     :func:`training_settings` of ``config`` for ``mode``, minus ``train.device`` (a checkpoint
     resumes on another device) and, when :func:`horizon_free`, minus ``train.generations`` (raising
-    it extends the run), minus the :data:`KEYS_ADDED_LATER` at their older value. Other sections (stats, walk_check, ...) do not change what a generation
-    does, so editing them never invalidates a checkpoint; the walk probe's readings are taken with
-    the ``walk_check`` criteria in force at the time.
+    it extends the run), minus the :data:`KEYS_ADDED_LATER` at their older value. Other sections
+    (stats, walk_check, ...) do not change what a generation does, so editing them never invalidates
+    a checkpoint; the walk probe's readings are taken with the ``walk_check`` criteria in force at
+    the time.
     """
     drop = {"device"} | ({"generations"} if horizon_free(config) else set())
     out = training_settings(config, mode)

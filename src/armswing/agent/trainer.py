@@ -549,7 +549,7 @@ class Trainer:
             best = int(np.argmax(fitness))
             probe = self.walk_probe(params[best], obs_mean, obs_var)
             if arm_scale == 1.0:
-                self._update_probe_archive(params[best], float(fitness[best]), g, best, probe, obs_mean, obs_var)
+                self._update_probe_archive(params[best], fitness[best], g, best, probe, obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0
         if probe["probe_walks"] == 1.0 and self.time_to_walk is None:
             self.time_to_walk = {"generation": g, "wall_s": self.wall_s, "env_steps": self.env_steps,
@@ -569,13 +569,18 @@ class Trainer:
         self.next_generation = g + 1
         return row
 
+    @staticmethod
+    def _candidate(params, fitness, generation, member, obs_mean, obs_var, **extra) -> dict:
+        """A returned-policy candidate: copies of its parameters and observation statistics."""
+        return {
+            "fitness": float(fitness), "generation": generation, "member": member, "params": params.copy(),
+            "obs_mean": None if obs_mean is None else obs_mean.copy(),
+            "obs_var": None if obs_var is None else obs_var.copy(), **extra,
+        }
+
     def _update_hall_of_fame(self, params, fitness, generation, obs_mean, obs_var) -> None:
         b = int(np.argmax(fitness))
-        self.hall_of_fame.append({
-            "fitness": float(fitness[b]), "generation": generation, "member": b, "params": params[b].copy(),
-            "obs_mean": None if obs_mean is None else obs_mean.copy(),
-            "obs_var": None if obs_var is None else obs_var.copy(),
-        })
+        self.hall_of_fame.append(self._candidate(params[b], fitness[b], generation, b, obs_mean, obs_var))
         self.hall_of_fame.sort(key=lambda c: (-c["fitness"], c["generation"]))
         del self.hall_of_fame[HALL_OF_FAME_SIZE:]
 
@@ -583,12 +588,9 @@ class Trainer:
         keep = self.config["select"]["probe_candidates"]
         if not keep:
             return
-        self.probe_archive.append({
-            "fitness": fitness, "generation": generation, "member": member, "params": params.copy(),
-            "probe_distance_m": float(probe["probe_distance_m"]), "probe_walks": float(probe["probe_walks"]),
-            "obs_mean": None if obs_mean is None else obs_mean.copy(),
-            "obs_var": None if obs_var is None else obs_var.copy(),
-        })
+        self.probe_archive.append(self._candidate(
+            params, fitness, generation, member, obs_mean, obs_var,
+            probe_distance_m=float(probe["probe_distance_m"]), probe_walks=float(probe["probe_walks"])))
         self.probe_archive.sort(key=probe_archive_rank)
         del self.probe_archive[keep:]
 

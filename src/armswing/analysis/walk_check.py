@@ -163,12 +163,16 @@ def flat_passes(r: Rollout, crit: dict) -> bool:
             and r.alternation >= crit["min_alternation"] and arms_ok)
 
 
+def rough_covers(r: Rollout, crit: dict) -> bool:
+    """Issue 4's rough criterion for one policy × terrain rollout: ``rough_distance_m`` without a fall."""
+    return bool(not r.fell and r.distance_m >= crit["rough_distance_m"] - 1e-6)
+
+
 def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | None = None,
               missing: list[str] | None = None) -> dict:
     """Issue 4's verdicts. A mode passes when ``min_passing_seeds`` of its seeds walk, counted against
     ``n_seeds`` configured seeds (default: the rolled-out ones), so untrained (``missing``) seeds count as
     not walking."""
-    df = pd.DataFrame([asdict(r) for r in rows])
     out: dict = {"criteria": dict(crit), "modes": {}, "missing_policies": list(missing or [])}
     for mode in modes:
         flat = [r for r in rows if r.mode == mode and r.terrain == "flat"]
@@ -181,12 +185,8 @@ def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | 
             "median_vy_mps": float(np.median([r.mean_vy_mps for r in flat])) if flat else float("nan"),
             "median_step_frequency_hz": float(np.median([r.step_frequency_hz for r in flat])) if flat else float("nan"),
         }
-    rough = df[df.terrain != "flat"] if len(df) else df
-    if len(rough):
-        success = (~rough.fell) & (rough.distance_m >= crit["rough_distance_m"] - 1e-6)
-        out["rough_success_fraction"] = float(success.mean())
-    else:
-        out["rough_success_fraction"] = float("nan")
+    rough = [rough_covers(r, crit) for r in rows if r.terrain != "flat"]
+    out["rough_success_fraction"] = float(np.mean(rough)) if rough else float("nan")
     out["rough_pass"] = bool(out["rough_success_fraction"] >= crit["min_rough_success_fraction"])
     out["all_pass"] = bool(all(m["flat_pass"] for m in out["modes"].values()) and out["rough_pass"])
     return out

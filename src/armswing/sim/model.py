@@ -212,14 +212,12 @@ def _actuators(
     return "\n".join(lines)
 
 
-def _ground(
-    terrain: str, heights_m: np.ndarray | None, meta: terrain_mod.HeightmapMeta | None
-) -> tuple[str, str]:
-    """(asset xml, worldbody xml) of the ground."""
+def _ground(heights_m: np.ndarray | None, meta: terrain_mod.HeightmapMeta | None) -> tuple[str, str]:
+    """(asset xml, worldbody xml) of the ground: a plane without a height map, else its height field."""
     floor_attrs = 'class="ground" material="grid"'
-    if terrain == "flat":
+    if heights_m is None:
         return "", f'    <geom name="floor" type="plane" size="0 0 0.05" {floor_attrs}/>'
-    assert heights_m is not None and meta is not None
+    assert meta is not None
     z_min, z_max = float(heights_m.min()), float(heights_m.max())
     span = max(z_max - z_min, 1e-6)
     # MuJoCo's `elevation` lists rows from +y to −y and rescales them to [0, 1] × size[2].
@@ -267,8 +265,8 @@ def build_mjcf(
     controller, evaluated by MuJoCo at every physics step). ``torso_world_damping`` (N·s/m and
     N·m·s/rad) is stored as custom numeric data and applied by ``load_model`` to the torso's z and
     rotational DoFs. ``terrain_seed`` is ignored for flat terrain. ``flat_ground`` (FLAT_GROUNDS)
-    models flat terrain as a plane (this function's default, and the shipped walker.xml) or as the
-    rough track's height field with every height 0 (the env's default, DEVIATIONS D-walk-14).
+    models flat terrain as a plane (the default, also the env's and the shipped walker.xml's) or as
+    the rough track's height field with every height 0 (DEVIATIONS D-walk-14).
     """
     check_choice("arm_mode", arm_mode, ARM_MODES)
     check_choice("terrain", terrain, TERRAINS)
@@ -295,7 +293,7 @@ def build_mjcf(
         )
         if terrain == "flat":  # the rough track's grid and contacts, every height 0
             heights = np.zeros_like(heights)
-    hfield_asset, ground = _ground("rough" if heights is not None else "flat", heights, meta)
+    hfield_asset, ground = _ground(heights, meta)
     actuated_arms = arm_mode != "fixed"
     pitch = math.radians(TORSO_PITCH_DEG)
     quat = (math.cos(pitch / 2), -math.sin(pitch / 2), 0.0, 0.0)  # forward lean = rotation about −x
