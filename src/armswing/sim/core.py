@@ -15,6 +15,7 @@ import numpy as np
 
 from armswing.sim import model as model_mod
 from armswing.sim import reward as reward_mod
+from armswing.sim import terrain as terrain_mod
 
 TERMINATION_REASONS = ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
 """Index 0 = not terminated. ``fell_*`` set ``info["fell"]``."""
@@ -59,6 +60,7 @@ class EnvParams:
     terrain_feature_radius_m: float = 0.3
     terrain_resolution_m: float = 0.05
     flat_ground: str = "plane"
+    terrain_contact: str = "tangent_planes"
 
     @classmethod
     def from_kwargs(cls, kwargs: dict) -> EnvParams:
@@ -77,6 +79,7 @@ class EnvParams:
         model_mod.check_choice("power_penalty", self.power_penalty, reward_mod.POWER_PENALTIES)
         model_mod.check_choice("setpoint_center", self.setpoint_center, SETPOINT_CENTERS)
         model_mod.check_choice("flat_ground", self.flat_ground, model_mod.FLAT_GROUNDS)
+        model_mod.check_choice("terrain_contact", self.terrain_contact, model_mod.TERRAIN_CONTACTS)
         for name in (
             "control_dt_s",
             "physics_dt_s",
@@ -116,7 +119,7 @@ class EnvParams:
         keys = (
             "physics_dt_s action_mode torque_limit_nm setpoint_stiffness_nm_per_rad setpoint_damping_nms_per_rad "
             "torso_world_damping terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
-            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m flat_ground"
+            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m flat_ground terrain_contact"
         ).split()
         return {k: getattr(self, k) for k in keys}
 
@@ -276,6 +279,7 @@ class WalkerCore:
         self.params = params
         self.model = model_mod.load_model(arm_mode, terrain, self.terrain_seed, **params.model_kwargs())
         self.index = model_mod.index_model(self.model, arm_mode)
+        self.tangent_planes = self._tangent_planes()
         self.datas = [mujoco.MjData(self.model) for _ in range(self.n)]
         self.joint_names = self.index.joint_names
         self.act_dim = len(self.joint_names)
@@ -307,6 +311,35 @@ class WalkerCore:
         self.prev_torque = np.zeros((self.n, self.act_dim))
         self.z0 = self.index.initial_torso_height_m
         self._layout()
+
+    def _tangent_planes(self) -> terrain_mod.TangentPlanes | None:
+        """The feet's tangent planes when the ground is a height map touched through them, else None."""
+        p = self.params
+        if p.terrain_contact != "tangent_planes":
+            return None
+        kwargs = {k: v for k, v in p.model_kwargs().items() if k.startswith("terrain_") or k == "track_length_m"}
+        kwargs.pop("terrain_contact")
+        heights, meta = model_mod.ground_heights(self.terrain, self.terrain_seed, flat_ground=p.flat_ground, **kwargs)
+        if heights is None:
+            return None
+        m = self.model
+        geoms, mocap = [], []
+        for side, ids in zip(("right", "left"), self.index.foot_geom_ids, strict=True):
+            for i, g in enumerate(ids):
+                body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, model_mod.foot_plane_name(side, i))
+                geoms.append(int(g))
+                mocap.append(int(m.body_mocapid[body]))
+        return terrain_mod.TangentPlanes(heights, meta, geoms, mocap)
+
+    def _advance(self, d: mujoco.MjData, nstep: int) -> None:
+        """``nstep`` physics steps; with tangent planes, the planes follow the feet before each one."""
+        planes = self.tangent_planes
+        if planes is None:
+            mujoco.mj_step(self.model, d, nstep=nstep)
+            return
+        for _ in range(nstep):
+            planes.place(d)
+            mujoco.mj_step(self.model, d)
 
     def _layout(self) -> None:
         """Columns of the per-member state row: qpos | qvel | actuator_force | touch | prev_torque."""
@@ -382,6 +415,8 @@ class WalkerCore:
         d.qpos[qa] = np.minimum(np.maximum(noisy, lo), hi)  # = np.clip(noisy, lo, hi) for finite values
         d.qvel[:] = rng.uniform(-s, s, m.nv)
         mujoco.mj_forward(m, d)
+        if self.tangent_planes is not None:
+            self.tangent_planes.place(d)
         self.step_count[i] = 0
         self.prev_torque[i] = 0.0
         self._y_ring[i, 0] = d.qpos[1]
@@ -416,11 +451,11 @@ class WalkerCore:
     # --- stepping -------------------------------------------------------------------------------
     def physics_step(self, ids: np.ndarray, ctrl: np.ndarray) -> None:
         """Apply ``ctrl[k]`` to member ``ids[k]`` and advance it one control step."""
-        m, nstep = self.model, self.params.frame_skip
+        nstep = self.params.frame_skip
         for k, i in enumerate(ids):
             d = self.datas[i]
             d.ctrl[:] = ctrl[k]
-            mujoco.mj_step(m, d, nstep=nstep)
+            self._advance(d, nstep)
 
     def read_state(self, ids: np.ndarray) -> np.ndarray:
         """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque."""
@@ -520,7 +555,7 @@ class WalkerCore:
         m, d = self.model, self.datas[0]
         qpos, qvel, force, sensordata, cfrc_ext, subtree_angmom, ctrl_view = self._single_views
         ctrl_view[:] = ctrl  # physics_step, for one member
-        mujoco.mj_step(m, d, nstep=self._frame_skip)
+        self._advance(d, self._frame_skip)
         # qpos | qvel | actuator_force | sensordata | prev_torque (= torque applied now), as read_state.
         row = np.concatenate((qpos, qvel, force, sensordata))
         qv, c_force = self._c_qvel, self._c_force

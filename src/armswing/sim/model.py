@@ -36,6 +36,12 @@ TERRAINS = ("flat", "rough")
 FLAT_GROUNDS = ("plane", "heightfield")
 """How terrain="flat" is modelled: a plane, or the rough track's height field with every height 0 (the
 same sphere–height-field contacts as rough ground; DEVIATIONS D-walk-14)."""
+TERRAIN_CONTACTS = ("tangent_planes", "heightfield")
+"""How the feet touch a height map (rough ground, or ``flat_ground="heightfield"``): through one mocap
+plane per foot sphere that the env keeps on the terrain's tangent plane below the sphere (the default:
+exactly the plane's contact where the map is flat), or through MuJoCo's height-field prisms, whose cell
+edges add tilted contacts (DEVIATIONS D-walk-14, D-walk-15). The body's segments touch the height field
+in both."""
 ACTION_MODES = ("torque", "setpoint")
 
 LEG_JOINTS = ("right_hip", "right_knee", "right_ankle", "left_hip", "left_knee", "left_ankle")
@@ -212,12 +218,49 @@ def _actuators(
     return "\n".join(lines)
 
 
-def _ground(heights_m: np.ndarray | None, meta: terrain_mod.HeightmapMeta | None) -> tuple[str, str]:
-    """(asset xml, worldbody xml) of the ground: a plane without a height map, else its height field."""
+def foot_plane_name(side: str, i: int) -> str:
+    """Name of the mocap body (and its plane geom) that carries foot sphere ``i``'s tangent plane."""
+    return f"{side}_foot_plane{i}"
+
+
+def _tangent_planes() -> tuple[str, str]:
+    """(worldbody xml, contact xml): one invisible mocap plane per foot sphere, paired with it alone.
+
+    The pair's friction, solref and solimp are those of a sphere–floor geom contact (the maximum of
+    the two geoms' friction, both geoms' solref/solimp), so a plane at z = 0 gives the plane's contact.
+    """
+    bodies, pairs = [], []
+    friction = _f(FRICTION, FRICTION, 0.005, 0.0001, 0.0001)
+    for side in ("right", "left"):
+        for i in range(len(FOOT_SPHERES_M)):
+            name = foot_plane_name(side, i)
+            bodies.append(
+                f'    <body name="{name}" mocap="true"><geom name="{name}" type="plane" size="0.05 0.05 0.01" '
+                f'contype="0" conaffinity="0" group="4" rgba="0 0 0 0"/></body>'
+            )
+            pairs.append(
+                f'    <pair geom1="{name}" geom2="{side}_foot_contact{i}" condim="3" friction="{friction}" '
+                f'solref="{_f(*CONTACT_SOLREF)}" solimp="{_f(*CONTACT_SOLIMP)}"/>'
+            )
+    return "\n".join(bodies), "\n  <contact>\n" + "\n".join(pairs) + "\n  </contact>"
+
+
+def _ground(
+    heights_m: np.ndarray | None,
+    meta: terrain_mod.HeightmapMeta | None,
+    terrain_contact: str = "heightfield",
+) -> tuple[str, str]:
+    """(asset xml, worldbody xml) of the ground: a plane without a height map, else its height field.
+
+    With ``terrain_contact="tangent_planes"`` the height field and the plane beneath it touch the body's
+    segments only (contype 2); the feet touch their tangent planes (``_tangent_planes``).
+    """
     floor_attrs = 'class="ground" material="grid"'
     if heights_m is None:
         return "", f'    <geom name="floor" type="plane" size="0 0 0.05" {floor_attrs}/>'
     assert meta is not None
+    if terrain_contact == "tangent_planes":
+        floor_attrs += ' contype="2"'  # bit 1 (the feet) is left to the tangent planes
     z_min, z_max = float(heights_m.min()), float(heights_m.max())
     span = max(z_max - z_min, 1e-6)
     # MuJoCo's `elevation` lists rows from +y to −y and rescales them to [0, 1] × size[2].
@@ -235,6 +278,38 @@ def _ground(heights_m: np.ndarray | None, meta: terrain_mod.HeightmapMeta | None
         f'    <geom name="floor_outside" type="plane" size="0 0 0.05" pos="{_f(0, 0, z_min - 0.05)}" {floor_attrs}/>'
     )
     return asset, world
+
+
+def ground_heights(
+    terrain: str,
+    terrain_seed: int = 0,
+    *,
+    flat_ground: str = "plane",
+    track_length_m: float = 50.0,
+    terrain_resolution_m: float = 0.05,
+    terrain_rms_height_m: float = 0.02,
+    terrain_correlation_length_m: float = 1.0,
+    terrain_feature_density_per_m2: float = 0.2,
+    terrain_feature_height_m: float = 0.03,
+    terrain_feature_radius_m: float = 0.3,
+) -> tuple[np.ndarray | None, terrain_mod.HeightmapMeta | None]:
+    """The ground's height map and its geometry, or (None, None) for a plane (``build_mjcf``'s ground)."""
+    if terrain != "rough" and flat_ground != "heightfield":
+        return None, None
+    heights, meta = terrain_mod.make_heightmap(
+        terrain_seed,
+        length_m=track_length_m,
+        width_m=3.0,
+        resolution_m=terrain_resolution_m,
+        rms_height_m=terrain_rms_height_m,
+        correlation_length_m=terrain_correlation_length_m,
+        feature_density_per_m2=terrain_feature_density_per_m2,
+        feature_height_m=terrain_feature_height_m,
+        feature_radius_m=terrain_feature_radius_m,
+    )
+    if terrain == "flat":  # the rough track's grid and contacts, every height 0
+        heights = np.zeros_like(heights)
+    return heights, meta
 
 
 def build_mjcf(
@@ -256,6 +331,7 @@ def build_mjcf(
     terrain_resolution_m: float = 0.05,
     track_length_m: float = 50.0,
     flat_ground: str = "plane",
+    terrain_contact: str = "tangent_planes",
 ) -> str:
     """Return the MJCF text of the walker for one arm mode, terrain and actuation.
 
@@ -266,34 +342,38 @@ def build_mjcf(
     N·m·s/rad) is stored as custom numeric data and applied by ``load_model`` to the torso's z and
     rotational DoFs. ``terrain_seed`` is ignored for flat terrain. ``flat_ground`` (FLAT_GROUNDS)
     models flat terrain as a plane (the default, also the env's and the shipped walker.xml's) or as
-    the rough track's height field with every height 0 (DEVIATIONS D-walk-14).
+    the rough track's height field with every height 0 (DEVIATIONS D-walk-14). ``terrain_contact``
+    (TERRAIN_CONTACTS) says how the feet touch a height field (DEVIATIONS D-walk-15); with
+    "tangent_planes" the caller must place the planes (``terrain.TangentPlanes``), as ``WalkerCore`` does.
     """
     check_choice("arm_mode", arm_mode, ARM_MODES)
     check_choice("terrain", terrain, TERRAINS)
     check_choice("action_mode", action_mode, ACTION_MODES)
     check_choice("flat_ground", flat_ground, FLAT_GROUNDS)
+    check_choice("terrain_contact", terrain_contact, TERRAIN_CONTACTS)
     if not (physics_dt_s > 0):
         raise ValueError(f"physics_dt_s must be > 0, got {physics_dt_s!r}")
     if not (torque_limit_nm > 0):
         raise ValueError(f"torque_limit_nm must be > 0, got {torque_limit_nm!r}")
     if torso_world_damping < 0:
         raise ValueError(f"torso_world_damping must be >= 0, got {torso_world_damping!r}")
-    heights = meta = None
-    if terrain == "rough" or flat_ground == "heightfield":
-        heights, meta = terrain_mod.make_heightmap(
-            terrain_seed,
-            length_m=track_length_m,
-            width_m=3.0,
-            resolution_m=terrain_resolution_m,
-            rms_height_m=terrain_rms_height_m,
-            correlation_length_m=terrain_correlation_length_m,
-            feature_density_per_m2=terrain_feature_density_per_m2,
-            feature_height_m=terrain_feature_height_m,
-            feature_radius_m=terrain_feature_radius_m,
-        )
-        if terrain == "flat":  # the rough track's grid and contacts, every height 0
-            heights = np.zeros_like(heights)
-    hfield_asset, ground = _ground(heights, meta)
+    heights, meta = ground_heights(
+        terrain,
+        terrain_seed,
+        flat_ground=flat_ground,
+        track_length_m=track_length_m,
+        terrain_resolution_m=terrain_resolution_m,
+        terrain_rms_height_m=terrain_rms_height_m,
+        terrain_correlation_length_m=terrain_correlation_length_m,
+        terrain_feature_density_per_m2=terrain_feature_density_per_m2,
+        terrain_feature_height_m=terrain_feature_height_m,
+        terrain_feature_radius_m=terrain_feature_radius_m,
+    )
+    hfield_asset, ground = _ground(heights, meta, terrain_contact)
+    contact_pairs = ""
+    if heights is not None and terrain_contact == "tangent_planes":
+        planes, contact_pairs = _tangent_planes()
+        ground += "\n" + planes
     actuated_arms = arm_mode != "fixed"
     pitch = math.radians(TORSO_PITCH_DEG)
     quat = (math.cos(pitch / 2), -math.sin(pitch / 2), 0.0, 0.0)  # forward lean = rotation about −x
@@ -355,7 +435,7 @@ def build_mjcf(
   </worldbody>
   <actuator>
 {_actuators(arm_mode, action_mode, torque_limit_nm, setpoint_stiffness_nm_per_rad, setpoint_damping_nms_per_rad)}
-  </actuator>
+  </actuator>{contact_pairs}
   <sensor>
     <touch name="right_foot_touch" site="right_foot_touch"/>
     <touch name="left_foot_touch" site="left_foot_touch"/>

@@ -175,3 +175,56 @@ def correlation_length(heights_m: np.ndarray, resolution_m: float, axis: int = 0
     k = below[0]
     frac = (acf[k - 1] - np.exp(-1.0)) / (acf[k - 1] - acf[k])
     return float((k - 1 + frac) * resolution_m)
+
+
+class TangentPlanes:
+    """Keeps one mocap plane per foot sphere on the terrain's tangent plane below the sphere.
+
+    MuJoCo's height field is a union of prisms whose cell edges give a sphere tilted, doubled
+    contacts even where every height is 0 (DEVIATIONS D-walk-14). Here each foot sphere touches only
+    its own plane (``model._tangent_planes``), placed before every physics step at the height map's
+    bilinear height h(x, y) below the sphere's centre, with the normal (−∂h/∂x, −∂h/∂y, 1) from the
+    map's central differences, interpolated the same way. Where the map is flat the planes are the
+    plane z = h, so the flat limit is exactly the plane's contact. The sphere positions are those of
+    MuJoCo's last kinematics pass (≤ one physics step old, ≤ 1.5 cm at 3 m/s; on a surface with 1 m
+    correlation length the tangent plane's error over that distance is second order, < 0.2 mm).
+    """
+
+    def __init__(self, heights_m: np.ndarray, meta: HeightmapMeta, sphere_geom_ids, mocap_ids):
+        self.h = np.asarray(heights_m, dtype=np.float64)
+        self.dh_dy, self.dh_dx = np.gradient(self.h, meta.resolution_m)
+        self.meta = meta
+        self.geoms = np.asarray(sphere_geom_ids, dtype=np.intp)
+        self.mocap = np.asarray(mocap_ids, dtype=np.intp)
+        if self.geoms.shape != self.mocap.shape:
+            raise ValueError("one mocap plane per foot sphere is required")
+        self._max = (self.h.shape[1] - 1, self.h.shape[0] - 1)
+
+    def surface(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Bilinear (h, ∂h/∂x, ∂h/∂y) at points (x, y); outside the map the edge values hold."""
+        res = self.meta.resolution_m
+        u = np.clip((np.asarray(x) - self.meta.x_min_m) / res, 0.0, self._max[0])
+        v = np.clip((np.asarray(y) - self.meta.y_min_m) / res, 0.0, self._max[1])
+        j = np.minimum(u.astype(np.intp), self._max[0] - 1)
+        i = np.minimum(v.astype(np.intp), self._max[1] - 1)
+        fu, fv = u - j, v - i
+        w00, w01, w10, w11 = (1 - fv) * (1 - fu), (1 - fv) * fu, fv * (1 - fu), fv * fu
+
+        def interp(a: np.ndarray) -> np.ndarray:
+            return w00 * a[i, j] + w01 * a[i, j + 1] + w10 * a[i + 1, j] + w11 * a[i + 1, j + 1]
+
+        return interp(self.h), interp(self.dh_dx), interp(self.dh_dy)
+
+    def place(self, data) -> None:
+        """Move ``data``'s tangent planes under the foot spheres' current positions."""
+        p = data.geom_xpos[self.geoms]
+        h, hx, hy = self.surface(p[:, 0], p[:, 1])
+        pos = data.mocap_pos
+        pos[self.mocap, 0] = p[:, 0]
+        pos[self.mocap, 1] = p[:, 1]
+        pos[self.mocap, 2] = h
+        # Unit quaternion turning +z onto n = (−hx, −hy, 1)/|·|: (1 + n_z, −n_y, n_x, 0), normalised.
+        norm = np.sqrt(1.0 + hx * hx + hy * hy)
+        nx, ny, nz = -hx / norm, -hy / norm, 1.0 / norm
+        q = np.stack([1.0 + nz, -ny, nx, np.zeros_like(nz)], axis=1)
+        data.mocap_quat[self.mocap] = q / np.linalg.norm(q, axis=1, keepdims=True)
