@@ -86,6 +86,7 @@ es:
 train:
   generations: 450                       # §4: 750 (paper); CPU budget here (≤ 60 min a run, two side by side), D-walk-9. σ is constant, so raising it extends finished runs (D-walk-11)
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
+  action_noise_std: 0.0                  # not in paper: Gaussian noise on every training action (a ∈ [−1, 1]); 0 = off (D-walk-16)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1
   max_env_steps: 0                       # not in paper: stop once this many env steps are collected (0 = off; the ablation's equal budget)

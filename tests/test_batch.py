@@ -85,3 +85,39 @@ def test_bad_arguments():
         batch.step(np.zeros((2, 8)))
     with pytest.raises(ValueError, match="ids"):
         batch.reset(ids=[2])
+
+
+def _run(batch, actions):
+    batch.reset()
+    out = []
+    for a in actions:
+        obs, *_ = batch.step(a)
+        out.append(obs)
+    return np.array(out)
+
+
+def test_action_noise_is_seeded_and_off_by_default():
+    actions = np.random.default_rng(0).uniform(-0.5, 0.5, (20, 2, 8))
+    plain = _run(BatchWalker(2, "normal", seed=3), actions)
+    zero = _run(BatchWalker(2, "normal", seed=3, action_noise_std=0.0), actions)
+    noisy = [_run(BatchWalker(2, "normal", seed=3, action_noise_std=0.1), actions) for _ in range(2)]
+    np.testing.assert_array_equal(plain, zero)
+    np.testing.assert_array_equal(noisy[0], noisy[1])  # same seed, same noise
+    assert not np.allclose(noisy[0], plain)
+    # the reset noise does not depend on the action-noise stream: same start state
+    np.testing.assert_array_equal(BatchWalker(2, "normal", seed=3, action_noise_std=0.1).reset(),
+                                  BatchWalker(2, "normal", seed=3).reset())
+
+
+def test_applied_actions_are_the_noisy_clipped_ones():
+    batch = BatchWalker(2, "normal", seed=3, action_noise_std=0.2)
+    batch.reset()
+    a = np.full((2, 8), 0.95)
+    batch.step(a)
+    assert batch.applied_actions.shape == (2, 8)
+    assert np.all(np.abs(batch.applied_actions) <= 1.0) and not np.allclose(batch.applied_actions, a)
+
+
+def test_action_noise_must_be_non_negative():
+    with pytest.raises(ValueError, match="action_noise_std"):
+        BatchWalker(1, "normal", action_noise_std=-0.1)

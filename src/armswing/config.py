@@ -98,7 +98,10 @@ ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_
 
 #: keys added to a training section after checkpoints existed, with the value that reproduces the older
 #: runs: at that value they are left out of the checkpoint's key, so those checkpoints stay valid
-KEYS_ADDED_LATER = {"env": {"flat_ground": "plane", "terrain_contact": "tangent_planes"}}
+KEYS_ADDED_LATER = {
+    "env": {"flat_ground": "plane", "terrain_contact": "tangent_planes"},
+    "train": {"action_noise_std": 0.0},
+}
 
 
 def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:

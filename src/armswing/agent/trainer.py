@@ -94,7 +94,8 @@ def make_batch_walker(config: dict, mode: str) -> EnvFactory:
     def factory(n: int, seed: int):
         return BatchWalker(
             n, arm_mode=mode, terrain="flat", terrain_seed=0,
-            max_episode_steps=config["train"]["max_episode_steps"], seed=seed, **config["env"],
+            max_episode_steps=config["train"]["max_episode_steps"], seed=seed,
+            action_noise_std=config["train"].get("action_noise_std", 0.0), **config["env"],
         )
 
     return factory
@@ -179,7 +180,7 @@ def rollout(
             actions = torch.tanh(mean).cpu().numpy()
         next_obs, reward, terminated, truncated, _ = env.step(actions)
         bufs["obs"][t] = obs
-        bufs["actions"][t] = actions
+        bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with actuation noise: what acted
         bufs["rewards"][t] = reward
         bufs["next_obs"][t] = next_obs
         bufs["terminated"][t] = terminated

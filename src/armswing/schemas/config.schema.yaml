@@ -175,6 +175,7 @@ properties:
     properties:
       generations: {$ref: "#/$defs/pos_int", default: 450}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
+      action_noise_std: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "std of Gaussian noise added to every action of the training rollouts and of the returned-policy test (not the walk probe or the evaluation); 0 = off (DEVIATIONS D-walk-16)"}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
       max_env_steps:

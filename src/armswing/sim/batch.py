@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from collections.abc import Sequence
 
 import numpy as np
@@ -34,6 +36,7 @@ class BatchWalker:
         terrain_seed: int = 0,
         max_episode_steps: int = 2400,
         seed: int | None = None,
+        action_noise_std: float = 0.0,
         **env_kwargs,
     ):
         if (
@@ -42,6 +45,10 @@ class BatchWalker:
             or max_episode_steps < 1
         ):
             raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
+        if not (isinstance(action_noise_std, (int, float)) and math.isfinite(action_noise_std)
+                and action_noise_std >= 0):
+            raise ValueError(f"action_noise_std must be a finite number >= 0, got {action_noise_std!r}")
+        self.action_noise_std = float(action_noise_std)
         self.params = EnvParams.from_kwargs(env_kwargs)
         self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
         self.n = self.core.n
@@ -60,9 +67,11 @@ class BatchWalker:
         self.episode_steps = np.zeros(self.n, dtype=np.int64)
 
     def seed(self, seed: int | None) -> None:
-        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)``."""
-        children = np.random.SeedSequence(seed).spawn(self.n)
-        self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in children]
+        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)`` and the
+        action-noise generator from the next child (the first n children do not depend on it)."""
+        children = np.random.SeedSequence(seed).spawn(self.n + 1)
+        self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in children[: self.n]]
+        self.noise_rng = np.random.Generator(np.random.PCG64(children[self.n]))
 
     def _ids(self, ids: Sequence[int] | np.ndarray | None) -> np.ndarray:
         if ids is None:
@@ -93,6 +102,9 @@ class BatchWalker:
         reward terms, which are 0).
         """
         a = self.core.check_actions(actions, (self.n, self.act_dim))
+        if self.action_noise_std > 0:  # training-time actuation noise (train.action_noise_std, D-walk-16)
+            a = np.clip(a + self.noise_rng.normal(0.0, self.action_noise_std, a.shape), -1.0, 1.0)
+        self.applied_actions = a
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
         infos = self._empty_infos()
