@@ -6,23 +6,47 @@ terrain seeds 0..n-1, with walk-check's rough rollout (deterministic, stop at
 many terrain seeds are covered without a fall, the mean distance and the termination reasons.
 Terrain seeds 0..n-1 are the evaluation's own seeds: this is a diagnostic, not a selection step.
 
+`--levelled` replaces every row of each height map by its mean across the track (then re-scales the
+rough part to the requested RMS): the same relief along the walking direction, no lateral slope.
+The robot has no frontal-plane joint (§2: hip, knee, ankle and shoulder all turn about x), so this
+separates the sideways tilt it cannot correct from the rest of the relief (DEVIATIONS D-walk-15).
+
     OMP_NUM_THREADS=1 .venv/bin/python bench/terrain_sweep.py --config config.yaml \
-        --train-dir results/train [--modes fixed] [--seeds 1,2] [--rms 0.005,0.01,0.02] [--terrains 5]
+        --train-dir results/train [--modes fixed] [--seeds 1,2] [--rms 0.005,0.01,0.02] [--terrains 5] \
+        [--levelled]
 """
 
 from __future__ import annotations
 
 from collections import Counter
 
+import numpy as np
+
 from _policies import policy_parser, trained_policies
 from armswing.analysis.walk_check import rollout_policy, rough_covers
+from armswing.sim import terrain as terrain_mod
+
+
+def level_rows(make_heightmap):
+    """``make_heightmap`` with each row (fixed y) set to its mean across x, re-scaled to the RMS."""
+
+    def levelled(*args, **kwargs):
+        heights, meta = make_heightmap(*args, **kwargs)
+        rows = np.repeat(heights.mean(axis=1, keepdims=True), heights.shape[1], axis=1)
+        rough_rms = rows[meta.rough_from_row :].std()
+        return rows * (kwargs.get("rms_height_m", 0.02) / max(rough_rms, 1e-12)), meta
+
+    return levelled
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = policy_parser(__doc__)
     parser.add_argument("--rms", default="0.005,0.01,0.02", help="comma-separated RMS heights in metres")
     parser.add_argument("--terrains", type=int, default=5, help="terrain seeds 0..n-1 (default 5)")
+    parser.add_argument("--levelled", action="store_true", help="no lateral slope: each row at its mean height")
     args = parser.parse_args(argv)
+    if args.levelled:
+        terrain_mod.make_heightmap = level_rows(terrain_mod.make_heightmap)
     config, policies = trained_policies(args)
     crit = config["walk_check"]
     for mode, seed, policy in policies:
