@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pandas as pd
+import pytest
 import yaml
 
 from armswing.agent.trainer import run_training
@@ -46,3 +47,15 @@ def test_cli_on_two_tiny_runs(tmp_path):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["env_step_budget"] == 120 and set(summary["algorithms"]) == {"es_sac", "es"}
     assert (tmp_path / "out" / "ablation_curves.png").stat().st_size > 10_000
+    assert summary["missing_runs"] == []
+    # a run not trained yet: an error naming it, unless --skip-missing, which lists it and goes on
+    config["ablation"]["algorithms"] = ["es_sac", "es", "sac"]
+    cfg_path.write_text(yaml.safe_dump(config))
+    args = ["--config", str(cfg_path), "--runs-dir", str(tmp_path / "runs"), "--out-dir", str(tmp_path / "out2")]
+    with pytest.raises(FileNotFoundError, match=r"sac/seed0.*--skip-missing"):
+        main(args)
+    assert not (tmp_path / "out2").exists()
+    assert main([*args, "--skip-missing"]) == 0
+    summary = json.loads((tmp_path / "out2" / "summary.json").read_text())
+    assert summary["missing_runs"] == [{"algorithm": "sac", "seed": 0}]
+    assert set(summary["algorithms"]) == {"es_sac", "es"}

@@ -40,17 +40,28 @@ def run_dir(runs_dir: Path, algorithm: str, seed: int) -> Path:
     return Path(runs_dir) / algorithm / f"seed{seed}"
 
 
-def load_curves(runs_dir: Path, algorithms: list[str], seeds: list[int]) -> pd.DataFrame:
-    """Every run's learning curve with ``algorithm`` and ``seed`` columns; a missing run is an error."""
-    frames = []
+def load_curves(runs_dir: Path, algorithms: list[str], seeds: list[int],
+                skip_missing: bool = False) -> tuple[pd.DataFrame, list[dict]]:
+    """Every run's learning curve with ``algorithm`` and ``seed`` columns, and the runs not found.
+
+    A missing run is an error, unless ``skip_missing`` (then it is listed and left out; at least one
+    run must exist)."""
+    frames, missing = [], []
     for alg in algorithms:
         for seed in seeds:
             path = run_dir(runs_dir, alg, seed) / "learning_curve.parquet"
             if not path.is_file():
-                raise FileNotFoundError(f"--runs-dir: no learning curve at {path} (train {alg} seed {seed} first)")
+                if not skip_missing:
+                    raise FileNotFoundError(
+                        f"--runs-dir: no learning curve at {path} (train {alg} seed {seed} first, "
+                        f"or pass --skip-missing)")
+                missing.append({"algorithm": alg, "seed": int(seed)})
+                continue
             df = pd.read_parquet(path)
             frames.append(df.assign(algorithm=alg, seed=seed))
-    return pd.concat(frames, ignore_index=True)
+    if not frames:
+        raise FileNotFoundError(f"--runs-dir: no ablation run under {runs_dir}")
+    return pd.concat(frames, ignore_index=True), missing
 
 
 def on_grid(curves: pd.DataFrame, column: str, grid: np.ndarray) -> dict[str, np.ndarray]:
@@ -104,13 +115,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--config", required=True)
     parser.add_argument("--runs-dir", required=True, type=Path)
     parser.add_argument("--out-dir", required=True, type=Path)
+    parser.add_argument("--skip-missing", action="store_true",
+                        help="leave out runs not trained yet (listed in summary.json) instead of failing")
     args = parser.parse_args(argv)
     from armswing.agent.policy import load_policy
     from armswing.analysis.walk_check import flat_passes, rollout_policy
 
     config = load_config(args.config)
     abl, crit = config["ablation"], config["walk_check"]
-    curves = load_curves(args.runs_dir, abl["algorithms"], abl["seeds"])
+    curves, missing = load_curves(args.runs_dir, abl["algorithms"], abl["seeds"], args.skip_missing)
+    for m in missing:
+        print(f"{m['algorithm']:<7} seed {m['seed']}: not trained (left out)", flush=True)
     rows = []
     for (alg, seed), run in curves.groupby(["algorithm", "seed"], sort=False):
         policy = load_policy(run_dir(args.runs_dir, alg, seed) / "policy.pt")
@@ -134,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
     atomic_write(args.out_dir / "ablation.csv", lambda p: table.to_csv(p, index=False))
     numeric = ["env_steps", "wall_s", "final_best_return", "final_mean_return", "flat_distance_m", "flat_mean_vy_mps"]
     summary = {
-        "mode": abl["mode"], "env_step_budget": abl["env_steps"],
+        "mode": abl["mode"], "env_step_budget": abl["env_steps"], "missing_runs": missing,
         "algorithms": {alg: {**{f"median_{c}": float(g[c].median()) for c in numeric},
                              "walking_seeds": [int(s) for s in g.loc[g.flat_walks, "seed"]]}
                        for alg, g in table.groupby("algorithm", sort=False)},
