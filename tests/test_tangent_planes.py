@@ -101,3 +101,20 @@ def test_terrain_contact_choice_is_checked():
         EnvParams(terrain_contact="mesh").validate()
     with pytest.raises(ValueError, match="terrain_contact"):
         M.build_mjcf("normal", "rough", terrain_contact="boxes")
+
+
+def test_one_height_map_per_env(monkeypatch):
+    import inspect
+
+    from armswing.sim import terrain as T
+
+    params = inspect.signature(M.ground_heights).parameters
+    assert set(M.GROUND_KEYWORDS) == {k for k, v in params.items() if v.kind is v.KEYWORD_ONLY}
+    calls = []
+    make = T.make_heightmap
+    monkeypatch.setattr(T, "make_heightmap", lambda *a, **k: calls.append(a) or make(*a, **k))
+    M._cached_ground.cache_clear()
+    core = WalkerCore(1, "normal", "rough", 987, EnvParams())
+    assert calls == [(987,)]  # build_mjcf and the tangent planes share one map
+    assert not core.tangent_planes.h.flags.writeable
+    M._cached_ground.cache_clear()

@@ -317,9 +317,8 @@ class WalkerCore:
         p = self.params
         if p.terrain_contact != "tangent_planes":
             return None
-        kwargs = {k: v for k, v in p.model_kwargs().items() if k.startswith("terrain_") or k == "track_length_m"}
-        kwargs.pop("terrain_contact")
-        heights, meta = model_mod.ground_heights(self.terrain, self.terrain_seed, flat_ground=p.flat_ground, **kwargs)
+        ground = {k: getattr(p, k) for k in model_mod.GROUND_KEYWORDS}
+        heights, meta = model_mod.ground_heights(self.terrain, self.terrain_seed, **ground)
         if heights is None:
             return None
         m = self.model

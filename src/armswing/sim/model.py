@@ -22,6 +22,7 @@ human counter-phase gait θ_Rs is in phase with −θ_Lh (see ``reward.arm_antip
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from importlib import resources
@@ -280,6 +281,13 @@ def _ground(
     return asset, world
 
 
+GROUND_KEYWORDS = (
+    "flat_ground", "track_length_m", "terrain_resolution_m", "terrain_rms_height_m", "terrain_correlation_length_m",
+    "terrain_feature_density_per_m2", "terrain_feature_height_m", "terrain_feature_radius_m",
+)
+"""The keyword arguments of ``ground_heights`` (all of them ``build_mjcf``'s and ``EnvParams``' too)."""
+
+
 def ground_heights(
     terrain: str,
     terrain_seed: int = 0,
@@ -293,22 +301,36 @@ def ground_heights(
     terrain_feature_height_m: float = 0.03,
     terrain_feature_radius_m: float = 0.3,
 ) -> tuple[np.ndarray | None, terrain_mod.HeightmapMeta | None]:
-    """The ground's height map and its geometry, or (None, None) for a plane (``build_mjcf``'s ground)."""
+    """The ground's height map (read-only) and its geometry, or (None, None) for a plane.
+
+    ``build_mjcf`` and ``WalkerCore`` (its tangent planes) both need the map of one env; it is made
+    once per set of arguments and shared (``_cached_ground``)."""
     if terrain != "rough" and flat_ground != "heightfield":
         return None, None
+    return _cached_ground(
+        terrain, terrain_seed, track_length_m, terrain_resolution_m, terrain_rms_height_m,
+        terrain_correlation_length_m, terrain_feature_density_per_m2, terrain_feature_height_m,
+        terrain_feature_radius_m,
+    )
+
+
+@functools.lru_cache(maxsize=16)
+def _cached_ground(terrain, terrain_seed, track_length_m, resolution_m, rms_height_m, correlation_length_m,
+                   feature_density_per_m2, feature_height_m, feature_radius_m):
     heights, meta = terrain_mod.make_heightmap(
         terrain_seed,
         length_m=track_length_m,
         width_m=3.0,
-        resolution_m=terrain_resolution_m,
-        rms_height_m=terrain_rms_height_m,
-        correlation_length_m=terrain_correlation_length_m,
-        feature_density_per_m2=terrain_feature_density_per_m2,
-        feature_height_m=terrain_feature_height_m,
-        feature_radius_m=terrain_feature_radius_m,
+        resolution_m=resolution_m,
+        rms_height_m=rms_height_m,
+        correlation_length_m=correlation_length_m,
+        feature_density_per_m2=feature_density_per_m2,
+        feature_height_m=feature_height_m,
+        feature_radius_m=feature_radius_m,
     )
     if terrain == "flat":  # the rough track's grid and contacts, every height 0
         heights = np.zeros_like(heights)
+    heights.setflags(write=False)  # shared between callers
     return heights, meta
 
 
