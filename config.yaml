@@ -84,9 +84,11 @@ es:
   top_directions: 16                     # not in paper: antithetic only; 0 = centred ranks of all pairs, b > 0 = ARS V2-t's b best pairs
 
 train:
-  generations: 450                       # §4: 750 (paper); CPU budget here (≤ 60 min a run, two side by side), D-walk-9. σ is constant, so raising it extends finished runs (D-walk-11)
+  generations: 700                       # §4: 750 (paper); CPU budget here (≤ 60 min a run, two side by side), D-walk-9, 450 until 2026-12-16 (D-walk-19). σ is constant, so raising it extends finished runs (D-walk-11)
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
   action_noise_std: 0.0                  # not in paper: Gaussian noise on every training action (a ∈ [−1, 1]); 0 = off (D-walk-16)
+  lateral_tilt_std_deg: 0.0              # not in paper: sideways gravity tilt in training (flat ground sloped sideways), std in deg; 0 = off (D-walk-18)
+  lateral_tilt_time_s: 0.5               # not in paper: its time constant (the rough track's sideways slope decorrelates in ~0.5 s of walking)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1
   max_env_steps: 0                       # not in paper: stop once this many env steps are collected (0 = off; the ablation's equal budget)
@@ -99,6 +101,7 @@ train:
   assist_damping_final: 1.0              # not in paper: exponential schedule's last value before the assist is switched off
   arm_reward_warmup_generations: 200     # not in paper: Table 2's w_a1, w_a2 × 0 for generations 0–199 (legs first), D-walk-12; no effect in fixed mode
   arm_reward_ramp_generations: 50        # not in paper: then × 1/51 … 50/51, and the paper's weights (× 1) from generation 250 on (D-walk-12)
+  arm_hold_warmup: false                 # not in paper: true holds the shoulders at the start pose (a = 0) through the warm-up (D-walk-17: the legs then learn less); no effect in fixed mode
   device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 
 select:                                  # the returned policy (§4: "highest-performing policy at the end of training"); not a training section

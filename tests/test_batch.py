@@ -121,3 +121,52 @@ def test_applied_actions_are_the_noisy_clipped_ones():
 def test_action_noise_must_be_non_negative():
     with pytest.raises(ValueError, match="action_noise_std"):
         BatchWalker(1, "normal", action_noise_std=-0.1)
+
+
+# ----------------------------------------------------- lateral gravity tilt (train.lateral_tilt_*, D-walk-18)
+
+
+def test_adding_the_tilt_stream_moves_no_other_stream():
+    # child k of a SeedSequence does not depend on how many children are spawned: the action-noise
+    # stream (child n) is the one it was when only n + 1 children were spawned
+    a = np.random.SeedSequence(3).spawn(3)[2].generate_state(4)
+    b = np.random.SeedSequence(3).spawn(4)[2].generate_state(4)
+    np.testing.assert_array_equal(a, b)
+    actions = np.random.default_rng(1).uniform(-0.5, 0.5, (10, 2, 8))
+    np.testing.assert_array_equal(_run(BatchWalker(2, "normal", seed=3, lateral_tilt_std_rad=0.0), actions),
+                                  _run(BatchWalker(2, "normal", seed=3), actions))
+
+
+def test_the_tilt_is_an_ornstein_uhlenbeck_process_applied_as_lateral_weight():
+    s, tau = 0.05, 0.5
+    batch = BatchWalker(2, "normal", seed=3, lateral_tilt_std_rad=s, lateral_tilt_time_s=tau)
+    batch.reset()
+    replica = np.random.Generator(np.random.PCG64(np.random.SeedSequence(3).spawn(4)[3]))
+    phi0 = replica.normal(0.0, s, 2)  # drawn at reset from the stationary law
+    np.testing.assert_array_equal(batch.tilt_rad, phi0)
+    weight = batch.model.body_mass * 9.81
+    for i in range(2):
+        np.testing.assert_allclose(batch.datas[i].xfrc_applied[:, 0], weight * np.sin(phi0[i]))
+        np.testing.assert_array_equal(batch.datas[i].xfrc_applied[:, 1:], 0.0)
+    batch.step(np.zeros((2, 8)))
+    rho = np.exp(-0.025 / tau)  # one control step
+    np.testing.assert_allclose(batch.tilt_rad, rho * phi0 + s * np.sqrt(1 - rho**2) * replica.standard_normal(2))
+    np.testing.assert_allclose(batch.datas[1].xfrc_applied[:, 0], weight * np.sin(batch.tilt_rad[1]))
+
+
+def test_a_tilt_to_the_right_pushes_a_standing_walker_to_the_right():
+    batch = BatchWalker(1, "fixed", seed=0, lateral_tilt_std_rad=1e-9, lateral_tilt_time_s=1e9)
+    batch.reset()
+    batch.tilt_rad[:] = np.radians(10.0)
+    batch._apply_tilt(np.array([0]))
+    x0 = batch.datas[0].qpos[0]
+    for _ in range(10):
+        batch.step(np.zeros((1, 6)))
+    assert batch.datas[0].qpos[0] - x0 > 0.01  # +x is the robot's right
+
+
+@pytest.mark.parametrize("kwargs, match", [({"lateral_tilt_std_rad": -0.1}, "lateral_tilt_std_rad"),
+                                           ({"lateral_tilt_time_s": 0.0}, "lateral_tilt_time_s must be a finite number > 0")])
+def test_tilt_settings_are_checked(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        BatchWalker(1, "normal", **kwargs)

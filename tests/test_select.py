@@ -48,7 +48,7 @@ def test_probe_archive_keeps_the_best_probes_only(monkeypatch):
     config["train"].update(walk_probe_every=1, arm_reward_warmup_generations=0, arm_reward_ramp_generations=0)
     trainer = Trainer(config, "normal", 0, stub_factory)
     distances = iter([3.0, 7.0, 5.0])
-    monkeypatch.setattr(Trainer, "walk_probe", lambda self, p, m, v: {
+    monkeypatch.setattr(Trainer, "walk_probe", lambda self, p, m, v, arms_held=False: {
         "probe_vy_mps": 1.0, "probe_distance_m": next(distances), "probe_walks": 0.0})
     trainer.warm_start()
     for _ in range(3):

@@ -392,3 +392,15 @@ def test_the_default_es_settings_train_and_log_injections(tmp_path):
     curve = train(tmp_path, "run", config)
     assert curve["sac_injected"].isin([0.0, 1.0]).all()
     assert train(tmp_path, "matlab", tiny_config())["sac_injected"].isna().all()  # no gate, no column values
+
+
+def test_the_training_env_gets_the_lateral_tilt_in_radians():
+    import math
+
+    from armswing.agent.trainer import make_batch_walker
+    from armswing.config import validate_config
+
+    config = validate_config({"train": {"lateral_tilt_std_deg": 2.0, "lateral_tilt_time_s": 0.4}})
+    env = make_batch_walker(config, "fixed")(2, 0)
+    assert env.lateral_tilt_std_rad == pytest.approx(math.radians(2.0)) and env.lateral_tilt_time_s == 0.4
+    assert make_batch_walker(validate_config({}), "fixed")(1, 0).lateral_tilt_std_rad == 0.0  # off by default

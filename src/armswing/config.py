@@ -93,24 +93,29 @@ TRAINING_SECTIONS = ("env", "agent", "es", "train")
 
 #: ``train`` keys that act only on the arm reward terms, which are exactly 0 in fixed mode: a fixed-arms
 #: run neither depends on them nor is keyed by them (changing them never retrains fixed mode)
-ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations")
+ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations", "arm_hold_warmup")
 
 
 #: keys added to a training section after checkpoints existed, with the value that reproduces the older
 #: runs: at that value they are left out of the checkpoint's key, so those checkpoints stay valid
 KEYS_ADDED_LATER = {
     "env": {"flat_ground": "plane", "terrain_contact": "tangent_planes"},
-    "train": {"action_noise_std": 0.0},
+    "train": {"action_noise_std": 0.0, "arm_hold_warmup": False, "lateral_tilt_std_deg": 0.0,
+              "lateral_tilt_time_s": 0.5},
 }
 
 
 def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
-    (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run."""
+    (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run. The
+    :data:`KEYS_ADDED_LATER` at their older value are left out too, so adding a key that changes no
+    run retrains nothing."""
     out = {key: config[key] for key in TRAINING_SECTIONS}
     if mode == "fixed":
         out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
+    for section, added in KEYS_ADDED_LATER.items():
+        out[section] = {k: v for k, v in out[section].items() if not (k in added and v == added[k])}
     return out
 
 

@@ -47,6 +47,7 @@ import argparse
 import copy
 import json
 import logging
+import math
 import platform
 import sys
 import time
@@ -62,7 +63,9 @@ import torch
 from armswing.agent import es
 from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
 from armswing.agent.device import resolve_device, to_cpu
-from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat_params, set_flat_params
+from armswing.agent.networks import (
+    Actor, PopulationActor, TwinCritic, get_flat_params, param_slices, set_flat_params,
+)
 from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
@@ -95,7 +98,9 @@ def make_batch_walker(config: dict, mode: str) -> EnvFactory:
         return BatchWalker(
             n, arm_mode=mode, terrain="flat", terrain_seed=0,
             max_episode_steps=config["train"]["max_episode_steps"], seed=seed,
-            action_noise_std=config["train"].get("action_noise_std", 0.0), **config["env"],
+            action_noise_std=config["train"].get("action_noise_std", 0.0),
+            lateral_tilt_std_rad=math.radians(config["train"].get("lateral_tilt_std_deg", 0.0)),
+            lateral_tilt_time_s=config["train"].get("lateral_tilt_time_s", 0.5), **config["env"],
         )
 
     return factory
@@ -195,6 +200,23 @@ def rollout(
 
 
 # ------------------------------------------------------------------------------------ trainer
+
+
+class HeldArmsPolicy:
+    """A policy whose action ``dims`` are replaced by 0, as ``BatchWalker.hold_actions`` does in
+    training: the walk probe of a generation whose shoulders are held (train.arm_hold_warmup)."""
+
+    def __init__(self, policy: Policy, dims: list[int]) -> None:
+        self.policy, self.dims = policy, list(dims)
+        self.arm_mode, self.obs_dim, self.act_dim = policy.arm_mode, policy.obs_dim, policy.act_dim
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        a = np.array(self.policy.act(obs), dtype=np.float64)
+        a[..., self.dims] = 0.0
+        return a
 
 
 def probe_archive_rank(candidate: dict) -> tuple:
@@ -320,6 +342,15 @@ class Trainer:
         with torch.no_grad():
             self.actor.mean_head.weight.mul_(agent["actor_output_init_scale"])
             self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
+        # Arm hold (train.arm_hold_warmup, D-walk-17): the noise scale without the mean head's shoulder
+        # rows, so that neither the ES noise nor the ES step moves them while the arms are held
+        self.arm_dims = [j for j, name in enumerate(getattr(self.env, "joint_names", [])) if name.endswith("shoulder")]
+        self.scale_arms_held = self.scale.copy()
+        slices = param_slices(self.actor)
+        for name in ("mean_head.weight", "mean_head.bias"):
+            sl, shape = slices[name]
+            block = self.scale_arms_held[sl].reshape(tuple(shape))
+            block[self.arm_dims] = 0.0
         # θ_c under injection (``es_centre``); the other schemes read θ_c from the SAC actor
         self.centre = get_flat_params(self.actor).numpy().copy()
         self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
@@ -372,8 +403,9 @@ class Trainer:
 
     def warm_start(self) -> None:
         """``agent.warm_start_steps`` uniform random-action steps into the replay (Table 4), rewarded
-        as the first generation is (the arm-reward curriculum's generation-0 weights)."""
+        and held as the first generation is (the arm-reward curriculum's generation-0 weights)."""
         self._apply_arm_reward_scale(self.next_generation)
+        self._apply_arm_hold(self.next_generation)
         collected = 0
         while collected < self.agent_cfg["warm_start_steps"]:
             roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim, None,
@@ -446,7 +478,22 @@ class Trainer:
                 weights[key] = scale * self.config["env"][key]
         return scale
 
-    def walk_probe(self, params: np.ndarray, obs_mean, obs_var) -> dict:
+    def arms_held(self, generation: int) -> bool:
+        """True while ``train.arm_hold_warmup`` holds the shoulders: the arm-reward warm-up
+        generations (w_a1, w_a2 × 0) of normal and anti-normal runs."""
+        t = self.train_cfg
+        return bool(t.get("arm_hold_warmup", False)) and bool(self.arm_dims) \
+            and generation < t["arm_reward_warmup_generations"]
+
+    def _apply_arm_hold(self, generation: int) -> bool:
+        """Hold (a = 0: the start pose under set-points) or release the population env's shoulders."""
+        held = self.arms_held(generation)
+        hold = getattr(self.env, "hold_actions", None)
+        if hold is not None:
+            hold(self.arm_dims if held else [])
+        return held
+
+    def walk_probe(self, params: np.ndarray, obs_mean, obs_var, arms_held: bool = False) -> dict:
         """Issue 4's flat criterion on one parameter vector: a deterministic, unassisted rollout of
         ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does)."""
         from armswing.analysis.walk_check import flat_passes, rollout_policy
@@ -455,7 +502,10 @@ class Trainer:
             actor = self._new_actor()
         set_flat_params(actor, torch.from_numpy(params))
         crit = self.config["walk_check"]
-        r, _ = rollout_policy(Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode}), self.mode, 0, "flat", 0,
+        policy = Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode})
+        if arms_held:
+            policy = HeldArmsPolicy(policy, self.arm_dims)
+        r, _ = rollout_policy(policy, self.mode, 0, "flat", 0,
                               self.config["env"], crit["flat_horizon_s"],
                               contact_debounce_s=self.config["metrics"]["contact_debounce_s"])
         return {"probe_vy_mps": r.mean_vy_mps, "probe_distance_m": r.distance_m,
@@ -478,6 +528,8 @@ class Trainer:
         t0 = time.perf_counter()
         assist = self._apply_assist(g)
         arm_scale = self._apply_arm_reward_scale(g)
+        held = self._apply_arm_hold(g)
+        noise_scale = self.scale_arms_held if held else self.scale
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
         scheme = self.es_cfg["update_scheme"]
@@ -493,16 +545,16 @@ class Trainer:
             stochastic[:] = True
         else:
             if antithetic:  # mirrored pairs around θ_c; member 0 stays θ_c (the SAC actor for es_sac)
-                members, eps = es.sample_antithetic(centre, sigma, self.scale, n - 1, self.es_rng)
+                members, eps = es.sample_antithetic(centre, sigma, noise_scale, n - 1, self.es_rng)
             else:
-                members = es.sample_population(centre, sigma, self.scale, n - 1, self.es_rng)
+                members = es.sample_population(centre, sigma, noise_scale, n - 1, self.es_rng)
             params = np.concatenate([centre[None], members])
             if self.algorithm == "es_sac":
                 stochastic[0] = True
                 if self.injection:  # member 0: the SAC actor, refined from the last θ_c
                     params[0] = get_flat_params(self.actor).numpy()
                 if scheme == "cem_rl":
-                    params[0] = es.sample_population(centre, sigma, self.scale, 1, self.es_rng)[0]
+                    params[0] = es.sample_population(centre, sigma, noise_scale, 1, self.es_rng)[0]
                     for i in range(n // 2):  # the gradient half: SAC updates before evaluation
                         set_flat_params(self.actor, torch.from_numpy(params[i]))
                         self.learner.actor_opt = self.learner.new_actor_optimizer()
@@ -515,7 +567,7 @@ class Trainer:
         elite_idx = es.elite_indices(fitness, self.es_cfg["elite_fraction"])
         if self.algorithm != "sac":
             if antithetic:  # ES step: a mirrored finite-difference step
-                new_centre = es.antithetic_step(centre, eps, fitness[1:], self.scale, self.es_cfg["step_size"],
+                new_centre = es.antithetic_step(centre, eps, fitness[1:], noise_scale, self.es_cfg["step_size"],
                                                 self.es_cfg["top_directions"])
                 if self.injection and fitness[0] > fitness[1:].max():  # the SAC actor beat every ES member
                     new_centre = params[0].copy()
@@ -548,7 +600,7 @@ class Trainer:
         every = self.train_cfg["walk_probe_every"]
         if every and (g + 1) % every == 0 and assist == 0.0:  # the generation's best member, unassisted
             best = int(np.argmax(fitness))
-            probe = self.walk_probe(params[best], obs_mean, obs_var)
+            probe = self.walk_probe(params[best], obs_mean, obs_var, arms_held=held)
             if arm_scale == 1.0:
                 self._update_probe_archive(params[best], fitness[best], g, best, probe, obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0

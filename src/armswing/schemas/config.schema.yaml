@@ -176,6 +176,8 @@ properties:
       generations: {$ref: "#/$defs/pos_int", default: 450}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       action_noise_std: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "std of Gaussian noise added to every action of the training rollouts and of the returned-policy test (not the walk probe or the evaluation); 0 = off (DEVIATIONS D-walk-16)"}
+      lateral_tilt_std_deg: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "training only: std (deg) of a sideways tilt of gravity, as if the flat ground sloped sideways; an Ornstein–Uhlenbeck process per member with time constant lateral_tilt_time_s, drawn afresh at each reset; also in the returned-policy test, not in the walk probe or the evaluation; 0 = off (DEVIATIONS D-walk-18)"}
+      lateral_tilt_time_s: {type: number, exclusiveMinimum: 0, default: 0.5, description: "time constant (s) of the lateral tilt process (the rough track's sideways slope decorrelates over ~0.8 m, ~0.5 s of walking)"}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
       max_env_steps:
@@ -227,6 +229,10 @@ properties:
         type: integer
         minimum: 0
         default: 50
+      arm_hold_warmup:
+        description: "arm-reward curriculum (not in paper, DEVIATIONS D-walk-17): during the warm-up generations the shoulder actions are held at 0 (the start pose under set-points) and the actor's shoulder outputs take no ES noise, so the legs learn to walk with still arms and the arms start from rest when their reward comes in (measured: the legs then learn less, so off by default); false = the shoulders act freely from the start; no effect in fixed mode"
+        type: boolean
+        default: false
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string

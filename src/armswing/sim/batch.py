@@ -21,6 +21,11 @@ class BatchWalker:
         arm_mode, terrain, terrain_seed: as ``WalkerEnv``.
         max_episode_steps: a member is truncated after this many steps (≥ 1).
         seed: member i's reset noise comes from ``Generator(PCG64(SeedSequence(seed).spawn(n)[i]))``.
+        action_noise_std: std of seeded Gaussian noise added to every action (training only; 0 = off).
+        lateral_tilt_std_rad, lateral_tilt_time_s: a sideways slope of the flat ground emulated by
+            tilting gravity: each member's φ follows an Ornstein–Uhlenbeck process (stationary
+            std s, time constant τ; drawn afresh at each reset) and every body gets the lateral
+            force m g sin φ (training only, ``train.lateral_tilt_*``; s = 0: off).
         **env_kwargs: every other ``WalkerEnv`` argument (config.yaml ``env:``).
 
     Members never reset themselves: once terminated or truncated a member is frozen (not simulated;
@@ -36,6 +41,8 @@ class BatchWalker:
         max_episode_steps: int = 2400,
         seed: int | None = None,
         action_noise_std: float = 0.0,
+        lateral_tilt_std_rad: float = 0.0,
+        lateral_tilt_time_s: float = 0.5,
         **env_kwargs,
     ):
         if (
@@ -48,6 +55,15 @@ class BatchWalker:
                 and action_noise_std >= 0):
             raise ValueError(f"action_noise_std must be a finite number >= 0, got {action_noise_std!r}")
         self.action_noise_std = float(action_noise_std)
+        for name, value, low in (("lateral_tilt_std_rad", lateral_tilt_std_rad, 0.0),
+                                 ("lateral_tilt_time_s", lateral_tilt_time_s, None)):
+            ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+            if not ok or (value < low if low is not None else value <= 0):
+                bound = ">= 0" if low is not None else "> 0"
+                raise ValueError(f"{name} must be a finite number {bound}, got {value!r}")
+        self.lateral_tilt_std_rad = float(lateral_tilt_std_rad)
+        self.lateral_tilt_time_s = float(lateral_tilt_time_s)
+        self.held_actions: np.ndarray | None = None  # action dims forced to 0 (hold_actions)
         self.params = EnvParams.from_kwargs(env_kwargs)
         self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
         self.n = self.core.n
@@ -59,6 +75,10 @@ class BatchWalker:
         self.observation_names = list(self.core.observation_names)
         self.obs_dim, self.act_dim = self.core.obs_dim, self.core.act_dim
         self.dt = self.params.control_dt_s
+        # the sideways tilt of gravity (a flat ground sloped sideways by φ): every body's weight gets the
+        # lateral component m g sin φ, applied as an external force (mj_resetData clears it)
+        self._body_weight_n = np.asarray(self.model.body_mass, float) * float(np.linalg.norm(self.model.opt.gravity))
+        self.tilt_rad = np.zeros(self.n)
         self.seed(seed)
         self._obs = np.zeros((self.n, self.obs_dim))
         self.terminated = np.zeros(self.n, dtype=bool)
@@ -66,11 +86,18 @@ class BatchWalker:
         self.episode_steps = np.zeros(self.n, dtype=np.int64)
 
     def seed(self, seed: int | None) -> None:
-        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)`` and the
-        action-noise generator from the next child (the first n children do not depend on it)."""
-        children = np.random.SeedSequence(seed).spawn(self.n + 1)
+        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)``, the
+        action-noise generator from the next child and the lateral-tilt generator from the one after
+        (child k does not depend on how many are spawned, so adding a stream moves none of the others)."""
+        children = np.random.SeedSequence(seed).spawn(self.n + 2)
         self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in children[: self.n]]
         self.noise_rng = np.random.Generator(np.random.PCG64(children[self.n]))
+        self.tilt_rng = np.random.Generator(np.random.PCG64(children[self.n + 1]))
+
+    def _apply_tilt(self, ids: np.ndarray) -> None:
+        """Members ``ids``' lateral gravity component for their current tilt φ (x, the robot's right)."""
+        for i in ids:
+            self.datas[i].xfrc_applied[:, 0] = self._body_weight_n * math.sin(self.tilt_rad[i])
 
     def _ids(self, ids: Sequence[int] | np.ndarray | None) -> np.ndarray:
         if ids is None:
@@ -85,6 +112,9 @@ class BatchWalker:
         idx = self._ids(ids)
         for i in idx:
             self.core.reset_member(int(i), self.rngs[i])
+        if self.lateral_tilt_std_rad > 0 and idx.size:  # a fresh tilt from the stationary N(0, s²)
+            self.tilt_rad[idx] = self.tilt_rng.normal(0.0, self.lateral_tilt_std_rad, idx.size)
+            self._apply_tilt(idx)
         if idx.size:
             self._obs[idx] = self.core.reset_obs(idx)
         self.terminated[idx] = False
@@ -103,10 +133,18 @@ class BatchWalker:
         a = self.core.check_actions(actions, (self.n, self.act_dim))
         if self.action_noise_std > 0:  # training-time actuation noise (train.action_noise_std, D-walk-16)
             a = np.clip(a + self.noise_rng.normal(0.0, self.action_noise_std, a.shape), -1.0, 1.0)
+        if self.held_actions is not None:  # dims held at a = 0 (train.arm_hold_warmup, D-walk-17)
+            a = a.copy()
+            a[:, self.held_actions] = 0.0
         self.applied_actions = a
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
         infos = self._empty_infos()
+        if running.size and self.lateral_tilt_std_rad > 0:  # Ornstein–Uhlenbeck tilt, time constant τ
+            rho = math.exp(-self.dt / self.lateral_tilt_time_s)
+            self.tilt_rad[running] = rho * self.tilt_rad[running] + self.lateral_tilt_std_rad * math.sqrt(
+                1.0 - rho * rho) * self.tilt_rng.standard_normal(running.size)
+            self._apply_tilt(running)
         if running.size:
             out = self.core.step(running, a[running])
             self._obs[running] = out["obs"]
@@ -124,6 +162,15 @@ class BatchWalker:
             infos["termination_reason"][running] = _REASONS[out["code"]]
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
+
+    def hold_actions(self, dims: Sequence[int]) -> None:
+        """Apply a = 0 on action ``dims`` from the next step on, whatever the policy asks (an empty
+        sequence releases them). With ``action_mode: setpoint`` and ``setpoint_center: initial_pose``,
+        a = 0 holds those joints at the start pose. ``applied_actions`` shows the held zeros."""
+        dims = np.asarray(list(dims), np.int64)
+        if dims.size and (dims.min() < 0 or dims.max() >= self.act_dim):
+            raise ValueError(f"hold_actions: dims must lie in 0..{self.act_dim - 1}, got {dims.tolist()}")
+        self.held_actions = dims if dims.size else None
 
     def warning_counts(self) -> np.ndarray:
         """(n,) MuJoCo warning counters of each member since its last reset (0 = healthy)."""
