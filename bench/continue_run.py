@@ -1,0 +1,97 @@
+"""Does sideways-tilt training make a flat-trained gait survive rough ground? A diagnostic: resume
+a finished run's checkpoint (trained without tilt), continue it for --generations more with
+`train.lateral_tilt_std_deg` = --tilt-deg (a flat ground sloped sideways, an Ornstein–Uhlenbeck
+tilt per member, DEVIATIONS D-walk-18), and write the returned policy (the usual choice, `select`)
+to {out}/{mode}/seed{seed}/policy.pt, where `bench/terrain_sweep.py --train-dir {out}` and
+`armswing walk-check`-style rollouts read it. --tilt-deg 0 is the control: the same continuation
+without tilt. The checkpoint is read, never written.
+
+    OMP_NUM_THREADS=1 .venv/bin/python bench/tilt_finetune.py --config config.yaml \
+        --checkpoint results/checkpoints/fixed/seed1/<digest> --mode fixed --seed 1 \
+        --generations 150 --tilt-deg 2 --out /tmp/tilt2 [--tilt-time-s 0.5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import logging
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+from armswing.agent.checkpoint import load_checkpoint
+from armswing.agent.networks import param_slices, set_flat_params
+from armswing.agent.policy import save_policy
+from armswing.agent.trainer import MODES, Trainer, make_batch_walker
+from armswing.config import load_config
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", required=True)
+    parser.add_argument("--checkpoint", required=True, type=Path, help="a checkpoint folder of a finished run")
+    parser.add_argument("--mode", required=True, choices=MODES)
+    parser.add_argument("--seed", required=True, type=int)
+    parser.add_argument("--generations", required=True, type=int, help="generations to add")
+    parser.add_argument("--tilt-deg", type=float, default=0.0)
+    parser.add_argument("--as-mode", choices=MODES, default=None, help="continue under this mode's reward "
+                        "(same joints: normal <-> anti_normal only)")
+    parser.add_argument("--mirror-arms", action="store_true", help="negate the mean head's shoulder weight rows first")
+    parser.add_argument("--tilt-time-s", type=float, default=0.5)
+    parser.add_argument("--out", required=True, type=Path)
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", datefmt="%H:%M:%S", stream=sys.stderr)
+
+    config = load_config(args.config)
+    state = load_checkpoint(args.checkpoint)
+    if state is None:
+        parser.error(f"--checkpoint: no checkpoint in {args.checkpoint}")
+    config["train"]["generations"] = max(config["train"]["generations"], state["next_generation"])
+    mode = args.as_mode or args.mode
+    if (mode == "fixed") != (args.mode == "fixed"):
+        parser.error("--as-mode: fixed mode has other joints; only normal <-> anti_normal")
+    trainer = Trainer(config, mode, args.seed, make_batch_walker(config, mode))
+    state["mode"] = mode  # the two swinging modes share body, observation and action
+    trainer.load_state_dict(state)
+    start = trainer.next_generation
+    if args.mirror_arms:
+        flat = trainer.es_centre()
+        sl, shape = param_slices(trainer.actor)["mean_head.weight"]
+        block = flat[sl].reshape(tuple(shape))
+        block[trainer.arm_dims] *= -1.0
+        trainer.centre = flat.copy()
+        set_flat_params(trainer.actor, torch.from_numpy(flat))
+        trainer.hall_of_fame, trainer.probe_archive = [], []  # candidates of the unmirrored run are not this run's
+    tilted = copy.deepcopy(config)
+    tilted["train"]["lateral_tilt_std_deg"] = args.tilt_deg
+    tilted["train"]["lateral_tilt_time_s"] = args.tilt_time_s
+    factory = make_batch_walker(tilted, mode)
+    trainer.env_factory = factory  # the returned-policy choice is tilted too, as in a tilted run
+    trainer.env = factory(trainer.n_members * trainer.evals, int(trainer.env_rng.integers(2**31)))
+    trainer.generations = start + args.generations
+    t0 = time.perf_counter()
+    while trainer.next_generation < trainer.generations:
+        row = trainer.run_generation()
+        done = trainer.next_generation - start
+        if done % 10 == 0:
+            eta = (trainer.generations - trainer.next_generation) * (time.perf_counter() - t0) / done
+            logging.info(f"gen {trainer.next_generation}/{trainer.generations} | pop max {row['pop_return_max']:.1f} "
+                         f"| mean steps {row['mean_episode_steps']:.0f} | probe {row['probe_distance_m']:.1f} m "
+                         f"| ETA {eta / 60:.1f} min")
+    actor, info = trainer.select_returned_policy()
+    logging.info(f"returned policy: {info['chosen']} (generation {info['generation']}), "
+                 f"survived {info['reevaluation_survived_fraction']:.2f} of the tilted 20 s tests")
+    obs_mean, obs_var = trainer.returned_obs_stats
+    out = args.out / mode / f"seed{args.seed}"
+    out.mkdir(parents=True, exist_ok=True)
+    save_policy(out / "policy.pt", actor, obs_mean, obs_var, mode, args.seed, config["env"], info)
+    print(f"wrote {out / 'policy.pt'} after generations {start}..{trainer.generations - 1} ({mode}, tilt "
+          f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
