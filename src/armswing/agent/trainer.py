@@ -64,7 +64,12 @@ from armswing.agent import es
 from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
 from armswing.agent.device import resolve_device, to_cpu
 from armswing.agent.networks import (
-    Actor, PopulationActor, TwinCritic, get_flat_params, param_slices, set_flat_params,
+    Actor,
+    PopulationActor,
+    TwinCritic,
+    get_flat_params,
+    param_slices,
+    set_flat_params,
 )
 from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
