@@ -173,7 +173,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      generations: {$ref: "#/$defs/pos_int", default: 450}
+      generations: {$ref: "#/$defs/pos_int", default: 700}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       action_noise_std: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "std of Gaussian noise added to every action of the training rollouts and of the returned-policy test (not the walk probe or the evaluation); 0 = off (DEVIATIONS D-walk-16)"}
       lateral_tilt_std_deg: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "training only: std (deg) of a sideways tilt of gravity, as if the flat ground sloped sideways; an Ornstein–Uhlenbeck process per member with time constant lateral_tilt_time_s, drawn afresh at each reset; also in the returned-policy test, not in the walk probe or the evaluation; 0 = off (DEVIATIONS D-walk-18)"}
