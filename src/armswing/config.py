@@ -124,7 +124,7 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
 
     :func:`training_settings` of ``config`` for ``mode``, minus ``train.device`` (a checkpoint
     resumes on another device) and, when :func:`horizon_free`, minus ``train.generations`` (raising
-    it extends the run), minus the :data:`KEYS_ADDED_LATER` at their older value. Other sections
+    it extends the run) (the :data:`KEYS_ADDED_LATER` at their older value are already left out). Other sections
     (stats, walk_check, ...) do not change what a generation does, so editing them never invalidates
     a checkpoint; the walk probe's readings are taken with the ``walk_check`` criteria in force at
     the time.
@@ -132,8 +132,6 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
     drop = {"device"} | ({"generations"} if horizon_free(config) else set())
     out = training_settings(config, mode)
     out["train"] = {k: v for k, v in out["train"].items() if k not in drop}
-    for section, added in KEYS_ADDED_LATER.items():
-        out[section] = {k: v for k, v in out[section].items() if not (k in added and v == added[k])}
     return out
 
 

@@ -347,15 +347,13 @@ class Trainer:
         with torch.no_grad():
             self.actor.mean_head.weight.mul_(agent["actor_output_init_scale"])
             self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
-        # Arm hold (train.arm_hold_warmup, D-walk-17): the noise scale without the mean head's shoulder
-        # rows, so that neither the ES noise nor the ES step moves them while the arms are held
+        # Arm hold (train.arm_hold_warmup, D-walk-17): the flat indices of the mean head's shoulder rows,
+        # whose noise scale is 0 while the arms are held (neither the ES noise nor the ES step moves them)
         self.arm_dims = [j for j, name in enumerate(getattr(self.env, "joint_names", [])) if name.endswith("shoulder")]
-        self.scale_arms_held = self.scale.copy()
-        slices = param_slices(self.actor)
-        for name in ("mean_head.weight", "mean_head.bias"):
-            sl, shape = slices[name]
-            block = self.scale_arms_held[sl].reshape(tuple(shape))
-            block[self.arm_dims] = 0.0
+        layout = np.arange(self.scale.size)
+        self.arm_rows = np.concatenate([layout[sl].reshape(tuple(shape))[self.arm_dims].ravel()
+                                        for sl, shape in (param_slices(self.actor)[name]
+                                                          for name in ("mean_head.weight", "mean_head.bias"))])
         # θ_c under injection (``es_centre``); the other schemes read θ_c from the SAC actor
         self.centre = get_flat_params(self.actor).numpy().copy()
         self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
@@ -534,7 +532,10 @@ class Trainer:
         assist = self._apply_assist(g)
         arm_scale = self._apply_arm_reward_scale(g)
         held = self._apply_arm_hold(g)
-        noise_scale = self.scale_arms_held if held else self.scale
+        noise_scale = self.scale
+        if held:
+            noise_scale = self.scale.copy()
+            noise_scale[self.arm_rows] = 0.0
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
         scheme = self.es_cfg["update_scheme"]

@@ -13,6 +13,15 @@ from armswing.sim.reward import TERM_NAMES
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 
 
+def _finite_number(name: str, value, positive: bool = False) -> float:
+    """``value`` as a float; ValueError naming ``name`` unless it is a finite number >= 0 (> 0 when
+    ``positive``)."""
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if not ok or (value <= 0 if positive else value < 0):
+        raise ValueError(f"{name} must be a finite number {'> 0' if positive else '>= 0'}, got {value!r}")
+    return float(value)
+
+
 class BatchWalker:
     """n independent copies of ``WalkerEnv`` (same model, same observation/reward/termination code).
 
@@ -51,18 +60,9 @@ class BatchWalker:
             or max_episode_steps < 1
         ):
             raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
-        if not (isinstance(action_noise_std, (int, float)) and math.isfinite(action_noise_std)
-                and action_noise_std >= 0):
-            raise ValueError(f"action_noise_std must be a finite number >= 0, got {action_noise_std!r}")
-        self.action_noise_std = float(action_noise_std)
-        for name, value, low in (("lateral_tilt_std_rad", lateral_tilt_std_rad, 0.0),
-                                 ("lateral_tilt_time_s", lateral_tilt_time_s, None)):
-            ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-            if not ok or (value < low if low is not None else value <= 0):
-                bound = ">= 0" if low is not None else "> 0"
-                raise ValueError(f"{name} must be a finite number {bound}, got {value!r}")
-        self.lateral_tilt_std_rad = float(lateral_tilt_std_rad)
-        self.lateral_tilt_time_s = float(lateral_tilt_time_s)
+        self.action_noise_std = _finite_number("action_noise_std", action_noise_std)
+        self.lateral_tilt_std_rad = _finite_number("lateral_tilt_std_rad", lateral_tilt_std_rad)
+        self.lateral_tilt_time_s = _finite_number("lateral_tilt_time_s", lateral_tilt_time_s, positive=True)
         self.held_actions: np.ndarray | None = None  # action dims forced to 0 (hold_actions)
         self.params = EnvParams.from_kwargs(env_kwargs)
         self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
@@ -140,12 +140,12 @@ class BatchWalker:
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
         infos = self._empty_infos()
-        if running.size and self.lateral_tilt_std_rad > 0:  # Ornstein–Uhlenbeck tilt, time constant τ
-            rho = math.exp(-self.dt / self.lateral_tilt_time_s)
-            self.tilt_rad[running] = rho * self.tilt_rad[running] + self.lateral_tilt_std_rad * math.sqrt(
-                1.0 - rho * rho) * self.tilt_rng.standard_normal(running.size)
-            self._apply_tilt(running)
         if running.size:
+            if self.lateral_tilt_std_rad > 0:  # Ornstein–Uhlenbeck tilt, time constant τ
+                rho = math.exp(-self.dt / self.lateral_tilt_time_s)
+                self.tilt_rad[running] = rho * self.tilt_rad[running] + self.lateral_tilt_std_rad * math.sqrt(
+                    1.0 - rho * rho) * self.tilt_rng.standard_normal(running.size)
+                self._apply_tilt(running)
             out = self.core.step(running, a[running])
             self._obs[running] = out["obs"]
             reward[running] = out["reward"]
