@@ -105,10 +105,10 @@ train:
   device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 
 select:                                  # the returned policy (§4: "highest-performing policy at the end of training"); not a training section
-  method: survival                       # training_return (hall of fame + final θ_c, best mean 10 s return) | survival (D-walk-13)
+  method: walk                           # training_return (hall of fame + final θ_c, best mean 10 s return) | survival (D-walk-13) | walk (D-walk-20)
   probe_candidates: 8                    # not in paper: walk-probed members kept as extra candidates (best probe distance)
-  episodes: 8                            # not in paper: 20 s flat rollouts per candidate, own reset-noise draws
-  horizon_s: 20.0                        # not in paper: = evaluate.horizon_s; most full-length episodes wins, mean return breaks ties
+  episodes: 16                           # not in paper: 20 s flat rollouts per candidate, reset-noise draws shared by the candidates (8 until D-walk-20)
+  horizon_s: 20.0                        # not in paper: = evaluate.horizon_s; walk: most episodes meeting walk-check's flat criterion wins
 
 evaluate:
   horizon_s: 20.0                        # not in paper: 800 control steps per evaluation rollout

@@ -1,14 +1,15 @@
-"""Does sideways-tilt training make a flat-trained gait survive rough ground? A diagnostic: resume
-a finished run's checkpoint (trained without tilt), continue it for --generations more with
-`train.lateral_tilt_std_deg` = --tilt-deg (a flat ground sloped sideways, an Ornstein–Uhlenbeck
-tilt per member, DEVIATIONS D-walk-18), and write the returned policy (the usual choice, `select`)
-to {out}/{mode}/seed{seed}/policy.pt, where `bench/terrain_sweep.py --train-dir {out}` and
-`armswing walk-check`-style rollouts read it. --tilt-deg 0 is the control: the same continuation
-without tilt. The checkpoint is read, never written.
+"""Continue a finished run's checkpoint with one thing changed, a diagnostic: --generations more
+generations with `train.lateral_tilt_std_deg` = --tilt-deg (a flat ground sloped sideways, an
+Ornstein–Uhlenbeck tilt per member, DEVIATIONS D-walk-18), or with training episodes of
+--max-episode-steps control steps, or under the other swinging mode (--as-mode, with --mirror-arms
+negating the shoulder rows first). It writes the returned policy (the config's `select`) to
+{out}/{mode}/seed{seed}/policy.pt, where `bench/terrain_sweep.py --train-dir {out}` and
+`bench/candidate_audit.py`-style rollouts read it. --tilt-deg 0 without other flags is the control:
+the same continuation unchanged. The checkpoint is read, never written.
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/tilt_finetune.py --config config.yaml \
+    OMP_NUM_THREADS=1 .venv/bin/python bench/continue_run.py --config config.yaml \
         --checkpoint results/checkpoints/fixed/seed1/<digest> --mode fixed --seed 1 \
-        --generations 150 --tilt-deg 2 --out /tmp/tilt2 [--tilt-time-s 0.5]
+        --generations 150 --tilt-deg 2 --out /tmp/tilt2 [--tilt-time-s 0.5] [--max-episode-steps 800]
 """
 
 from __future__ import annotations
@@ -41,6 +42,8 @@ def main(argv: list[str] | None = None) -> int:
                         "(same joints: normal <-> anti_normal only)")
     parser.add_argument("--mirror-arms", action="store_true", help="negate the mean head's shoulder weight rows first")
     parser.add_argument("--tilt-time-s", type=float, default=0.5)
+    parser.add_argument("--max-episode-steps", type=int, default=None,
+                        help="training episode cap for the added generations (default: the config's)")
     parser.add_argument("--out", required=True, type=Path)
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", datefmt="%H:%M:%S", stream=sys.stderr)
@@ -71,6 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     factory = make_batch_walker(tilted, mode)
     trainer.env_factory = factory  # the returned-policy choice is tilted too, as in a tilted run
     trainer.env = factory(trainer.n_members * trainer.evals, int(trainer.env_rng.integers(2**31)))
+    if args.max_episode_steps is not None:
+        trainer.max_steps = trainer.env.max_episode_steps = args.max_episode_steps
     trainer.generations = start + args.generations
     t0 = time.perf_counter()
     while trainer.next_generation < trainer.generations:
@@ -83,13 +88,13 @@ def main(argv: list[str] | None = None) -> int:
                          f"| ETA {eta / 60:.1f} min")
     actor, info = trainer.select_returned_policy()
     logging.info(f"returned policy: {info['chosen']} (generation {info['generation']}), "
-                 f"survived {info['reevaluation_survived_fraction']:.2f} of the tilted 20 s tests")
+                 f"survived {info['reevaluation_survived_fraction']:.2f} of the 20 s tests")
     obs_mean, obs_var = trainer.returned_obs_stats
     out = args.out / mode / f"seed{args.seed}"
     out.mkdir(parents=True, exist_ok=True)
     save_policy(out / "policy.pt", actor, obs_mean, obs_var, mode, args.seed, config["env"], info)
     print(f"wrote {out / 'policy.pt'} after generations {start}..{trainer.generations - 1} ({mode}, tilt "
-          f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms})")
+          f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms}, episode cap {trainer.max_steps} steps)")
     return 0
 
 

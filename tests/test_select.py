@@ -99,7 +99,7 @@ def test_a_changed_choice_reuses_the_finished_checkpoint(tmp_path):
 
 
 def test_bad_method_names_the_field_and_the_choices():
-    with pytest.raises(ConfigError, match=r"select\.method.*training_return.*survival"):
+    with pytest.raises(ConfigError, match=r"select\.method.*training_return.*survival.*walk"):
         validate_config({"select": {"method": "best"}})
 
 
@@ -113,3 +113,60 @@ def test_a_key_added_later_keys_the_checkpoint_only_away_from_its_older_value():
     assert checkpoint_settings(new, "normal") == checkpoint_settings(old, "normal")
     new["env"]["flat_ground"] = "heightfield"
     assert checkpoint_settings(new, "normal") != checkpoint_settings(old, "normal")
+
+
+def test_select_best_with_walked_by_hand():
+    distance = [40.0, 30.0, 45.0, 35.0]
+    # walked first: candidates 1 and 3 walked 2 of 4; of these both survived 3 of 4; 3 went farther
+    assert select_best(distance, [1.0, 0.75, 1.0, 0.75], [0.25, 0.5, 0.0, 0.5]) == 3
+    # equal walked: the survival fraction decides before the distance
+    assert select_best(distance, [0.5, 1.0, 0.5, 0.5], [0.5, 0.5, 0.5, 0.5]) == 1
+
+
+def _rollout(duration_s, vy, fell=False, contra=0.5):
+    from armswing.analysis.walk_check import Rollout
+
+    return Rollout(mode="normal", seed=0, terrain="flat", steps=int(round(duration_s / 0.025)),
+                   duration_s=duration_s, fell=fell, termination_reason="fell_tilt" if fell else "",
+                   distance_m=vy * duration_s, mean_vy_mps=vy, mean_abs_x_m=0.1, step_frequency_hz=2.0,
+                   alternation=1.0, corr_rs_contra_hip=contra, corr_rs_ipsi_hip=-contra, shoulder_range_rad=1.0)
+
+
+def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walked(monkeypatch):
+    import armswing.analysis.walk_check as wc
+
+    config = tiny({"method": "walk", "episodes": 3, "horizon_s": 20.0})
+    trainer = Trainer(config, "normal", 0, stub_factory)
+    centre = trainer.es_centre()
+    trainer.hall_of_fame = [trainer._candidate(centre + k, 1.0, k, 0, None, None) for k in (1, 2)]
+    trainer.probe_archive = [trainer._candidate(centre + 3, 1.0, 3, 0, None, None,
+                                                probe_distance_m=30.0, probe_walks=1.0)]
+    # per candidate (hall of fame ×2, probe archive, final θ_c), 3 episodes each:
+    script = [
+        # 1 of 3 walked (the 2nd falls at 12 s, the 3rd is too slow), 2 of 3 survived
+        _rollout(20.0, 1.5), _rollout(12.0, 1.5, fell=True), _rollout(20.0, 0.5),
+        # 2 of 3 walked, 2 of 3 survived, the longest distance of the walkers
+        _rollout(20.0, 1.2), _rollout(20.0, 1.1), _rollout(15.0, 1.6, fell=True),
+        # 2 of 3 walked; the 3rd swings its arms in the wrong phase: survived but not walked.
+        # 3 of 3 survived: wins over the second on survival, before distance
+        _rollout(20.0, 1.1), _rollout(20.0, 1.0), _rollout(20.0, 1.6, contra=-0.4),
+        # 0 walked, 0 survived, the longest distance
+        _rollout(19.0, 3.0, fell=True), _rollout(19.0, 3.0, fell=True), _rollout(19.0, 3.0, fell=True),
+    ]
+    calls = []
+
+    def fake(policy, mode, reset_seed, terrain, terrain_seed, env_kwargs, horizon_s, **kw):
+        calls.append((reset_seed, terrain, horizon_s))
+        return script[len(calls) - 1], None
+
+    monkeypatch.setattr(wc, "rollout_policy", fake)
+    _, info = trainer.select_returned_policy()
+    assert len(calls) == 12 and {c[1:] for c in calls} == {("flat", 20.0)}
+    resets = [c[0] for c in calls]
+    assert resets[0:3] == resets[3:6] == resets[6:9] == resets[9:12] == info["reevaluation_reset_seeds"]
+    assert min(resets) >= 1000  # never walk-check's (policy seed) or the evaluation's (0) start state
+    assert info["method"] == "walk" and info["chosen"] == "probe_archive" and info["generation"] == 3
+    assert [c["walk_fraction"] for c in info["candidates"]] == pytest.approx([1 / 3, 2 / 3, 2 / 3, 0.0])
+    assert [c["survived_fraction"] for c in info["candidates"]] == pytest.approx([2 / 3, 2 / 3, 1.0, 0.0])
+    assert info["candidates"][0]["distance_mean_m"] == pytest.approx((30 + 18 + 10) / 3)
+    assert info["candidates"][-1]["source"] == "final_centre"

@@ -25,6 +25,8 @@ def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides
         "es": {"population_size": 4, "train_epochs": 2, "population_update": "weighted_mixing",
                "update_scheme": "matlab", "sigma_init": 0.25, "sigma_final": 0.02, **es_overrides},
         "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1},
+        # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
+        "select": {"method": "survival"},
     })
 
 

@@ -38,7 +38,10 @@ probe distance. ``select.method: training_return`` re-evaluates the hall of fame
 deterministically, ⌊N/4⌋ episodes of the training horizon each, and saves the best mean return as
 policy.pt. ``survival`` rolls every candidate (hall of fame, probe archive, final θ_c) out
 ``select.episodes`` times for ``select.horizon_s`` on flat ground from fresh reset-noise draws; the
-most episodes that reach the horizon wins, the mean return breaks ties.
+most episodes that reach the horizon wins, the mean return breaks ties. ``walk`` rolls the same
+candidates out as walk-check does, from ``select.episodes`` reset-noise draws shared by every candidate:
+the most episodes that meet walk-check's flat criterion (no fall, speed, |X|, alternation, the arm
+phase the mode asks for) wins, then the most survived, then the longest mean distance (D-walk-20).
 """
 
 from __future__ import annotations
@@ -83,6 +86,9 @@ ALGORITHMS = ("es_sac", "sac", "es")
 UPDATE_SCHEMES = ("matlab", "cem_rl", "injection")
 ASSIST_SCHEDULES = ("linear", "exponential")
 HALL_OF_FAME_SIZE = 3
+#: select.method walk draws its reset seeds at or above this: walk-check resets with the policy seed
+#: (0–4 in the default config), the evaluation and the walk probe with 0
+WALK_SELECT_MIN_RESET_SEED = 1000
 CURVE_COLUMNS = (
     "generation", "env_steps", "wall_s", "pop_return_mean", "pop_return_max", "elite_return_mean",
     "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
@@ -231,16 +237,16 @@ def probe_archive_rank(candidate: dict) -> tuple:
     return (-candidate["probe_walks"], -(distance if np.isfinite(distance) else -np.inf), candidate["generation"])
 
 
-def select_best(returns: np.ndarray, survived: np.ndarray | None = None) -> int:
-    """Index of the returned policy: the highest mean return, or with ``survived`` (fraction of the
-    re-evaluation episodes that reached the horizon) the most survived, the mean return breaking
-    ties; a remaining tie goes to the first candidate."""
-    returns = np.asarray(returns, float)
-    if survived is None:
-        return int(np.argmax(returns))
-    survived = np.asarray(survived, float)
-    top = np.flatnonzero(survived == survived.max())
-    return int(top[np.argmax(returns[top])])
+def select_best(returns: np.ndarray, survived: np.ndarray | None = None, walked: np.ndarray | None = None) -> int:
+    """Index of the returned policy: the highest mean return (``returns``: any score, higher is
+    better); with ``survived`` (fraction of the re-evaluation episodes that reached the horizon) the
+    most survived first; with ``walked`` (fraction that met walk-check's flat criterion) the most
+    walked before that. A remaining tie goes to the first candidate."""
+    keys = [np.asarray(k, float) for k in (walked, survived) if k is not None] + [np.asarray(returns, float)]
+    top = np.arange(len(keys[-1]))
+    for key in keys:
+        top = top[key[top] == key[top].max()]
+    return int(top[0])
 
 
 def _seed_int(seq: np.random.SeedSequence) -> int:
@@ -661,6 +667,9 @@ class Trainer:
         final = {"fitness": float("nan"), "generation": self.next_generation - 1, "member": -1,
                  "params": self.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var, "source": "final_centre"}
         cands = [{**c, "source": "hall_of_fame"} for c in self.hall_of_fame]
+        if sel["method"] == "walk":
+            cands += [{**c, "source": "probe_archive"} for c in self.probe_archive]
+            return self._select_by_walk(cands + [final])
         if sel["method"] == "survival":
             cands += [{**c, "source": "probe_archive"} for c in self.probe_archive]
             reps = sel["episodes"]
@@ -696,6 +705,47 @@ class Trainer:
             "candidates": [{"source": c["source"], "generation": int(c["generation"]),
                             "return_mean": float(sc), "survived_fraction": float(sv)}
                            for c, sc, sv in zip(cands, scores, survived, strict=True)],
+        }
+        self.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
+        return actor, info
+
+    def _select_by_walk(self, cands: list[dict]) -> tuple[Actor, dict]:
+        """``select.method: walk``: every candidate rolled out from the same ``select.episodes``
+        reset-noise draws (seeds ≥ WALK_SELECT_MIN_RESET_SEED, never walk-check's or the evaluation's),
+        ``select.horizon_s`` on flat ground, the rollout walk-check does; the most episodes that meet
+        walk-check's flat criterion wins, then the most that reach the horizon, then the longest mean
+        distance."""
+        from armswing.analysis.walk_check import flat_passes, rollout_policy
+
+        sel = self.config["select"]
+        crit = {**self.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
+        resets = [int(r) for r in self.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
+        walked, survived, distance = [], [], []
+        for c in cands:
+            with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
+                actor = self._new_actor()
+            set_flat_params(actor, torch.from_numpy(c["params"]))
+            policy = Policy(actor, c["obs_mean"], c["obs_var"], {"arm_mode": self.mode})
+            rolls = [rollout_policy(policy, self.mode, r, "flat", 0, self.config["env"], sel["horizon_s"],
+                                    contact_debounce_s=self.config["metrics"]["contact_debounce_s"])[0]
+                     for r in resets]
+            walked.append(float(np.mean([flat_passes(r, crit) for r in rolls])))
+            survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
+            distance.append(float(np.mean([r.distance_m for r in rolls])))
+        best = select_best(distance, survived, walked)
+        chosen = cands[best]
+        actor = self._new_actor()
+        set_flat_params(actor, torch.from_numpy(chosen["params"]))
+        info = {
+            "method": "walk", "chosen": chosen["source"],
+            "generation": int(chosen["generation"]), "member": int(chosen["member"]),
+            "training_fitness": chosen["fitness"], "reevaluation_walk_fraction": walked[best],
+            "reevaluation_survived_fraction": survived[best], "reevaluation_distance_mean_m": distance[best],
+            "reevaluation_episodes": len(resets), "reevaluation_steps": int(round(sel["horizon_s"] / self.config["env"]["control_dt_s"])),
+            "reevaluation_reset_seeds": resets,
+            "candidates": [{"source": c["source"], "generation": int(c["generation"]), "walk_fraction": w,
+                            "survived_fraction": sv, "distance_mean_m": d}
+                           for c, w, sv, d in zip(cands, walked, survived, distance, strict=True)],
         }
         self.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
         return actor, info
@@ -849,8 +899,10 @@ def run_training(
             if on_generation is not None:
                 on_generation(row)
         actor, info = trainer.select_returned_policy()
-        log.info(f"returned policy: {info['chosen']} (generation {info['generation']}), re-evaluated mean "
-                 f"return {info['reevaluation_return_mean']:.3f}")
+        score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat rollouts, "
+                 f"survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
+                 else f"re-evaluated mean return {info['reevaluation_return_mean']:.3f}")
+        log.info(f"returned policy: {info['chosen']} (generation {info['generation']}), {score}")
         curve = curve_frame(trainer.curve)
         obs_mean, obs_var = trainer.returned_obs_stats
         save_policy(out_dir / "policy.pt", actor, obs_mean, obs_var, mode, seed, config["env"], info)

@@ -250,19 +250,19 @@ properties:
     default: {}
     properties:
       method:
-        description: "training_return: hall of fame + final θ_c, re-evaluated on ⌊N/4⌋ episodes of the training horizon, best mean return; survival: hall of fame + probe archive + final θ_c, each rolled out select.episodes times for select.horizon_s on flat ground, most episodes survived wins, mean return breaks ties"
-        enum: [training_return, survival]
-        default: survival
+        description: "training_return: hall of fame + final θ_c, re-evaluated on ⌊N/4⌋ episodes of the training horizon, best mean return; survival: hall of fame + probe archive + final θ_c, each rolled out select.episodes times for select.horizon_s on flat ground, most episodes survived wins, mean return breaks ties; walk: the same candidates, each rolled out as walk-check does from the same select.episodes reset draws, most episodes meeting walk-check's flat criterion wins, then most survived, then the longest mean distance (D-walk-20)"
+        enum: [training_return, survival, walk]
+        default: walk
       probe_candidates:
-        description: "walk-probed members (every train.walk_probe_every generations, unassisted, paper reward) kept as extra candidates, the best by probe distance; survival only"
+        description: "walk-probed members (every train.walk_probe_every generations, unassisted, paper reward) kept as extra candidates, the best by probe distance; survival and walk"
         $ref: "#/$defs/nonneg_int"
         default: 8
       episodes:
-        description: "survival only: deterministic flat-ground rollouts per candidate, each from its own reset-noise draw (not the evaluation's seeds)"
+        description: "survival and walk: deterministic flat-ground rollouts per candidate, each from its own reset-noise draw (not the evaluation's seeds)"
         $ref: "#/$defs/pos_int"
-        default: 8
+        default: 16
       horizon_s:
-        description: "survival only: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
+        description: "survival and walk: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
         $ref: "#/$defs/pos_number"
         default: 20.0
 
