@@ -142,6 +142,7 @@ walk_check:                              # issue 4's criteria for "it walks" (ar
   max_mean_abs_x_m: 0.5                  # mean |X| bound on flat
   min_alternation: 0.8                   # fraction of heel strikes that alternate feet
   min_passing_seeds: 4                   # of 5 seeds per mode
+  robustness_start_states: 16            # reported only: from how many other start states (reset seeds 100–115) each policy also walks
   min_rough_success_fraction: 0.6        # policy × terrain pairs covering rough_distance_m without a fall
 
 tune:

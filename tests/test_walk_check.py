@@ -14,9 +14,10 @@ from armswing.analysis.walk_check import (
     flat_passes,
     heel_strikes,
     main,
+    robustness_reset_seeds,
     summarise,
 )
-from armswing.config import validate_config
+from armswing.config import ConfigError, validate_config
 
 CRIT = validate_config({})["walk_check"]
 
@@ -79,7 +80,8 @@ def test_cli_on_a_trained_policy(tmp_path):
         "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32},
         "es": {"population_size": 4, "train_epochs": 1},
         "train": {"generations": 1, "max_episode_steps": 10},
-        "walk_check": {"flat_horizon_s": 1.0, "rough_max_s": 1.0, "rough_distance_m": 2.0},
+        "walk_check": {"flat_horizon_s": 1.0, "rough_max_s": 1.0, "rough_distance_m": 2.0,
+                       "robustness_start_states": 3},
     })
     run_training(config, "normal", 0, tmp_path / "train" / "normal" / "seed0", tmp_path / "ck", progress=False)
     cfg_path = tmp_path / "config.yaml"
@@ -95,6 +97,8 @@ def test_cli_on_a_trained_policy(tmp_path):
     assert flat.mean_vy_mps < 1.0 and flat.distance_m < 1.0
     assert not summary["modes"]["normal"]["flat_pass"] and not summary["all_pass"]
     assert summary["time_to_walk"] == {"normal": {"0": None}}  # the trainer's probe never passed
+    # the other start states: reset seeds 100-102, and the holding policy walks from none of them
+    assert summary["robustness"] == {"reset_seeds": [100, 101, 102], "flat_walks_from": {"normal": {"0": 0}}}
 
     # a config naming an untrained seed: an error, or with --skip-missing a listed, non-walking seed
     cfg_path.write_text(yaml.safe_dump({**config, "seeds": [0, 1]}))
@@ -133,3 +137,11 @@ def test_filmstrip_renders_saved_states(tmp_path):
     out = tmp_path / "filmstrip_fixed.png"
     render_filmstrip(np.array(states), "fixed", {}, out, every_s=0.05, n_frames=3)
     assert out.stat().st_size > 1000 and out.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_robustness_start_states_are_never_walk_checks_or_a_selections():
+    assert robustness_reset_seeds({**CRIT, "robustness_start_states": 0}) == []
+    seeds = robustness_reset_seeds({**CRIT, "robustness_start_states": 900})
+    assert seeds[0] == 100 and seeds[-1] == 999  # above the policy seeds, below select.method walk's ≥ 1000
+    with pytest.raises(ConfigError, match=r"walk_check\.robustness_start_states.*900"):
+        validate_config({"walk_check": {"robustness_start_states": 901}})

@@ -125,6 +125,16 @@ def sections(*keys):
     return canonical({key: config[key] for key in keys})
 
 
+def selection_settings():
+    """What the returned policy's choice reads (the train rule's second rerun trigger): the select
+    section, and for select.method walk walk-check's criteria on debounced contacts
+    (walk_check.robustness_start_states only adds walk-check's report, so it is left out)."""
+    return {**sections("select"),
+            "walk_check": {k: v for k, v in sections("walk_check")["walk_check"].items()
+                           if k != "robustness_start_states"},
+            "contact_debounce_s": config["metrics"]["contact_debounce_s"]}
+
+
 def train_sections(mode=None):
     """The config sections that determine a training run of `mode` (its rerun trigger):
     armswing.config.training_settings (fixed mode leaves out the arm-reward curriculum keys)."""

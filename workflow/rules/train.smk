@@ -16,10 +16,8 @@ rule train:
         out_dir=lambda wildcards, output: parent_dir(output.policy),
         checkpoint_dir=train_checkpoint_dir,
         sections=lambda wildcards: train_sections(wildcards.mode),
-        # the returned policy's choice: a change re-runs only that step (the checkpoint is reused);
-        # select.method walk scores the candidates with walk-check's criteria on debounced contacts
-        selection={**sections("select", "walk_check"),
-                   "contact_debounce_s": config["metrics"]["contact_debounce_s"]},
+        # the returned policy's choice: a change re-runs only that step (the checkpoint is reused)
+        selection=selection_settings(),
     log:
         "logs/train/{mode}/seed{seed}.log",
     benchmark:

@@ -10,6 +10,8 @@ deterministically (mean action) and prints, per mode and seed:
   the arms do what the mode asks (Eq 3.7's sign convention: forward-positive hip = −θ_hip);
 - rough terrain, for each terrain seed: did the policy cover ``rough_distance_m`` (20 m) without a
   fall?
+- robustness: from how many of ``walk_check.robustness_start_states`` other start states (reset
+  seeds 100, 101, …) each policy also meets the flat criterion; reported, not part of the verdict;
 - the time-to-walk of each run: the wall time until the trainer's walk probe (the same flat
   criterion, on each ``train.walk_probe_every``-th generation's best member) first passed, read from
   ``provenance.json``.
@@ -39,6 +41,7 @@ from armswing.analysis.metrics import debounce_samples, heel_strikes
 from armswing.config import load_config
 
 #: issue 4's criteria live in config.yaml's ``walk_check:`` section (schema defaults)
+ROBUSTNESS_FIRST_RESET_SEED = 100
 
 
 @dataclass
@@ -168,6 +171,13 @@ def rough_covers(r: Rollout, crit: dict) -> bool:
     return bool(not r.fell and r.distance_m >= crit["rough_distance_m"] - 1e-6)
 
 
+def robustness_reset_seeds(crit: dict) -> list[int]:
+    """The other start states walk-check also tries each policy from (``robustness_start_states`` of
+    them): reset seeds 100, 101, …, never the walk-check rollout's (the policy seed), the
+    evaluation's (0) or a returned-policy choice's (≥ 1000, ``select.method: walk``)."""
+    return [ROBUSTNESS_FIRST_RESET_SEED + k for k in range(int(crit["robustness_start_states"]))]
+
+
 def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | None = None,
               missing: list[str] | None = None) -> dict:
     """Issue 4's verdicts. A mode passes when ``min_passing_seeds`` of its seeds walk, counted against
@@ -237,6 +247,7 @@ def main(argv: list[str] | None = None) -> int:
     film_walks: set[str] = set()
     film_seed: dict[str, int] = {}
     missing: list[str] = []
+    robustness: dict[str, dict[str, int]] = {}
     for mode in config["modes"]:
         for seed in config["seeds"]:
             path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
@@ -251,6 +262,10 @@ def main(argv: list[str] | None = None) -> int:
                                        record_states=mode not in film_walks, contact_debounce_s=debounce)
             rows.append(r)
             walks = flat_passes(r, crit)
+            others = [flat_passes(rollout_policy(policy, mode, reset, "flat", 0, env_kwargs, crit["flat_horizon_s"],
+                                                 contact_debounce_s=debounce)[0], crit)
+                      for reset in robustness_reset_seeds(crit)]
+            robustness.setdefault(mode, {})[str(seed)] = int(sum(others))
             if states is not None and (mode not in film_states or walks):
                 film_states[mode] = states  # the first walking seed's gait, else the first seed's
                 film_seed[mode] = seed
@@ -263,10 +278,11 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
                   f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
                   f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
-                  f"flat_pass={walks}", flush=True)
+                  f"flat_pass={walks} walks from {sum(others)} of {len(others)} other start states", flush=True)
     summary = summarise(rows, config["modes"], crit, n_seeds=len(config["seeds"]), missing=missing)
     summary["time_to_walk"] = time_to_walk(args.train_dir, config["modes"], config["seeds"])
     summary["filmstrip_seeds"] = film_seed
+    summary["robustness"] = {"reset_seeds": robustness_reset_seeds(crit), "flat_walks_from": robustness}
     for mode, runs in summary["time_to_walk"].items():
         for seed, t in runs.items():
             print(f"time-to-walk {mode} seed {seed}: "

@@ -347,6 +347,12 @@ properties:
       max_mean_abs_x_m: {$ref: "#/$defs/pos_number", default: 0.5}
       min_alternation: {type: number, minimum: 0, maximum: 1, default: 0.8}
       min_passing_seeds: {$ref: "#/$defs/pos_int", default: 4}
+      robustness_start_states:
+        description: "other start states (reset seeds 100, 101, …) each policy is also rolled out from on flat ground; walk-check reports from how many it meets the flat criterion (not part of the verdict); 0 = none, at most 900"
+        type: integer
+        minimum: 0
+        maximum: 900
+        default: 16
       min_rough_success_fraction: {type: number, minimum: 0, maximum: 1, default: 0.6}
 
   tune:
