@@ -17,7 +17,7 @@ rule train_ablation:
         out_dir=lambda wildcards, output: parent_dir(output.policy),
         checkpoint_dir=ablation_checkpoint_dir,
         settings=ablation_run_settings,
-        selection=sections("select"),
+        selection=selection_settings(),
         mode=config["ablation"]["mode"],
         budget=config["ablation"]["env_steps"],
         generations=ablation_generations(),
