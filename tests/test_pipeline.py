@@ -102,6 +102,21 @@ def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outp
     ), command
 
 
+def test_a_late_episode_run_resumes_from_the_folder_of_the_run_without_them(tmp_path):
+    def train_command(*args):
+        # the target first: --configfile takes every argument after it
+        proc = snakemake("--dry-run", "--printshellcmds", "results/train/fixed/seed1/policy.pt", *args,
+                         workdir=tmp_path)
+        (line,) = [x for x in (proc.stdout + proc.stderr).splitlines() if "armswing train" in x]
+        return line
+
+    plain = re.search(r"--checkpoint-dir (\S+) >", train_command()).group(1)
+    late = tmp_path / "late.yaml"
+    late.write_text("train:\n  generations: 850\n  late_episode_steps: 800\n  late_episode_from_generation: 700\n")
+    own, parent = re.search(r"--checkpoint-dir (\S+) --resume-from (\S+) >", train_command("--configfile", str(late))).groups()
+    assert parent == plain and own != plain  # its own folder; the parent's is the plain run's
+
+
 def test_resolved_config_holds_the_merged_config(tmp_path):
     import yaml
 

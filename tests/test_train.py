@@ -406,3 +406,52 @@ def test_the_training_env_gets_the_lateral_tilt_in_radians():
     env = make_batch_walker(config, "fixed")(2, 0)
     assert env.lateral_tilt_std_rad == pytest.approx(math.radians(2.0)) and env.lateral_tilt_time_s == 0.4
     assert make_batch_walker(validate_config({}), "fixed")(1, 0).lateral_tilt_std_rad == 0.0  # off by default
+
+
+def late_config(generations, steps=30, start=2):
+    config = horizon_free_config(generations)
+    config["train"].update(late_episode_steps=steps, late_episode_from_generation=start)
+    return validate_config(config)
+
+
+def test_late_episode_cap_switches_at_its_generation(tmp_path):
+    from armswing.agent.trainer import Trainer
+
+    trainer = Trainer(late_config(4), "normal", 0, stub_factory)
+    assert [trainer.episode_cap(g) for g in range(4)] == [20, 20, 30, 30]  # max_episode_steps 20, then 30
+    trainer.warm_start()
+    caps = []
+    for _ in range(4):
+        trainer.run_generation()
+        caps.append(trainer.env.max_episode_steps)
+    assert caps == [20, 20, 30, 30]
+    off = Trainer(horizon_free_config(4), "normal", 0, stub_factory)
+    assert [off.episode_cap(g) for g in range(4)] == [20] * 4  # 0 = off
+
+
+def test_a_late_episode_run_continues_the_run_without_them_bit_for_bit(tmp_path):
+    """Generations 0-1 are the same with and without 30-step episodes from generation 2, so the late
+    run may start from the shorter run's checkpoint, and then equals a late run from scratch."""
+    from armswing.agent.checkpoint import load_checkpoint
+
+    train(tmp_path, "short", horizon_free_config(2))
+    continued = train(tmp_path, "late", late_config(4), resume_from=tmp_path / "ck_short")
+    scratch = train(tmp_path, "scratch", late_config(4))
+    curves_equal(scratch, continued)
+    assert load_checkpoint(tmp_path / "ck_short")["next_generation"] == 2  # the parent is read, never written
+    assert load_checkpoint(tmp_path / "ck_late")["next_generation"] == 4
+    # a second call finds its own checkpoint and ignores resume_from
+    again = train(tmp_path, "late", late_config(4), resume_from=tmp_path / "nowhere")
+    curves_equal(scratch, again)
+
+
+def test_a_late_episode_run_refuses_a_parent_past_its_switch(tmp_path):
+    train(tmp_path, "short", horizon_free_config(3))
+    with pytest.raises(ValueError, match=r"has run 3 generations, past train.late_episode_from_generation \(2\)"):
+        train(tmp_path, "late", late_config(4), resume_from=tmp_path / "ck_short")
+    train(tmp_path, "short2", horizon_free_config(2))
+    with pytest.raises(ValueError, match="only a run with train.late_episode_steps > 0"):
+        train(tmp_path, "plain", horizon_free_config(4), resume_from=tmp_path / "ck_short2")
+    with pytest.raises(ValueError, match="different config"):  # another setting differs too
+        train(tmp_path, "other", late_config(4, steps=30) | {"agent": {**late_config(4)["agent"], "gamma": 0.9}},
+              resume_from=tmp_path / "ck_short2")

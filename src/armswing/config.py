@@ -101,7 +101,7 @@ ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_
 KEYS_ADDED_LATER = {
     "env": {"flat_ground": "plane", "terrain_contact": "tangent_planes"},
     "train": {"action_noise_std": 0.0, "arm_hold_warmup": False, "lateral_tilt_std_deg": 0.0,
-              "lateral_tilt_time_s": 0.5},
+              "lateral_tilt_time_s": 0.5, "late_episode_steps": 0, "late_episode_from_generation": 0},
 }
 
 
@@ -133,6 +133,17 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
     out = training_settings(config, mode)
     out["train"] = {k: v for k, v in out["train"].items() if k not in drop}
     return out
+
+
+#: ``train`` keys of the late-episode schedule: they act only from ``late_episode_from_generation`` on
+LATE_EPISODE_KEYS = ("late_episode_steps", "late_episode_from_generation")
+
+
+def without_late_episodes(config: dict[str, Any]) -> dict[str, Any]:
+    """``config`` with the late-episode schedule off: the run whose generations before
+    ``train.late_episode_from_generation`` are this run's (its checkpoint is a valid start, D-walk-21)."""
+    train = {**config["train"], **{k: KEYS_ADDED_LATER["train"][k] for k in LATE_EPISODE_KEYS}}
+    return {**config, "train": train}
 
 
 def with_run_overrides(config: dict[str, Any], *, algorithm: str | None = None, max_env_steps: int | None = None,

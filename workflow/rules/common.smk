@@ -20,7 +20,13 @@ import tempfile
 from glob import glob
 
 import yaml
-from armswing.config import TRAINING_SECTIONS, checkpoint_settings, training_settings, with_run_overrides
+from armswing.config import (
+    TRAINING_SECTIONS,
+    checkpoint_settings,
+    training_settings,
+    with_run_overrides,
+    without_late_episodes,
+)
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -146,11 +152,12 @@ def settings_digest(settings):
     return hashlib.sha256(yaml.safe_dump(settings, sort_keys=True).encode()).hexdigest()[:12]
 
 
-def checkpoint_digest(*keys, mode=None):
-    """The checkpoint folder's key: the training sections as armswing.config.checkpoint_settings sees
-    them for `mode` (no train.device; no train.generations when no schedule depends on it, so raising
-    it extends finished runs instead of restarting them; no arm-reward curriculum for fixed mode)."""
-    chosen = sections(*keys)
+def checkpoint_digest(*keys, mode=None, chosen=None):
+    """The checkpoint folder's key: the training sections (`chosen`, default the config's `keys`) as
+    armswing.config.checkpoint_settings sees them for `mode` (no train.device; no train.generations
+    when no schedule depends on it, so raising it extends finished runs instead of restarting them;
+    no arm-reward curriculum for fixed mode)."""
+    chosen = sections(*keys) if chosen is None else chosen
     settings = {**chosen, **checkpoint_settings(chosen, mode)}
     return settings_digest(canonical(settings))
 
@@ -158,6 +165,17 @@ def checkpoint_digest(*keys, mode=None):
 def train_checkpoint_dir(wildcards):
     digest = checkpoint_digest(*TRAINING_SECTIONS, mode=wildcards.mode)
     return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
+
+
+def train_checkpoint_args(wildcards):
+    """The train rule's checkpoint folder; with train.late_episode_steps followed by `--resume-from`
+    the folder of the same run without the late-episode schedule (D-walk-21), which the run
+    continues when its own folder is empty."""
+    own = train_checkpoint_dir(wildcards)
+    if not config["train"]["late_episode_steps"]:
+        return own
+    digest = checkpoint_digest(mode=wildcards.mode, chosen=without_late_episodes(sections(*TRAINING_SECTIONS)))
+    return f"{own} --resume-from {CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
 
 
 def parent_dir(path, levels=1):

@@ -77,7 +77,7 @@ from armswing.agent.networks import (
 from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
-from armswing.config import checkpoint_settings
+from armswing.config import checkpoint_settings, without_late_episodes
 from armswing.io import atomic_write
 from armswing.provenance import git_state
 
@@ -325,6 +325,7 @@ class Trainer:
         self.n_members = es_cfg["population_size"]
         self.evals = es_cfg["evaluations_per_individual"]
         self.max_steps = train["max_episode_steps"]
+        self.episode_steps = self.max_steps  # this generation's cap (train.late_episode_steps, D-walk-21)
         self.generations = train["generations"]
         self.device = resolve_device(train["device"])
 
@@ -374,7 +375,8 @@ class Trainer:
                 target_entropy=agent["target_entropy_per_action"] * self.act_dim, generator=learner_gen,
             )
         # es needs no transitions, only observation statistics
-        capacity = agent["replay_size"] if self.learner is not None else self.max_steps
+        capacity = (agent["replay_size"] if self.learner is not None
+                    else max(self.max_steps, train["late_episode_steps"]))
         self.replay = ReplayBuffer(capacity, self.obs_dim, self.act_dim)
         self.recurrent = agent["network"] == "lstm"
         self.seq_len = agent["sequence_length"] if self.recurrent else 1
@@ -449,7 +451,7 @@ class Trainer:
         """Roll out every member (rows of ``params``) ``evaluations_per_individual`` times; fitness (N,)."""
         rep = self.evals
         pop = PopulationActor(self.actor, torch.from_numpy(np.repeat(params, rep, axis=0)))
-        roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim, pop,
+        roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.episode_steps, self.act_dim, pop,
                        obs_mean, obs_var, np.repeat(stochastic, rep), self.rollout_gen)
         return roll, roll.returns.reshape(-1, rep).mean(1)
 
@@ -532,9 +534,21 @@ class Trainer:
         cap = self.train_cfg["max_env_steps"]
         return bool(cap) and self.env_steps >= cap
 
+    def episode_cap(self, generation: int) -> int:
+        """Generation ``generation``'s training episode cap: ``train.late_episode_steps`` from
+        ``train.late_episode_from_generation`` on, when set, else ``train.max_episode_steps``."""
+        t = self.train_cfg
+        late = t["late_episode_steps"]
+        return late if late and generation >= t["late_episode_from_generation"] else self.max_steps
+
+    def _apply_episode_cap(self, generation: int) -> None:
+        self.episode_steps = self.episode_cap(generation)
+        self.env.max_episode_steps = self.episode_steps
+
     def run_generation(self) -> dict:
         g = self.next_generation
         t0 = time.perf_counter()
+        self._apply_episode_cap(g)
         assist = self._apply_assist(g)
         arm_scale = self._apply_arm_reward_scale(g)
         held = self._apply_arm_hold(g)
@@ -770,8 +784,24 @@ class Trainer:
             },
         })
 
-    def load_state_dict(self, state: dict) -> None:
-        for key, mine, theirs in (("config", checkpoint_settings(self.config, self.mode),
+    def load_prefix_state_dict(self, state: dict) -> None:
+        """Start from the checkpoint of the same run without the late-episode schedule (D-walk-21):
+        valid while that checkpoint has not run past ``train.late_episode_from_generation``, since
+        until then the two runs are the same."""
+        t = self.train_cfg
+        if not t["late_episode_steps"]:
+            raise ValueError("--resume-from: only a run with train.late_episode_steps > 0 continues another "
+                             "run's checkpoint")
+        if state["next_generation"] > t["late_episode_from_generation"]:
+            raise ValueError(f"--resume-from: that checkpoint has run {state['next_generation']} generations, past "
+                             f"train.late_episode_from_generation ({t['late_episode_from_generation']}), so its later "
+                             "generations are not this run's; lower train.late_episode_from_generation or retrain")
+        self.load_state_dict(state, settings=without_late_episodes(self.config))
+
+    def load_state_dict(self, state: dict, settings: dict | None = None) -> None:
+        """Resume from ``state``; its config must match ``settings`` (default: this run's config) on
+        :func:`armswing.config.checkpoint_settings`."""
+        for key, mine, theirs in (("config", checkpoint_settings(settings or self.config, self.mode),
                                    checkpoint_settings(state["config"], self.mode)),
                                   ("mode", self.mode, state["mode"]), ("seed", self.seed, state["seed"])):
             if theirs != mine:
@@ -864,11 +894,14 @@ def run_training(
     env_factory: EnvFactory | None = None,
     on_generation: Callable[[dict], None] | None = None,
     command: list[str] | None = None,
+    resume_from: Path | None = None,
 ) -> pd.DataFrame:
     """Train one run; write policy.pt, learning_curve.parquet, provenance.json into ``out_dir``.
 
     Resumes from ``checkpoint_dir`` (default ``results/checkpoints/{mode}/seed{seed}``) when it
-    holds a checkpoint of the same config/mode/seed. ``env_factory(n, seed)`` replaces BatchWalker
+    holds a checkpoint of the same config/mode/seed; when it holds none, a run with
+    ``train.late_episode_steps`` starts from the checkpoint in ``resume_from`` (the same run without
+    the late-episode schedule, D-walk-21) if there is one. ``env_factory(n, seed)`` replaces BatchWalker
     (tests); ``on_generation(row)`` is called after each generation (and its checkpoint).
     Returns the learning curve (one row per generation).
     """
@@ -885,6 +918,10 @@ def run_training(
         if state is not None:
             trainer.load_state_dict(state)
             log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
+        elif resume_from is not None and (parent := load_checkpoint(Path(resume_from))) is not None:
+            trainer.load_prefix_state_dict(parent)
+            log.info(f"continued the checkpoint in {resume_from} (the run without the late-episode schedule) at "
+                     f"generation {trainer.next_generation}; writing to {checkpoint_dir}")
         if not trainer.warm_started:
             trainer.warm_start()
         every, total = config["train"]["checkpoint_every"], trainer.generations
@@ -935,6 +972,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="override train.max_env_steps (the ablation's equal env-step budget)")
     parser.add_argument("--generations", type=int, default=None,
                         help="override train.generations (the ablation's cap, so that the env-step budget binds)")
+    parser.add_argument("--resume-from", type=Path, default=None,
+                        help="with train.late_episode_steps: the checkpoint folder of the same run without the "
+                             "late-episode schedule, continued when --checkpoint-dir holds no checkpoint (D-walk-21)")
     args = parser.parse_args(argv)
     from armswing.config import load_config, validate_config, with_run_overrides
 
@@ -945,7 +985,7 @@ def main(argv: list[str] | None = None) -> int:
                                                     generations=args.generations))
     command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
     run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
-                 command=command)
+                 command=command, resume_from=args.resume_from)
     return 0
 
 
