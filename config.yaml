@@ -84,10 +84,10 @@ es:
   top_directions: 16                     # not in paper: antithetic only; 0 = centred ranks of all pairs, b > 0 = ARS V2-t's b best pairs
 
 train:
-  generations: 700                       # §4: 750 (paper); CPU budget here (≤ 60 min a run, two side by side), D-walk-9, 450 until 2026-12-16 (D-walk-19). σ is constant, so raising it extends finished runs (D-walk-11)
+  generations: 850                       # §4: 750 (paper); CPU budget here (≤ 60 min a run, two side by side), D-walk-9; 450 until 2026-12-16 (D-walk-19), 700 + 150 with 20 s episodes since (D-walk-21). σ is constant, so raising it extends finished runs (D-walk-11)
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
-  late_episode_steps: 0                  # not in paper: episode cap from late_episode_from_generation on; 0 = off (D-walk-21)
-  late_episode_from_generation: 0        # not in paper: continues the checkpoint of the run without it (D-walk-21)
+  late_episode_steps: 800                # not in paper: 20 s training episodes from late_episode_from_generation on (0 = off), D-walk-21
+  late_episode_from_generation: 700      # not in paper: the 700-generation run (D-walk-19) continued with 20 s episodes to generation 850
   action_noise_std: 0.0                  # not in paper: Gaussian noise on every training action (a ∈ [−1, 1]); 0 = off (D-walk-16)
   lateral_tilt_std_deg: 0.0              # not in paper: sideways gravity tilt in training (flat ground sloped sideways), std in deg; 0 = off (D-walk-18)
   lateral_tilt_time_s: 0.5               # not in paper: its time constant (the rough track's sideways slope decorrelates in ~0.5 s of walking)

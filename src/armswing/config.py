@@ -147,10 +147,11 @@ def without_late_episodes(config: dict[str, Any]) -> dict[str, Any]:
 
 
 def with_run_overrides(config: dict[str, Any], *, algorithm: str | None = None, max_env_steps: int | None = None,
-                       generations: int | None = None) -> dict[str, Any]:
+                       generations: int | None = None, late_episodes: bool = True) -> dict[str, Any]:
     """A copy of ``config`` with ``armswing train``'s overrides applied (the ablation runs' settings):
-    ``agent.algorithm``, ``train.max_env_steps``, ``train.generations``; ``None`` keeps the config's."""
-    out = copy.deepcopy(config)
+    ``agent.algorithm``, ``train.max_env_steps``, ``train.generations``; ``None`` keeps the config's.
+    ``late_episodes=False`` switches the late-episode schedule off (:func:`without_late_episodes`)."""
+    out = copy.deepcopy(config if late_episodes else without_late_episodes(config))
     if algorithm is not None:
         out["agent"]["algorithm"] = algorithm
     if max_env_steps is not None:

@@ -83,6 +83,8 @@ es:
 train:
   generations: 750                       # paper: §4, 750 generations per condition
   max_episode_steps: 2400                # paper: 60 s episodes / 0.025 s (MATLAB example Tf = 60 s; §4 "episode length = horizon / sample time")
+  late_episode_steps: 0                  # paper: one episode length throughout (no late-episode schedule, D-walk-21)
+  late_episode_from_generation: 0
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 2                       # not in paper: per training job (set threads with --set-threads train=N)
   arm_reward_warmup_generations: 0       # paper: Table 2's arm weights from the first generation (no curriculum)

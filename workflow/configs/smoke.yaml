@@ -26,6 +26,8 @@ es:
 train:
   generations: 3
   max_episode_steps: 40                  # 1 s episodes
+  late_episode_steps: 60                 # exercises the late-episode schedule: 1.5 s episodes in generation 2
+  late_episode_from_generation: 2
   checkpoint_every: 1
   arm_reward_warmup_generations: 1       # exercises the arm-reward curriculum: × 0, × 0.5, × 1
   arm_reward_ramp_generations: 1

@@ -33,7 +33,7 @@ rule train_ablation:
     shell:
         "armswing train --config {params.config_file} --mode {params.mode} --seed {wildcards.seed}"
         " --algorithm {wildcards.algorithm} --max-env-steps {params.budget}"
-        " --generations {params.generations}"
+        " --generations {params.generations} --no-late-episodes"
         " --out {params.out_dir} --checkpoint-dir {params.checkpoint_dir} > {log} 2>&1"
 
 

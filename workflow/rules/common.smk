@@ -243,7 +243,8 @@ def ablation_run_sections(algorithm):
     """The training sections one ablation run trains with: config's, with the `armswing train`
     overrides train_ablation passes (armswing.config.with_run_overrides; what its checkpoint stores)."""
     run = with_run_overrides(sections(*TRAINING_SECTIONS), algorithm=algorithm,
-                             max_env_steps=config["ablation"]["env_steps"], generations=ablation_generations())
+                             max_env_steps=config["ablation"]["env_steps"], generations=ablation_generations(),
+                             late_episodes=False)
     return canonical(run)
 
 

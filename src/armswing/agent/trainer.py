@@ -975,14 +975,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--resume-from", type=Path, default=None,
                         help="with train.late_episode_steps: the checkpoint folder of the same run without the "
                              "late-episode schedule, continued when --checkpoint-dir holds no checkpoint (D-walk-21)")
+    parser.add_argument("--no-late-episodes", action="store_true",
+                        help="switch train.late_episode_steps off (the ablation: every algorithm at the base cap)")
     args = parser.parse_args(argv)
     from armswing.config import load_config, validate_config, with_run_overrides
 
     config = load_config(args.config)
-    if args.algorithm is not None or args.max_env_steps is not None or args.generations is not None:
+    if (args.algorithm is not None or args.max_env_steps is not None or args.generations is not None
+            or args.no_late_episodes):
         config = validate_config(with_run_overrides(config, algorithm=args.algorithm,
                                                     max_env_steps=args.max_env_steps,
-                                                    generations=args.generations))
+                                                    generations=args.generations,
+                                                    late_episodes=not args.no_late_episodes))
     command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
     run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
                  command=command, resume_from=args.resume_from)

@@ -173,16 +173,16 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      generations: {$ref: "#/$defs/pos_int", default: 700}
+      generations: {$ref: "#/$defs/pos_int", default: 850}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       late_episode_steps:
         description: "training episode cap from train.late_episode_from_generation on (0 = max_episode_steps throughout); a run with it continues the checkpoint of the same run without it (D-walk-21)"
         $ref: "#/$defs/nonneg_int"
-        default: 0
+        default: 800
       late_episode_from_generation:
         description: "first generation whose episodes are capped at train.late_episode_steps"
         $ref: "#/$defs/nonneg_int"
-        default: 0
+        default: 700
       action_noise_std: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "std of Gaussian noise added to every action of the training rollouts and of the returned-policy test (not the walk probe or the evaluation); 0 = off (DEVIATIONS D-walk-16)"}
       lateral_tilt_std_deg: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "training only: std (deg) of a sideways tilt of gravity, as if the flat ground sloped sideways; an Ornstein–Uhlenbeck process per member with time constant lateral_tilt_time_s, drawn afresh at each reset; also in the returned-policy test, not in the walk probe or the evaluation; 0 = off (DEVIATIONS D-walk-18)"}
       lateral_tilt_time_s: {type: number, exclusiveMinimum: 0, default: 0.5, description: "time constant (s) of the lateral tilt process (the rough track's sideways slope decorrelates over ~0.8 m, ~0.5 s of walking)"}
