@@ -59,3 +59,18 @@ def test_cli_on_two_tiny_runs(tmp_path):
     summary = json.loads((tmp_path / "out2" / "summary.json").read_text())
     assert summary["missing_runs"] == [{"algorithm": "sac", "seed": 0}]
     assert set(summary["algorithms"]) == {"es_sac", "es"}
+
+
+def test_ablation_runs_switch_the_late_episode_schedule_off():
+    """The default's late 20 s episodes (D-walk-21) would reach only plain SAC (its generations are
+    short), so every ablation run keeps the base cap: its settings are those of the schedule off."""
+    from armswing.config import checkpoint_settings, validate_config, with_run_overrides
+
+    default = validate_config({})
+    assert default["train"]["late_episode_steps"] == 800
+    off = validate_config({"train": {"late_episode_steps": 0, "late_episode_from_generation": 0}})
+    run = with_run_overrides(default, algorithm="sac", max_env_steps=10, generations=5, late_episodes=False)
+    assert run["train"]["late_episode_steps"] == 0
+    assert checkpoint_settings(run, "normal") == checkpoint_settings(
+        with_run_overrides(off, algorithm="sac", max_env_steps=10, generations=5), "normal")
+    assert default["train"]["late_episode_steps"] == 800  # the config itself is not changed
