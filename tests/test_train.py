@@ -24,7 +24,9 @@ def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides
         # the paper's ES step (§4) unless a test asks otherwise; the default config's is tested below
         "es": {"population_size": 4, "train_epochs": 2, "population_update": "weighted_mixing",
                "update_scheme": "matlab", "sigma_init": 0.25, "sigma_final": 0.02, **es_overrides},
-        "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1},
+        # the late-episode schedule off (the default switches at generation 700); the late tests set it
+        "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1,
+                  "late_episode_steps": 0, "late_episode_from_generation": 0},
         # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
         "select": {"method": "survival"},
     })
