@@ -18,11 +18,9 @@ from dataclasses import asdict
 from pathlib import Path
 
 import pandas as pd
-import torch
 
 from armswing.agent.checkpoint import load_checkpoint
-from armswing.agent.networks import set_flat_params
-from armswing.agent.policy import Policy, load_policy
+from armswing.agent.policy import load_policy
 from armswing.agent.trainer import Trainer, make_batch_walker
 from armswing.analysis.walk_check import flat_passes, rollout_policy
 from armswing.config import load_config
@@ -61,15 +59,8 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{mode} seed {seed}: no checkpoint of this config under {args.checkpoint_root}", file=sys.stderr)
                 continue
             chosen = load_policy(args.train_dir / mode / f"seed{seed}" / "policy.pt").meta.get("info", {})
-            mean, var = trainer.obs_stats()
-            cands = ([{**c, "source": "hall_of_fame"} for c in trainer.hall_of_fame]
-                     + [{**c, "source": "probe_archive"} for c in trainer.probe_archive]
-                     + [{"source": "final_centre", "generation": trainer.next_generation - 1, "member": -1,
-                         "params": trainer.es_centre(), "obs_mean": mean, "obs_var": var}])
-            for i, c in enumerate(cands):
-                actor = trainer._new_actor()
-                set_flat_params(actor, torch.from_numpy(c["params"]))
-                policy = Policy(actor, c["obs_mean"], c["obs_var"], {"arm_mode": mode})
+            for i, c in enumerate(trainer.returned_policy_candidates(with_probes=True)):
+                policy = trainer.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
                 resets = [seed] + [100 + k for k in range(args.extra_resets)]
                 passes = []
                 for reset in resets:

@@ -504,16 +504,21 @@ class Trainer:
             hold(self.arm_dims if held else [])
         return held
 
+    def candidate_policy(self, params: np.ndarray, obs_mean, obs_var) -> Policy:
+        """A deterministic Policy of one parameter vector and its observation statistics (the walk
+        probe's, select.method walk's); the global torch stream does not move."""
+        with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
+            actor = self._new_actor()
+        set_flat_params(actor, torch.from_numpy(params))
+        return Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode})
+
     def walk_probe(self, params: np.ndarray, obs_mean, obs_var, arms_held: bool = False) -> dict:
         """Issue 4's flat criterion on one parameter vector: a deterministic, unassisted rollout of
         ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does)."""
         from armswing.analysis.walk_check import flat_passes, rollout_policy
 
-        with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
-            actor = self._new_actor()
-        set_flat_params(actor, torch.from_numpy(params))
         crit = self.config["walk_check"]
-        policy = Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode})
+        policy = self.candidate_policy(params, obs_mean, obs_var)
         if arms_held:
             policy = HeldArmsPolicy(policy, self.arm_dims)
         r, _ = rollout_policy(policy, self.mode, 0, "flat", 0,
@@ -674,23 +679,27 @@ class Trainer:
         del self.probe_archive[keep:]
 
     # ------------------------------------------------------------------ the returned policy
-    def select_returned_policy(self) -> tuple[Actor, dict]:
-        """The returned policy among the run's candidates, by ``select.method`` (module docstring)."""
-        sel = self.config["select"]
+    def returned_policy_candidates(self, with_probes: bool) -> list[dict]:
+        """What the returned policy is chosen among: the hall of fame, the probe archive (``with_probes``)
+        and the final θ_c, each with its ``source``."""
         obs_mean, obs_var = self.obs_stats()
         final = {"fitness": float("nan"), "generation": self.next_generation - 1, "member": -1,
                  "params": self.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var, "source": "final_centre"}
-        cands = [{**c, "source": "hall_of_fame"} for c in self.hall_of_fame]
+        return ([{**c, "source": "hall_of_fame"} for c in self.hall_of_fame]
+                + ([{**c, "source": "probe_archive"} for c in self.probe_archive] if with_probes else [])
+                + [final])
+
+    def select_returned_policy(self) -> tuple[Actor, dict]:
+        """The returned policy among the run's candidates, by ``select.method`` (module docstring)."""
+        sel = self.config["select"]
+        cands = self.returned_policy_candidates(with_probes=sel["method"] != "training_return")
         if sel["method"] == "walk":
-            cands += [{**c, "source": "probe_archive"} for c in self.probe_archive]
-            return self._select_by_walk(cands + [final])
+            return self._select_by_walk(cands)
         if sel["method"] == "survival":
-            cands += [{**c, "source": "probe_archive"} for c in self.probe_archive]
             reps = sel["episodes"]
             steps = max(1, int(round(sel["horizon_s"] / self.config["env"]["control_dt_s"])))
         else:
             reps, steps = max(1, self.n_members // 4), self.max_steps
-        cands.append(final)
         env = self.env_factory(len(cands) * reps, int(self.env_rng.integers(2**31)))
         env.max_episode_steps = steps
         params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
@@ -736,10 +745,7 @@ class Trainer:
         resets = [int(r) for r in self.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
         walked, survived, distance = [], [], []
         for c in cands:
-            with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
-                actor = self._new_actor()
-            set_flat_params(actor, torch.from_numpy(c["params"]))
-            policy = Policy(actor, c["obs_mean"], c["obs_var"], {"arm_mode": self.mode})
+            policy = self.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
             rolls = [rollout_policy(policy, self.mode, r, "flat", 0, self.config["env"], sel["horizon_s"],
                                     contact_debounce_s=self.config["metrics"]["contact_debounce_s"])[0]
                      for r in resets]
