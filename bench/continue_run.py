@@ -74,8 +74,9 @@ def main(argv: list[str] | None = None) -> int:
     factory = make_batch_walker(tilted, mode)
     trainer.env_factory = factory  # the returned-policy choice is tilted too, as in a tilted run
     trainer.env = factory(trainer.n_members * trainer.evals, int(trainer.env_rng.integers(2**31)))
-    if args.max_episode_steps is not None:
-        trainer.max_steps = trainer.env.max_episode_steps = args.max_episode_steps
+    if args.max_episode_steps is not None:  # through the late-episode schedule, which sets each generation's cap
+        trainer.train_cfg = {**trainer.train_cfg, "late_episode_steps": args.max_episode_steps,
+                             "late_episode_from_generation": start}
     trainer.generations = start + args.generations
     t0 = time.perf_counter()
     while trainer.next_generation < trainer.generations:
@@ -94,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     save_policy(out / "policy.pt", actor, obs_mean, obs_var, mode, args.seed, config["env"], info)
     print(f"wrote {out / 'policy.pt'} after generations {start}..{trainer.generations - 1} ({mode}, tilt "
-          f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms}, episode cap {trainer.max_steps} steps)")
+          f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms}, episode cap {trainer.episode_cap(start)} steps)")
     return 0
 
 
