@@ -103,6 +103,8 @@ train:
   assist_damping_final: 1.0              # not in paper: exponential schedule's last value before the assist is switched off
   arm_reward_warmup_generations: 200     # not in paper: Table 2's w_a1, w_a2 × 0 for generations 0–199 (legs first), D-walk-12; no effect in fixed mode
   arm_reward_ramp_generations: 50        # not in paper: then × 1/51 … 50/51, and the paper's weights (× 1) from generation 250 on (D-walk-12)
+  arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.75}  # not in paper: shoulder set-points led in the mode's arm-leg phase through the warm-up (0 = off), D-walk-22
+  arm_phase_guide_fade_generations: 100  # not in paper: the guide then fades to 0 over generations 200–299; guided generations are never returned
   arm_hold_warmup: false                 # not in paper: true holds the shoulders at the start pose (a = 0) through the warm-up (D-walk-17: the legs then learn less); no effect in fixed mode
   device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 

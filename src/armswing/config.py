@@ -93,7 +93,21 @@ TRAINING_SECTIONS = ("env", "agent", "es", "train")
 
 #: ``train`` keys that act only on the arm reward terms, which are exactly 0 in fixed mode: a fixed-arms
 #: run neither depends on them nor is keyed by them (changing them never retrains fixed mode)
-ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations", "arm_hold_warmup")
+ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations", "arm_hold_warmup",
+                              "arm_phase_guide_gain", "arm_phase_guide_fade_generations")
+
+#: ``train`` keys of the arm-phase guide (D-walk-22): ``arm_phase_guide_gain`` maps each swinging mode to its
+#: gain; a run's settings hold its own mode's gain only, and neither key when that gain is 0 (off)
+ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generations")
+
+
+def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
+    """``mode``'s arm-phase guide gain in a ``train`` section (0 when the key is absent: older runs, or
+    fixed mode, which has no shoulders)."""
+    gain = train.get("arm_phase_guide_gain", 0.0)
+    if isinstance(gain, dict):
+        gain = gain.get(mode, 0.0)
+    return float(gain)
 
 
 #: keys added to a training section after checkpoints existed, with the value that reproduces the older
@@ -114,6 +128,12 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     out = {key: config[key] for key in TRAINING_SECTIONS}
     if mode == "fixed":
         out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
+    elif mode is not None and any(k in config["train"] for k in ARM_PHASE_GUIDE_KEYS):
+        gain = arm_phase_guide_gain(config["train"], mode)  # this mode's gain only; off = no key
+        out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_PHASE_GUIDE_KEYS}
+        if gain:
+            out["train"]["arm_phase_guide_gain"] = gain
+            out["train"]["arm_phase_guide_fade_generations"] = config["train"]["arm_phase_guide_fade_generations"]
     for section, added in KEYS_ADDED_LATER.items():
         out[section] = {k: v for k, v in out[section].items() if not (k in added and v == added[k])}
     return out

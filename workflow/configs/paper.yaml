@@ -89,6 +89,8 @@ train:
   torch_threads: 2                       # not in paper: per training job (set threads with --set-threads train=N)
   arm_reward_warmup_generations: 0       # paper: Table 2's arm weights from the first generation (no curriculum)
   arm_reward_ramp_generations: 0         # paper: no curriculum
+  arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
+  arm_phase_guide_fade_generations: 100
   arm_hold_warmup: false                 # paper: the shoulders act from the first generation (no curriculum)
   device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu
 

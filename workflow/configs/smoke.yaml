@@ -31,6 +31,7 @@ train:
   checkpoint_every: 1
   arm_reward_warmup_generations: 1       # exercises the arm-reward curriculum: × 0, × 0.5, × 1
   arm_reward_ramp_generations: 1
+  arm_phase_guide_fade_generations: 1    # exercises the anti-normal arm-phase guide: × 1, × 0.5, × 0
 
 select:
   episodes: 2                            # survival choice over 2 rollouts of 1 s per candidate

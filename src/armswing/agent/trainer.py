@@ -77,7 +77,7 @@ from armswing.agent.networks import (
 from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
-from armswing.config import checkpoint_settings, without_late_episodes
+from armswing.config import arm_phase_guide_gain, checkpoint_settings, without_late_episodes
 from armswing.io import atomic_write
 from armswing.provenance import git_state
 
@@ -269,6 +269,22 @@ def arm_reward_scale_at(generation: int, warmup: int, ramp: int) -> float:
     if generation >= warmup + ramp:
         return 1.0
     return (generation - warmup + 1) / (ramp + 1)
+
+
+def arm_guide_factor_at(generation: int, warmup: int, fade: int) -> float:
+    """Arm-phase guide (D-walk-22): the factor on ``train.arm_phase_guide_gain`` in generation ``generation``.
+
+    1 through the arm-reward warm-up (generations 0 … warmup − 1), then ``fade`` generations falling in
+    equal steps, 1 − (g − warmup + 1)/(fade + 1), then 0 from generation warmup + fade on.
+    """
+    if warmup < 0 or fade < 0:
+        raise ValueError(f"train.arm_reward_warmup_generations and train.arm_phase_guide_fade_generations must be "
+                         f">= 0, got {warmup!r} and {fade!r}")
+    if generation < warmup:
+        return 1.0
+    if generation >= warmup + fade:
+        return 0.0
+    return 1.0 - (generation - warmup + 1) / (fade + 1)
 
 
 def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float,
@@ -489,6 +505,24 @@ class Trainer:
                 weights[key] = scale * self.config["env"][key]
         return scale
 
+    def arm_guide_gain(self, generation: int) -> float:
+        """This generation's arm-phase guide gain (D-walk-22): this mode's ``train.arm_phase_guide_gain``
+        × :func:`arm_guide_factor_at`; 0 in fixed mode and when the mode's gain is 0."""
+        t = self.train_cfg
+        gain = arm_phase_guide_gain(t, self.mode) if self.arm_dims else 0.0
+        if not gain:
+            return 0.0
+        return gain * arm_guide_factor_at(generation, t["arm_reward_warmup_generations"],
+                                          t["arm_phase_guide_fade_generations"])
+
+    def _apply_arm_guide(self, generation: int) -> float:
+        """Set this generation's arm-phase guide on the population's env (``BatchWalker.guide_arms``)."""
+        gain = self.arm_guide_gain(generation)
+        guide = getattr(self.env, "guide_arms", None)
+        if guide is not None:
+            guide(gain)
+        return gain
+
     def arms_held(self, generation: int) -> bool:
         """True while ``train.arm_hold_warmup`` holds the shoulders: the arm-reward warm-up
         generations (w_a1, w_a2 × 0) of normal and anti-normal runs."""
@@ -557,6 +591,7 @@ class Trainer:
         assist = self._apply_assist(g)
         arm_scale = self._apply_arm_reward_scale(g)
         held = self._apply_arm_hold(g)
+        guided = self._apply_arm_guide(g)
         noise_scale = self.scale
         if held:
             noise_scale = self.scale.copy()
@@ -612,7 +647,7 @@ class Trainer:
         if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme in ("matlab", "injection")):
             updates += self.sac_phase(obs_mean, obs_var)
 
-        if assist == 0.0 and arm_scale == 1.0:  # assisted or reshaped returns are not the paper's task
+        if assist == 0.0 and arm_scale == 1.0 and not guided:  # assisted, reshaped or guided: not the paper's task
             self._update_hall_of_fame(params, fitness, g, obs_mean, obs_var)
         sac_return = float("nan")
         if self.algorithm == "sac":
@@ -632,7 +667,7 @@ class Trainer:
         if every and (g + 1) % every == 0 and assist == 0.0:  # the generation's best member, unassisted
             best = int(np.argmax(fitness))
             probe = self.walk_probe(params[best], obs_mean, obs_var, arms_held=held)
-            if arm_scale == 1.0:
+            if arm_scale == 1.0 and not guided:
                 self._update_probe_archive(params[best], fitness[best], g, best, probe, obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0
         if probe["probe_walks"] == 1.0 and self.time_to_walk is None:

@@ -237,6 +237,19 @@ properties:
         type: integer
         minimum: 0
         default: 50
+      arm_phase_guide_gain:
+        description: "arm-phase guide (not in paper, DEVIATIONS D-walk-22), per swinging mode: through the arm-reward warm-up each shoulder's set-point is moved by gain × s × (θLh − θRh)/2 (right; minus that for the left, s = the mode's hip sign of Eq 3.7), a counter-phase arm swing in the mode's phase, fading to 0 over arm_phase_guide_fade_generations; 0 = off; no effect in fixed mode"
+        type: object
+        additionalProperties: false
+        properties:
+          normal: {type: number, minimum: 0, default: 0.0}
+          anti_normal: {type: number, minimum: 0, default: 0.75}
+        default: {normal: 0.0, anti_normal: 0.75}
+      arm_phase_guide_fade_generations:
+        description: "arm-phase guide: generations after the arm-reward warm-up over which the guide falls in equal steps to 0 (its generations never enter the returned-policy candidates)"
+        type: integer
+        minimum: 0
+        default: 100
       arm_hold_warmup:
         description: "arm-reward curriculum (not in paper, DEVIATIONS D-walk-17): during the warm-up generations the shoulder actions are held at 0 (the start pose under set-points) and the actor's shoulder outputs take no ES noise, so the legs learn to walk with still arms and the arms start from rest when their reward comes in (measured: the legs then learn less, so off by default); false = the shoulders act freely from the start; no effect in fixed mode"
         type: boolean

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from armswing.sim.core import TERMINATION_REASONS, EnvParams, WalkerCore
-from armswing.sim.reward import TERM_NAMES
+from armswing.sim.reward import HIP_SIGN_ANTI_NORMAL, HIP_SIGN_NORMAL, TERM_NAMES
 
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 
@@ -64,6 +64,7 @@ class BatchWalker:
         self.lateral_tilt_std_rad = _finite_number("lateral_tilt_std_rad", lateral_tilt_std_rad)
         self.lateral_tilt_time_s = _finite_number("lateral_tilt_time_s", lateral_tilt_time_s, positive=True)
         self.held_actions: np.ndarray | None = None  # action dims forced to 0 (hold_actions)
+        self.arm_guide_gain = 0.0  # the arm-phase guide's gain (guide_arms)
         self.params = EnvParams.from_kwargs(env_kwargs)
         self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
         self.n = self.core.n
@@ -136,6 +137,8 @@ class BatchWalker:
         if self.held_actions is not None:  # dims held at a = 0 (train.arm_hold_warmup, D-walk-17)
             a = a.copy()
             a[:, self.held_actions] = 0.0
+        if self.arm_guide_gain:  # the arm-phase guide (train.arm_phase_guide_gain, D-walk-22)
+            a = self.guided_actions(a)
         self.applied_actions = a
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
@@ -171,6 +174,39 @@ class BatchWalker:
         if dims.size and (dims.min() < 0 or dims.max() >= self.act_dim):
             raise ValueError(f"hold_actions: dims must lie in 0..{self.act_dim - 1}, got {dims.tolist()}")
         self.held_actions = dims if dims.size else None
+
+    def guide_arms(self, gain: float) -> None:
+        """From the next step on, add the arm-phase guide with ``gain`` (0 = off) to the shoulder actions.
+
+        The guide moves each shoulder's set-point by g = gain · s · (θLh − θRh)/2 (right shoulder) and
+        −g (left shoulder), with the current hip angles and the mode's hip sign s of Eq 3.7
+        (``reward.HIP_SIGN_*``: normal −1, anti-normal +1). That is a counter-phase arm swing, mean-free
+        and with θRs + θLs = 0 (Eq 3.8's term 0), in the phase that makes Eq 3.7 positive for the mode:
+        r_a1 = gain · (θLh − θRh)²/2 ≥ 0 when the shoulders follow it. The guided action is clipped to
+        [−1, 1] and is what ``applied_actions`` (and so the replay) shows. Set-point actuation only.
+        """
+        gain = _finite_number("gain", gain)
+        if gain and self.arm_mode not in ("normal", "anti_normal"):
+            raise ValueError(f"guide_arms: arm_mode must be one of ['normal', 'anti_normal'] (fixed arms have no "
+                             f"shoulders), got {self.arm_mode!r}")
+        if gain and self.params.action_mode != "setpoint":
+            raise ValueError(f"guide_arms: env.action_mode must be 'setpoint' (the guide moves set-points), "
+                             f"got {self.params.action_mode!r}")
+        self.arm_guide_gain = gain
+
+    def guided_actions(self, actions: np.ndarray) -> np.ndarray:
+        """``actions`` (n, act_dim) with the arm-phase guide of ``guide_arms`` added (a copy)."""
+        names = self.joint_names
+        rs, ls = names.index("right_shoulder"), names.index("left_shoulder")
+        rh = self.observation_names.index("angle_right_hip")
+        lh = self.observation_names.index("angle_left_hip")
+        sign = HIP_SIGN_NORMAL if self.arm_mode == "normal" else HIP_SIGN_ANTI_NORMAL
+        g = self.arm_guide_gain * sign * 0.5 * (self._obs[:, lh] - self._obs[:, rh])  # rad
+        scale = self.core._ctrl_scale  # rad of set-point per unit action
+        a = np.array(actions, dtype=np.float64, copy=True)
+        a[:, rs] = np.clip(a[:, rs] + g / scale[rs], -1.0, 1.0)
+        a[:, ls] = np.clip(a[:, ls] - g / scale[ls], -1.0, 1.0)
+        return a
 
     def warning_counts(self) -> np.ndarray:
         """(n,) MuJoCo warning counters of each member since its last reset (0 = healthy)."""
