@@ -134,11 +134,11 @@ class BatchWalker:
         a = self.core.check_actions(actions, (self.n, self.act_dim))
         if self.action_noise_std > 0:  # training-time actuation noise (train.action_noise_std, D-walk-16)
             a = np.clip(a + self.noise_rng.normal(0.0, self.action_noise_std, a.shape), -1.0, 1.0)
-        if self.held_actions is not None:  # dims held at a = 0 (train.arm_hold_warmup, D-walk-17)
-            a = a.copy()
-            a[:, self.held_actions] = 0.0
         if self.arm_guide_gain:  # the arm-phase guide (train.arm_phase_guide_gain, D-walk-22)
             a = self.guided_actions(a)
+        if self.held_actions is not None:  # dims held at a = 0 (train.arm_hold_warmup, D-walk-17): holds win
+            a = a.copy()
+            a[:, self.held_actions] = 0.0
         self.applied_actions = a
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
@@ -183,7 +183,8 @@ class BatchWalker:
         (``reward.HIP_SIGN_*``: normal −1, anti-normal +1). That is a counter-phase arm swing, mean-free
         and with θRs + θLs = 0 (Eq 3.8's term 0), in the phase that makes Eq 3.7 positive for the mode:
         r_a1 = gain · (θLh − θRh)²/2 ≥ 0 when the shoulders follow it. The guided action is clipped to
-        [−1, 1] and is what ``applied_actions`` (and so the replay) shows. Set-point actuation only.
+        [−1, 1] and is what ``applied_actions`` (and so the replay) shows; shoulders held by
+        ``hold_actions`` stay held. Set-point actuation only.
         """
         gain = _finite_number("gain", gain)
         if gain and self.arm_mode not in ("normal", "anti_normal"):
