@@ -2,7 +2,8 @@
 generations with `train.lateral_tilt_std_deg` = --tilt-deg (a flat ground sloped sideways, an
 Ornstein–Uhlenbeck tilt per member, DEVIATIONS D-walk-18), or with training episodes of
 --max-episode-steps control steps, or under the other swinging mode (--as-mode, with --mirror-arms
-negating the shoulder rows first). It writes the returned policy (the config's `select`) to
+negating the shoulder rows first), or with Table 2's arm weights w_a1, w_a2 multiplied by
+--arm-weight-scale (a screen of a larger arm term; the paper's weights are 1 and −1). It writes the returned policy (the config's `select`) to
 {out}/{mode}/seed{seed}/policy.pt, where `bench/terrain_sweep.py --train-dir {out}` and
 `bench/candidate_audit.py`-style rollouts read it. --tilt-deg 0 without other flags is the control:
 the same continuation unchanged. The checkpoint is read, never written.
@@ -44,6 +45,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tilt-time-s", type=float, default=0.5)
     parser.add_argument("--max-episode-steps", type=int, default=None,
                         help="training episode cap for the added generations (default: the config's)")
+    parser.add_argument("--arm-weight-scale", type=float, default=1.0,
+                        help="factor on env.arm_antiphase_weight and env.arm_symmetry_weight for the added generations")
     parser.add_argument("--out", required=True, type=Path)
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", datefmt="%H:%M:%S", stream=sys.stderr)
@@ -77,6 +80,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.max_episode_steps is not None:  # through the late-episode schedule, which sets each generation's cap
         trainer.train_cfg = {**trainer.train_cfg, "late_episode_steps": args.max_episode_steps,
                              "late_episode_from_generation": start}
+    policy_env = copy.deepcopy(config["env"])  # the policy's env: the paper's reward weights
+    if args.arm_weight_scale != 1.0:  # after loading: the checkpoint was trained with the config's weights
+        trainer.config = copy.deepcopy(config)
+        for key in ("arm_antiphase_weight", "arm_symmetry_weight"):
+            trainer.config["env"][key] = args.arm_weight_scale * config["env"][key]
     trainer.generations = start + args.generations
     t0 = time.perf_counter()
     while trainer.next_generation < trainer.generations:
@@ -93,9 +101,10 @@ def main(argv: list[str] | None = None) -> int:
     obs_mean, obs_var = trainer.returned_obs_stats
     out = args.out / mode / f"seed{args.seed}"
     out.mkdir(parents=True, exist_ok=True)
-    save_policy(out / "policy.pt", actor, obs_mean, obs_var, mode, args.seed, config["env"], info)
+    save_policy(out / "policy.pt", actor, obs_mean, obs_var, mode, args.seed, policy_env, info)
     print(f"wrote {out / 'policy.pt'} after generations {start}..{trainer.generations - 1} ({mode}, tilt "
-          f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms}, episode cap {trainer.episode_cap(start)} steps)")
+          f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms}, episode cap {trainer.episode_cap(start)} steps, "
+          f"arm weights × {args.arm_weight_scale})")
     return 0
 
 
