@@ -275,16 +275,12 @@ def arm_guide_factor_at(generation: int, warmup: int, fade: int) -> float:
     """Arm-phase guide (D-walk-22): the factor on ``train.arm_phase_guide_gain`` in generation ``generation``.
 
     1 through the arm-reward warm-up (generations 0 … warmup − 1), then ``fade`` generations falling in
-    equal steps, 1 − (g − warmup + 1)/(fade + 1), then 0 from generation warmup + fade on.
+    equal steps, 1 − (g − warmup + 1)/(fade + 1), then 0 from generation warmup + fade on: the complement
+    of :func:`arm_reward_scale_at` with ``fade`` as its ramp.
     """
-    if warmup < 0 or fade < 0:
-        raise ValueError(f"train.arm_reward_warmup_generations and train.arm_phase_guide_fade_generations must be "
-                         f">= 0, got {warmup!r} and {fade!r}")
-    if generation < warmup:
-        return 1.0
-    if generation >= warmup + fade:
-        return 0.0
-    return 1.0 - (generation - warmup + 1) / (fade + 1)
+    if fade < 0:
+        raise ValueError(f"train.arm_phase_guide_fade_generations must be >= 0, got {fade!r}")
+    return 1.0 - arm_reward_scale_at(generation, warmup, fade)
 
 
 def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float,

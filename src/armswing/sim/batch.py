@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from armswing.sim.core import TERMINATION_REASONS, EnvParams, WalkerCore
-from armswing.sim.reward import HIP_SIGN_ANTI_NORMAL, HIP_SIGN_NORMAL, TERM_NAMES
+from armswing.sim.reward import TERM_NAMES
 
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 
@@ -193,16 +193,16 @@ class BatchWalker:
         if gain and self.params.action_mode != "setpoint":
             raise ValueError(f"guide_arms: env.action_mode must be 'setpoint' (the guide moves set-points), "
                              f"got {self.params.action_mode!r}")
+        if gain:  # looked up once here, not on every step
+            joints, obs = self.joint_names, self.observation_names
+            self._guide_index = (joints.index("right_shoulder"), joints.index("left_shoulder"),
+                                 obs.index("angle_right_hip"), obs.index("angle_left_hip"))
         self.arm_guide_gain = gain
 
     def guided_actions(self, actions: np.ndarray) -> np.ndarray:
         """``actions`` (n, act_dim) with the arm-phase guide of ``guide_arms`` added (a copy)."""
-        names = self.joint_names
-        rs, ls = names.index("right_shoulder"), names.index("left_shoulder")
-        rh = self.observation_names.index("angle_right_hip")
-        lh = self.observation_names.index("angle_left_hip")
-        sign = HIP_SIGN_NORMAL if self.arm_mode == "normal" else HIP_SIGN_ANTI_NORMAL
-        g = self.arm_guide_gain * sign * 0.5 * (self._obs[:, lh] - self._obs[:, rh])  # rad
+        rs, ls, rh, lh = self._guide_index
+        g = self.arm_guide_gain * self.core._hip_sign * 0.5 * (self._obs[:, lh] - self._obs[:, rh])  # rad
         scale = self.core._ctrl_scale  # rad of set-point per unit action
         a = np.array(actions, dtype=np.float64, copy=True)
         a[:, rs] = np.clip(a[:, rs] + g / scale[rs], -1.0, 1.0)
