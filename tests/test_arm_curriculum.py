@@ -23,7 +23,7 @@ def tiny(mode_train: dict):
         "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
                   "replay_size": 5000},
         "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": 4, "max_episode_steps": 10, **mode_train},
+        "train": {"generations": 4, "max_episode_steps": 10, "walk_restarts": 0, **mode_train},
     })
 
 

@@ -35,7 +35,7 @@ def test_trainer_applies_assist_and_keeps_assisted_candidates_out_of_the_hall_of
         "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
                   "replay_size": 5000},
         "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": 4, "max_episode_steps": 10, "assist_damping_init": 800.0,
+        "train": {"generations": 4, "max_episode_steps": 10, "walk_restarts": 0, "assist_damping_init": 800.0,
                   "assist_anneal_fraction": 0.5, "arm_reward_warmup_generations": 0,
                   "arm_reward_ramp_generations": 0},
     })

@@ -38,7 +38,8 @@ def tiny(select, generations=3):
         "agent": {"network": "mlp", "hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16,
                   "warm_start_steps": 32, "replay_size": 5000},
         "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1},
+        "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1,
+                  "walk_restarts": 0},  # one attempt: test_restarts.py tests the restarts
         "select": select,
     })
 

@@ -79,7 +79,7 @@ def test_cli_on_a_trained_policy(tmp_path):
         "modes": ["normal"], "seeds": [0], "terrain_seeds": [0],
         "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32},
         "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": 1, "max_episode_steps": 10},
+        "train": {"generations": 1, "max_episode_steps": 10, "walk_restarts": 0},
         "walk_check": {"flat_horizon_s": 1.0, "rough_max_s": 1.0, "rough_distance_m": 2.0,
                        "robustness_start_states": 3},
     })

@@ -115,7 +115,8 @@ def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
 KEYS_ADDED_LATER = {
     "env": {"flat_ground": "plane", "terrain_contact": "tangent_planes"},
     "train": {"action_noise_std": 0.0, "arm_hold_warmup": False, "lateral_tilt_std_deg": 0.0,
-              "lateral_tilt_time_s": 0.5, "late_episode_steps": 0, "late_episode_from_generation": 0},
+              "lateral_tilt_time_s": 0.5, "late_episode_steps": 0, "late_episode_from_generation": 0,
+              "walk_restarts": 0},
 }
 
 
@@ -149,7 +150,7 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
     a checkpoint; the walk probe's readings are taken with the ``walk_check`` criteria in force at
     the time.
     """
-    drop = {"device"} | ({"generations"} if horizon_free(config) else set())
+    drop = {"device", "walk_restarts"} | ({"generations"} if horizon_free(config) else set())
     out = training_settings(config, mode)
     out["train"] = {k: v for k, v in out["train"].items() if k not in drop}
     return out

@@ -92,6 +92,7 @@ train:
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
   arm_hold_warmup: false                 # paper: the shoulders act from the first generation (no curriculum)
+  walk_restarts: 0                       # paper: each of the five seeds is trained once
   device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu
 
 select:

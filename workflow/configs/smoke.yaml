@@ -32,6 +32,7 @@ train:
   arm_reward_warmup_generations: 1       # exercises the arm-reward curriculum: × 0, × 0.5, × 1
   arm_reward_ramp_generations: 1
   arm_phase_guide_fade_generations: 1    # exercises the anti-normal arm-phase guide: × 1, × 0.5, × 0
+  walk_restarts: 1                       # exercises the restart: 3 generations hold no walk probe, so every run trains a second attempt
 
 select:
   episodes: 2                            # survival choice over 2 rollouts of 1 s per candidate

@@ -162,6 +162,7 @@ def trial_config(config: dict[str, Any], params: dict[str, Any]) -> dict[str, An
     out["agent"]["actor_lr"] = float(params["actor_lr"])
     out["agent"]["critic_lr"] = float(params["critic_lr"])
     out["train"]["generations"] = int(config["tune"]["generations"])
+    out["train"]["walk_restarts"] = 0  # a trial is one short training: F(λ) reads its curve (D-walk-23)
     return out
 
 

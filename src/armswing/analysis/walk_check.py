@@ -204,7 +204,8 @@ def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | 
 
 def time_to_walk(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
     """Per mode and seed, the trainer's first walk-probe pass (``provenance.json`` ``time_to_walk``:
-    generation, wall_s, env_steps) or None when no probe passed or the run predates the probe."""
+    generation, wall_s, env_steps; with ``train.walk_restarts`` also the attempt, and wall_s counts the
+    earlier attempts, D-walk-23) or None when no probe passed or the run predates the probe."""
     out: dict = {}
     for mode in modes:
         out[mode] = {}
@@ -285,9 +286,11 @@ def main(argv: list[str] | None = None) -> int:
     summary["robustness"] = {"reset_seeds": robustness_reset_seeds(crit), "flat_walks_from": robustness}
     for mode, runs in summary["time_to_walk"].items():
         for seed, t in runs.items():
+            attempt = (f", attempt {t['attempt']}, whose own {t['attempt_wall_s'] / 60:.1f} min"
+                       if t and t.get("attempt") else "")
             print(f"time-to-walk {mode} seed {seed}: "
-                  + (f"{t['wall_s'] / 60:.1f} min (generation {t['generation'] + 1}, {t['env_steps']} env steps)"
-                     if t else "never (no walk probe met the flat criterion)"))
+                  + (f"{t['wall_s'] / 60:.1f} min (generation {t['generation'] + 1}, {t['env_steps']} env steps"
+                     f"{attempt})" if t else "never (no walk probe met the flat criterion)"))
     args.out_dir.mkdir(parents=True, exist_ok=True)
     df = pd.DataFrame([asdict(r) for r in rows])
     df.to_csv(args.out_dir / "walk_check.csv", index=False)

@@ -1,0 +1,139 @@
+"""`train.walk_restarts` (DEVIATIONS D-walk-23): a run whose walk probe never passed trains afresh."""
+
+import json
+
+import pandas as pd
+import pytest
+
+from agent_stub_env import stub_factory
+from armswing.agent import trainer as trainer_mod
+from armswing.agent.checkpoint import load_checkpoint
+from armswing.agent.trainer import (
+    CURVE_COLUMNS,
+    Trainer,
+    attempt_dir,
+    attempt_rank,
+    attempt_seed,
+    run_training,
+    walk_restarts,
+)
+from armswing.config import checkpoint_settings, training_settings, validate_config
+
+
+def config(restarts, generations=4, **train):
+    return validate_config({
+        "agent": {"network": "mlp", "hidden_size": 8, "lstm_hidden_size": 8, "sequence_length": 4, "burn_in": 2,
+                  "batch_size": 16, "warm_start_steps": 32, "replay_size": 5000},
+        "es": {"population_size": 4, "train_epochs": 2},
+        "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1,
+                  "late_episode_steps": 0, "late_episode_from_generation": 0, "walk_probe_every": 2,
+                  "walk_restarts": restarts, **train},
+        # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
+        "select": {"method": "survival"},
+    })
+
+
+def probe_passing_for(seeds, generations=(3,)):
+    """A stand-in for Trainer.walk_probe (a MuJoCo rollout the stub actor cannot drive): it passes for
+    a trainer whose seed is in ``seeds`` at the given generations, and fails everywhere else."""
+
+    def walk_probe(self, params, obs_mean, obs_var, arms_held=False):
+        g = self.next_generation
+        walks = self.seed in seeds and g in generations
+        return {"probe_vy_mps": 1.5 if walks else 0.1, "probe_distance_m": 30.0 if walks else 1.0,
+                "probe_walks": float(walks)}
+
+    return walk_probe
+
+
+def train(tmp_path, cfg, seed=3, name="run"):
+    curve = run_training(cfg, "normal", seed, tmp_path / name, tmp_path / f"ck_{name}", progress=False,
+                         env_factory=stub_factory)
+    return curve, json.loads((tmp_path / name / "provenance.json").read_text())
+
+
+def test_attempt_seeds_and_folders(tmp_path):
+    assert [attempt_seed(4, k) for k in range(3)] == [4, 1004, 2004]
+    assert attempt_dir(tmp_path, 0) == tmp_path and attempt_dir(tmp_path, 2) == tmp_path / "attempt2"
+
+
+def test_a_run_that_never_walks_trains_every_attempt_and_returns_the_best_ranked(tmp_path, monkeypatch):
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=()))
+    curve, prov = train(tmp_path, config(2))
+    assert [a["seed"] for a in prov["attempts"]] == [3, 1003, 2003]
+    assert [a["probe_passes"] for a in prov["attempts"]] == [0, 0, 0]
+    assert prov["time_to_walk"] is None
+    for k in range(3):  # each attempt's checkpoint holds its own seed and all generations
+        state = load_checkpoint(attempt_dir(tmp_path / "ck_run", k))
+        assert state["seed"] == attempt_seed(3, k) and state["next_generation"] == 4
+    # none walked: the attempt whose returned policy survives most (then the longest distance, then the earliest)
+    best = min(prov["attempts"], key=attempt_rank)
+    assert prov["returned_policy"]["attempt"] == best["attempt"]
+    assert prov["returned_policy"]["training_seed"] == attempt_seed(3, best["attempt"])
+    assert list(curve.columns) == list(CURVE_COLUMNS) and len(curve) == 4
+    assert prov["wall_s_all_attempts"] == pytest.approx(sum(a["wall_s"] for a in prov["attempts"]))
+
+
+def test_the_first_attempt_whose_probe_passes_is_returned_and_stops_the_restarts(tmp_path, monkeypatch):
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=(1003,)))
+    curve, prov = train(tmp_path, config(2))
+    assert [a["seed"] for a in prov["attempts"]] == [3, 1003]  # attempt 2 is never trained
+    assert not attempt_dir(tmp_path / "ck_run", 2).exists()
+    assert prov["returned_policy"]["attempt"] == 1 and prov["returned_policy"]["training_seed"] == 1003
+    ttw = prov["time_to_walk"]
+    assert ttw["attempt"] == 1 and ttw["generation"] == 3
+    # the time-to-walk counts the whole of attempt 0 and attempt 1 up to its first pass
+    assert ttw["wall_s"] == pytest.approx(prov["attempts"][0]["wall_s"] + ttw["attempt_wall_s"])
+    assert list(curve["probe_walks"].fillna(0)) == [0, 0, 0, 1]  # attempt 1's curve
+
+
+def test_attempt_zero_is_the_run_without_restarts(tmp_path, monkeypatch):
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=(3,)))
+    with_restarts, prov = train(tmp_path, config(2), name="with")
+    without, prov0 = train(tmp_path, config(0), name="without")
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(with_restarts[cols], without[cols])
+    assert len(prov["attempts"]) == 1 and "attempts" not in prov0
+    # the key neither changes the checkpoint's key nor, at 0, the run's settings
+    assert checkpoint_settings(config(2), "normal") == checkpoint_settings(config(0), "normal")
+    assert "walk_restarts" not in training_settings(config(0), "normal")["train"]
+    assert training_settings(config(2), "normal")["train"]["walk_restarts"] == 2
+
+
+def test_resuming_a_finished_restarted_run_gives_the_same_outputs(tmp_path, monkeypatch):
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=(1003,)))
+    first, prov = train(tmp_path, config(1))
+    calls = []
+    monkeypatch.setattr(Trainer, "run_generation", lambda self: calls.append(self.seed))
+    again, prov2 = train(tmp_path, config(1))
+    assert calls == []  # both attempts resumed at their last generation
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(first[cols], again[cols])
+    assert prov2["returned_policy"]["attempt"] == 1 and prov2["time_to_walk"] == prov["time_to_walk"]
+
+
+def test_restarts_are_off_under_an_env_step_budget_and_need_the_probe():
+    assert walk_restarts(config(2, max_env_steps=100)) == 0  # the ablation's budget binds the run
+    assert walk_restarts(config(2)) == 2
+    with pytest.raises(ValueError, match=r"train\.walk_restarts.*train\.walk_probe_every"):
+        walk_restarts(config(2, walk_probe_every=0))
+    assert walk_restarts(config(0, walk_probe_every=0)) == 0
+    cfg = config(1)
+    cfg["seeds"] = [0, 1000]
+    with pytest.raises(ValueError, match="seeds must be below 1000"):
+        walk_restarts(cfg)
+
+
+def test_a_negative_restart_count_names_the_field():
+    from armswing.config import ConfigError
+
+    with pytest.raises(ConfigError, match="walk_restarts"):
+        config(-1)
+
+
+def test_the_trial_of_a_tuning_study_never_restarts():
+    from armswing.agent.tune import trial_config
+
+    cfg = validate_config({"train": {"walk_restarts": 2}})
+    assert trial_config(cfg, {"batch_size": 64, "actor_lr": 1e-4, "critic_lr": 1e-4})["train"]["walk_restarts"] == 0
+    assert trainer_mod.ATTEMPT_SEED_STRIDE == 1000
