@@ -123,6 +123,20 @@ def test_time_to_walk_reads_provenance(tmp_path):
                    "fixed": {"3": None}}
 
 
+def test_training_attempts_read_provenance(tmp_path):
+    from armswing.analysis.walk_check import training_attempts
+
+    for seed, doc in ((0, {"returned_policy": {"attempt": 1},
+                           "attempts": [{"attempt": 0, "wall_s": 600.0}, {"attempt": 1, "wall_s": 930.0}]}),
+                      (1, {"returned_policy": {}})):  # a run trained without train.walk_restarts
+        run = tmp_path / "anti_normal" / f"seed{seed}"
+        run.mkdir(parents=True)
+        (run / "provenance.json").write_text(json.dumps(doc))
+    got = training_attempts(tmp_path, ["anti_normal"], [0, 1, 2])
+    assert got == {"anti_normal": {"0": {"trained": 2, "returned": 1, "minutes": [10.0, 15.5]},
+                                   "1": {"trained": 1, "returned": 0, "minutes": None}, "2": None}}
+
+
 def test_filmstrip_renders_saved_states(tmp_path):
     import gymnasium as gym
 

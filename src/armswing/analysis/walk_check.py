@@ -202,6 +202,26 @@ def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | 
     return out
 
 
+def training_attempts(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
+    """Per mode and seed, the attempts the run trained and the one it returned (``provenance.json``
+    ``attempts``, ``train.walk_restarts``, D-walk-23): ``{"trained": n, "returned": k, "minutes": [...]}``;
+    a run without restarts counts as one attempt, 0 returned; None when the run is missing."""
+    out: dict = {}
+    for mode in modes:
+        out[mode] = {}
+        for seed in seeds:
+            prov = train_dir / mode / f"seed{seed}" / "provenance.json"
+            if not prov.is_file():
+                out[mode][str(seed)] = None
+                continue
+            doc = json.loads(prov.read_text())
+            attempts = doc.get("attempts")
+            out[mode][str(seed)] = ({"trained": len(attempts), "returned": doc["returned_policy"]["attempt"],
+                                     "minutes": [round(a["wall_s"] / 60, 1) for a in attempts]}
+                                    if attempts else {"trained": 1, "returned": 0, "minutes": None})
+    return out
+
+
 def time_to_walk(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
     """Per mode and seed, the trainer's first walk-probe pass (``provenance.json`` ``time_to_walk``:
     generation, wall_s, env_steps; with ``train.walk_restarts`` also the attempt, and wall_s counts the
@@ -282,6 +302,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"flat_pass={walks} walks from {sum(others)} of {len(others)} other start states", flush=True)
     summary = summarise(rows, config["modes"], crit, n_seeds=len(config["seeds"]), missing=missing)
     summary["time_to_walk"] = time_to_walk(args.train_dir, config["modes"], config["seeds"])
+    summary["training_attempts"] = training_attempts(args.train_dir, config["modes"], config["seeds"])
     summary["filmstrip_seeds"] = film_seed
     summary["robustness"] = {"reset_seeds": robustness_reset_seeds(crit), "flat_walks_from": robustness}
     for mode, runs in summary["time_to_walk"].items():
@@ -290,7 +311,9 @@ def main(argv: list[str] | None = None) -> int:
                        if t and t.get("attempt") else "")
             print(f"time-to-walk {mode} seed {seed}: "
                   + (f"{t['wall_s'] / 60:.1f} min (generation {t['generation'] + 1}, {t['env_steps']} env steps"
-                     f"{attempt})" if t else "never (no walk probe met the flat criterion)"))
+                     f"{attempt})" if t else "never (no walk probe met the flat criterion)")
+                  + (f"; {a['trained']} attempts trained ({a['minutes']} min), attempt {a['returned']} returned"
+                     if (a := summary["training_attempts"][mode][seed]) and a["trained"] > 1 else ""))
     args.out_dir.mkdir(parents=True, exist_ok=True)
     df = pd.DataFrame([asdict(r) for r in rows])
     df.to_csv(args.out_dir / "walk_check.csv", index=False)
