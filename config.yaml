@@ -95,7 +95,7 @@ train:
   torch_threads: 1
   max_env_steps: 0                       # not in paper: stop once this many env steps are collected (0 = off; the ablation's equal budget)
   walk_probe_every: 10                   # not in paper: walk-check's flat criterion on each 10th generation's best member → time-to-walk
-  walk_restarts: 2                       # not in paper: a run whose walk probe never passed is trained afresh with seed + 1000·k, up to 2 more attempts (D-walk-23); 0 = off
+  walk_restarts: 1                       # not in paper: a run whose walk probe never passed is trained once more, afresh with seed + 1000 (D-walk-23); 0 = off
   assist_damping_init: 0.0               # not in paper: torso-to-world damping at generation 0, annealed to 0 (assist curriculum, DEVIATIONS D-walk)
   assist_anneal_fraction: 0.7            # not in paper: fraction of the generations over which the assist decays to 0
   assist_hold_fraction: 0.0              # not in paper: fraction of the generations at full assist before the decay starts

@@ -202,7 +202,7 @@ properties:
         description: "not in paper (DEVIATIONS D-walk-23): a run none of whose walk probes met the flat criterion is followed by a fresh attempt with seed + 1000·k (k = 1 … walk_restarts), until one's probe passes; that attempt is returned, else the attempt whose returned policy walks and survives most. Needs walk_probe_every > 0; off (0) under train.max_env_steps (the ablation). 0 = off"
         type: integer
         minimum: 0
-        default: 2
+        default: 1
       assist_damping_init:
         description: "torso-to-world damping (N·s/m, N·m·s/rad) added at generation 0 and annealed to 0 (train.assist_schedule); 0 = no assist"
         $ref: "#/$defs/nonneg_number"
