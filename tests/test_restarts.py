@@ -53,6 +53,7 @@ def train(tmp_path, cfg, seed=3, name="run"):
 
 
 def test_attempt_seeds_and_folders(tmp_path):
+    assert trainer_mod.ATTEMPT_SEED_STRIDE == 1000
     assert [attempt_seed(4, k) for k in range(3)] == [4, 1004, 2004]
     assert attempt_dir(tmp_path, 0) == tmp_path and attempt_dir(tmp_path, 2) == tmp_path / "attempt2"
 
@@ -136,4 +137,3 @@ def test_the_trial_of_a_tuning_study_never_restarts():
 
     cfg = validate_config({"train": {"walk_restarts": 2}})
     assert trial_config(cfg, {"batch_size": 64, "actor_lr": 1e-4, "critic_lr": 1e-4})["train"]["walk_restarts"] == 0
-    assert trainer_mod.ATTEMPT_SEED_STRIDE == 1000

@@ -1026,7 +1026,7 @@ def run_training(
     handlers = _setup_logging(log_path, progress)
     try:
         restarts = walk_restarts(config)
-        attempts, results, spent_s = [], [], 0.0
+        results, spent_s = [], 0.0
         for k in range(restarts + 1):
             if k:
                 log.info(f"attempt {k} of {restarts} more: no walk probe of attempt {k - 1} met the flat criterion; "
@@ -1046,18 +1046,18 @@ def run_training(
                       "generations": trainer.next_generation, "wall_s": trainer.wall_s, "env_steps": trainer.env_steps,
                       "probe_passes": int(sum(r.get("probe_walks") == 1.0 for r in trainer.curve)),
                       "time_to_walk": ttw, "returned_policy": {key: v for key, v in info.items() if key != "candidates"}}
-            attempts.append(record)
             results.append({"record": record, "actor": actor, "info": info, "curve": curve_frame(trainer.curve),
                             "obs_stats": trainer.returned_obs_stats})
             spent_s += trainer.wall_s
             del trainer
             if ttw is not None:
                 break
-        walked = [r for r in results if r["record"]["time_to_walk"] is not None]
-        chosen = walked[0] if walked else min(results, key=lambda r: attempt_rank(r["record"]))
+        # the loop stops at the first attempt that walked, so only the last can have
+        chosen = (results[-1] if results[-1]["record"]["time_to_walk"] is not None
+                  else min(results, key=lambda r: attempt_rank(r["record"])))
         k = chosen["record"]["attempt"]
         if restarts:
-            log.info(f"returned attempt {k} (seed {attempt_seed(seed, k)}) of the {len(attempts)} trained: "
+            log.info(f"returned attempt {k} (seed {attempt_seed(seed, k)}) of the {len(results)} trained: "
                      + ("its walk probe passed" if chosen["record"]["time_to_walk"] else
                         "no attempt's walk probe passed; the best walk-select score"))
         actor, info, curve = chosen["actor"], dict(chosen["info"]), chosen["curve"]
@@ -1070,7 +1070,7 @@ def run_training(
         prov["returned_policy"] = info
         prov["time_to_walk"] = chosen["record"]["time_to_walk"]
         if restarts:
-            prov["attempts"] = attempts
+            prov["attempts"] = [r["record"] for r in results]
             prov["wall_s_all_attempts"] = spent_s
         atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
         return curve

@@ -202,37 +202,37 @@ def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | 
     return out
 
 
-def training_attempts(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
-    """Per mode and seed, the attempts the run trained and the one it returned (``provenance.json``
-    ``attempts``, ``train.walk_restarts``, D-walk-23): ``{"trained": n, "returned": k, "minutes": [...]}``;
-    a run without restarts counts as one attempt, 0 returned; None when the run is missing."""
+def _per_run(train_dir: Path, modes: list[str], seeds: list[int], read) -> dict:
+    """``{mode: {str(seed): read(provenance)}}`` over the runs' ``provenance.json``; None for a missing run."""
     out: dict = {}
     for mode in modes:
         out[mode] = {}
         for seed in seeds:
             prov = train_dir / mode / f"seed{seed}" / "provenance.json"
-            if not prov.is_file():
-                out[mode][str(seed)] = None
-                continue
-            doc = json.loads(prov.read_text())
-            attempts = doc.get("attempts")
-            out[mode][str(seed)] = ({"trained": len(attempts), "returned": doc["returned_policy"]["attempt"],
-                                     "minutes": [round(a["wall_s"] / 60, 1) for a in attempts]}
-                                    if attempts else {"trained": 1, "returned": 0, "minutes": None})
+            out[mode][str(seed)] = read(json.loads(prov.read_text())) if prov.is_file() else None
     return out
+
+
+def _attempts_of(doc: dict) -> dict:
+    attempts = doc.get("attempts")
+    if not attempts:
+        return {"trained": 1, "returned": 0, "minutes": None}
+    return {"trained": len(attempts), "returned": doc["returned_policy"]["attempt"],
+            "minutes": [round(a["wall_s"] / 60, 1) for a in attempts]}
+
+
+def training_attempts(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
+    """Per mode and seed, the attempts the run trained and the one it returned (``provenance.json``
+    ``attempts``, ``train.walk_restarts``, D-walk-23): ``{"trained": n, "returned": k, "minutes": [...]}``;
+    a run without restarts counts as one attempt, 0 returned; None when the run is missing."""
+    return _per_run(train_dir, modes, seeds, _attempts_of)
 
 
 def time_to_walk(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
     """Per mode and seed, the trainer's first walk-probe pass (``provenance.json`` ``time_to_walk``:
     generation, wall_s, env_steps; with ``train.walk_restarts`` also the attempt, and wall_s counts the
     earlier attempts, D-walk-23) or None when no probe passed or the run predates the probe."""
-    out: dict = {}
-    for mode in modes:
-        out[mode] = {}
-        for seed in seeds:
-            prov = train_dir / mode / f"seed{seed}" / "provenance.json"
-            out[mode][str(seed)] = json.loads(prov.read_text()).get("time_to_walk") if prov.is_file() else None
-    return out
+    return _per_run(train_dir, modes, seeds, lambda doc: doc.get("time_to_walk"))
 
 
 def render_filmstrip(states: np.ndarray, mode: str, env_kwargs: dict, out_png: Path, every_s: float = 0.15,
