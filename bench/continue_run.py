@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import copy
 import logging
+import math
 import sys
 import time
 from pathlib import Path
@@ -29,6 +30,32 @@ from armswing.agent.networks import param_slices, set_flat_params
 from armswing.agent.policy import save_policy
 from armswing.agent.trainer import MODES, Trainer, make_batch_walker
 from armswing.config import load_config
+
+
+def rough_factory(config: dict, mode: str, terrain_seed: int):
+    """``make_batch_walker``'s factory on rough track ``terrain_seed`` instead of the flat ground."""
+    from armswing.sim.batch import BatchWalker
+
+    def factory(n: int, seed: int):
+        return BatchWalker(
+            n, arm_mode=mode, terrain="rough", terrain_seed=terrain_seed,
+            max_episode_steps=config["train"]["max_episode_steps"], seed=seed,
+            action_noise_std=config["train"].get("action_noise_std", 0.0),
+            lateral_tilt_std_rad=math.radians(config["train"].get("lateral_tilt_std_deg", 0.0)),
+            lateral_tilt_time_s=config["train"].get("lateral_tilt_time_s", 0.5), **config["env"],
+        )
+
+    return factory
+
+
+def save_centre(trainer: Trainer, path: Path, mode: str, seed: int, env_kwargs: dict) -> None:
+    """The trainer's current ES centre θ_c and observation statistics as a policy.pt."""
+    actor = trainer._new_actor()
+    set_flat_params(actor, torch.from_numpy(trainer.es_centre()))
+    obs_mean, obs_var = trainer.obs_stats()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    save_policy(path, actor, obs_mean, obs_var, mode, seed, env_kwargs,
+                {"chosen": "final_centre", "generation": trainer.next_generation - 1})
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -47,6 +74,13 @@ def main(argv: list[str] | None = None) -> int:
                         help="training episode cap for the added generations (default: the config's)")
     parser.add_argument("--arm-weight-scale", type=float, default=1.0,
                         help="factor on env.arm_antiphase_weight and env.arm_symmetry_weight for the added generations")
+    parser.add_argument("--train-terrain-seed", type=int, default=None,
+                        help="train the added generations on this rough track (default generator) instead of "
+                             "the flat ground: a diagnostic of the body, not the paper's protocol (§4 trains on flat "
+                             "only); pick a seed outside terrain_seeds")
+    parser.add_argument("--snapshot-every", type=int, default=0,
+                        help="also write the ES centre θ_c every this many added generations, to "
+                             "{out}/g{added}/{mode}/seed{seed}/policy.pt ({out}/final/... after the last)")
     parser.add_argument("--out", required=True, type=Path)
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s", datefmt="%H:%M:%S", stream=sys.stderr)
@@ -75,6 +109,8 @@ def main(argv: list[str] | None = None) -> int:
     tilted["train"]["lateral_tilt_std_deg"] = args.tilt_deg
     tilted["train"]["lateral_tilt_time_s"] = args.tilt_time_s
     factory = make_batch_walker(tilted, mode)
+    if args.train_terrain_seed is not None:
+        factory = rough_factory(tilted, mode, args.train_terrain_seed)
     trainer.env_factory = factory  # the returned-policy choice is tilted too, as in a tilted run
     trainer.env = factory(trainer.n_members * trainer.evals, int(trainer.env_rng.integers(2**31)))
     if args.max_episode_steps is not None:  # through the late-episode schedule, which sets each generation's cap
@@ -95,6 +131,9 @@ def main(argv: list[str] | None = None) -> int:
             logging.info(f"gen {trainer.next_generation}/{trainer.generations} | pop max {row['pop_return_max']:.1f} "
                          f"| mean steps {row['mean_episode_steps']:.0f} | probe {row['probe_distance_m']:.1f} m "
                          f"| ETA {eta / 60:.1f} min")
+        if args.snapshot_every and (done % args.snapshot_every == 0 or trainer.next_generation == trainer.generations):
+            tag = "final" if trainer.next_generation == trainer.generations else f"g{done}"
+            save_centre(trainer, args.out / tag / mode / f"seed{args.seed}" / "policy.pt", mode, args.seed, policy_env)
     actor, info = trainer.select_returned_policy()
     logging.info(f"returned policy: {info['chosen']} (generation {info['generation']}), "
                  f"survived {info['reevaluation_survived_fraction']:.2f} of the 20 s tests")
@@ -104,7 +143,8 @@ def main(argv: list[str] | None = None) -> int:
     save_policy(out / "policy.pt", actor, obs_mean, obs_var, mode, args.seed, policy_env, info)
     print(f"wrote {out / 'policy.pt'} after generations {start}..{trainer.generations - 1} ({mode}, tilt "
           f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms}, episode cap {trainer.episode_cap(start)} steps, "
-          f"arm weights × {args.arm_weight_scale})")
+          f"arm weights × {args.arm_weight_scale}, training track "
+          f"{'flat' if args.train_terrain_seed is None else f'rough{args.train_terrain_seed}'})")
     return 0
 
 

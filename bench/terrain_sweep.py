@@ -43,6 +43,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = policy_parser(__doc__)
     parser.add_argument("--rms", default="0.005,0.01,0.02", help="comma-separated RMS heights in metres")
     parser.add_argument("--terrains", type=int, default=5, help="terrain seeds 0..n-1 (default 5)")
+    parser.add_argument("--first-terrain", type=int, default=0,
+                        help="terrain seeds first..first+n-1 (default 0: the evaluation's; e.g. a training track)")
     parser.add_argument("--levelled", action="store_true", help="no lateral slope: each row at its mean height")
     args = parser.parse_args(argv)
     if args.levelled:
@@ -53,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
         for rms in (float(r) for r in args.rms.split(",")):
             env = {**config["env"], "terrain_rms_height_m": rms}
             covered, dist, reasons = 0, [], Counter()
-            for t in range(args.terrains):
+            for t in range(args.first_terrain, args.first_terrain + args.terrains):
                 r, _ = rollout_policy(policy, mode, seed, "rough", t, env, crit["rough_max_s"],
                                       stop_at_y_m=crit["rough_distance_m"],
                                       contact_debounce_s=config["metrics"]["contact_debounce_s"])
