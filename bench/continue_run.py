@@ -3,14 +3,21 @@ generations with `train.lateral_tilt_std_deg` = --tilt-deg (a flat ground sloped
 Ornstein–Uhlenbeck tilt per member, DEVIATIONS D-walk-18), or with training episodes of
 --max-episode-steps control steps, or under the other swinging mode (--as-mode, with --mirror-arms
 negating the shoulder rows first), or with Table 2's arm weights w_a1, w_a2 multiplied by
---arm-weight-scale (a screen of a larger arm term; the paper's weights are 1 and −1). It writes the returned policy (the config's `select`) to
-{out}/{mode}/seed{seed}/policy.pt, where `bench/terrain_sweep.py --train-dir {out}` and
-`bench/candidate_audit.py`-style rollouts read it. --tilt-deg 0 without other flags is the control:
+--arm-weight-scale (a screen of a larger arm term; the paper's weights are 1 and −1), or on rough
+track --train-terrain-seed S instead of the flat ground (generation g on track S + (g mod
+--train-terrain-count); D-walk-24: a diagnostic of the body, §4 trains on flat ground only). It
+writes the returned policy (the config's `select`) to {out}/{mode}/seed{seed}/policy.pt (select.method
+walk ranks flat-ground walking, so after rough training read the --snapshot-every policies instead),
+where `bench/terrain_sweep.py --train-dir {out}` and `bench/candidate_audit.py`-style rollouts read it. --tilt-deg 0 without other flags is the control:
 the same continuation unchanged. The checkpoint is read, never written.
 
     OMP_NUM_THREADS=1 .venv/bin/python bench/continue_run.py --config config.yaml \
         --checkpoint results/checkpoints/fixed/seed1/<digest> --mode fixed --seed 1 \
         --generations 150 --tilt-deg 2 --out /tmp/tilt2 [--tilt-time-s 0.5] [--max-episode-steps 800]
+        [--train-terrain-seed 100 --train-terrain-count 20] [--snapshot-every 50]
+
+--snapshot-every k also writes the ES centre θ_c every k added generations to
+{out}/g{added}/{mode}/seed{seed}/policy.pt and after the last to {out}/final/{mode}/seed{seed}/policy.pt.
 """
 
 from __future__ import annotations
@@ -78,6 +85,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="train the added generations on this rough track (default generator) instead of "
                              "the flat ground: a diagnostic of the body, not the paper's protocol (§4 trains on flat "
                              "only); pick a seed outside terrain_seeds")
+    parser.add_argument("--train-terrain-count", type=int, default=1,
+                        help="with --train-terrain-seed S: generation g trains on rough track S + (g mod this), "
+                             "a different realisation each generation (default 1: track S only)")
     parser.add_argument("--snapshot-every", type=int, default=0,
                         help="also write the ES centre θ_c every this many added generations, to "
                              "{out}/g{added}/{mode}/seed{seed}/policy.pt ({out}/final/... after the last)")
@@ -109,6 +119,7 @@ def main(argv: list[str] | None = None) -> int:
     tilted["train"]["lateral_tilt_std_deg"] = args.tilt_deg
     tilted["train"]["lateral_tilt_time_s"] = args.tilt_time_s
     factory = make_batch_walker(tilted, mode)
+    track_envs: dict[int, object] = {}
     if args.train_terrain_seed is not None:
         factory = rough_factory(tilted, mode, args.train_terrain_seed)
     trainer.env_factory = factory  # the returned-policy choice is tilted too, as in a tilted run
@@ -124,6 +135,12 @@ def main(argv: list[str] | None = None) -> int:
     trainer.generations = start + args.generations
     t0 = time.perf_counter()
     while trainer.next_generation < trainer.generations:
+        if args.train_terrain_seed is not None and args.train_terrain_count > 1:
+            track = args.train_terrain_seed + trainer.next_generation % args.train_terrain_count
+            if track not in track_envs:  # one population env per training track, built on first use
+                track_envs[track] = rough_factory(tilted, mode, track)(
+                    trainer.n_members * trainer.evals, int(trainer.env_rng.integers(2**31)))
+            trainer.env = track_envs[track]
         row = trainer.run_generation()
         done = trainer.next_generation - start
         if done % 10 == 0:
@@ -144,7 +161,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"wrote {out / 'policy.pt'} after generations {start}..{trainer.generations - 1} ({mode}, tilt "
           f"{args.tilt_deg} deg, mirrored arms {args.mirror_arms}, episode cap {trainer.episode_cap(start)} steps, "
           f"arm weights × {args.arm_weight_scale}, training track "
-          f"{'flat' if args.train_terrain_seed is None else f'rough{args.train_terrain_seed}'})")
+          f"{'flat' if args.train_terrain_seed is None else f'rough{args.train_terrain_seed}'}"
+          f"{f' + {args.train_terrain_count - 1} more' if args.train_terrain_count > 1 else ''})")
     return 0
 
 
