@@ -25,7 +25,6 @@ from __future__ import annotations
 import argparse
 import copy
 import logging
-import math
 import sys
 import time
 from pathlib import Path
@@ -37,22 +36,6 @@ from armswing.agent.networks import param_slices, set_flat_params
 from armswing.agent.policy import save_policy
 from armswing.agent.trainer import MODES, Trainer, make_batch_walker
 from armswing.config import load_config
-
-
-def rough_factory(config: dict, mode: str, terrain_seed: int):
-    """``make_batch_walker``'s factory on rough track ``terrain_seed`` instead of the flat ground."""
-    from armswing.sim.batch import BatchWalker
-
-    def factory(n: int, seed: int):
-        return BatchWalker(
-            n, arm_mode=mode, terrain="rough", terrain_seed=terrain_seed,
-            max_episode_steps=config["train"]["max_episode_steps"], seed=seed,
-            action_noise_std=config["train"].get("action_noise_std", 0.0),
-            lateral_tilt_std_rad=math.radians(config["train"].get("lateral_tilt_std_deg", 0.0)),
-            lateral_tilt_time_s=config["train"].get("lateral_tilt_time_s", 0.5), **config["env"],
-        )
-
-    return factory
 
 
 def save_centre(trainer: Trainer, path: Path, mode: str, seed: int, env_kwargs: dict) -> None:
@@ -121,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     factory = make_batch_walker(tilted, mode)
     track_envs: dict[int, object] = {}
     if args.train_terrain_seed is not None:
-        factory = rough_factory(tilted, mode, args.train_terrain_seed)
+        factory = make_batch_walker(tilted, mode, "rough", args.train_terrain_seed)
     trainer.env_factory = factory  # the returned-policy choice is tilted too, as in a tilted run
     trainer.env = factory(trainer.n_members * trainer.evals, int(trainer.env_rng.integers(2**31)))
     if args.max_episode_steps is not None:  # through the late-episode schedule, which sets each generation's cap
@@ -138,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.train_terrain_seed is not None and args.train_terrain_count > 1:
             track = args.train_terrain_seed + trainer.next_generation % args.train_terrain_count
             if track not in track_envs:  # one population env per training track, built on first use
-                track_envs[track] = rough_factory(tilted, mode, track)(
+                track_envs[track] = make_batch_walker(tilted, mode, "rough", track)(
                     trainer.n_members * trainer.evals, int(trainer.env_rng.integers(2**31)))
             trainer.env = track_envs[track]
         row = trainer.run_generation()

@@ -40,13 +40,13 @@ def main(argv: list[str] | None = None) -> int:
     config, policies = trained_policies(args)
     crit, limit = config["walk_check"], float(config["env"]["max_tilt_rad"])
     config["evaluate"]["horizon_s"] = crit["rough_max_s"]  # make_env's episode cap
+    steps = int(round(crit["rough_max_s"] / config["env"]["control_dt_s"]))
     total: Counter = Counter()
     for mode, seed, policy in policies:
         counts: Counter = Counter()
         for t in range(args.terrains):
             env = make_env(config, mode, "rough", t)
             y0 = float(env.unwrapped.core.index.initial_qpos[1])
-            steps = int(round(crit["rough_max_s"] / config["env"]["control_dt_s"]))
             info, covered = {}, False
             for _, terminated, truncated, info in episode_steps(env, policy, steps, 0):
                 if not (terminated or truncated) and info["torso_pos_m"][1] - y0 >= crit["rough_distance_m"]:

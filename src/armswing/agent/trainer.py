@@ -101,13 +101,14 @@ log = logging.getLogger("armswing.train")
 EnvFactory = Callable[[int, int], object]  # (n environments, seed) -> a BatchWalker-like env
 
 
-def make_batch_walker(config: dict, mode: str) -> EnvFactory:
-    """Factory of flat-terrain ``BatchWalker``s for ``mode`` with the config's env keywords."""
+def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_seed: int = 0) -> EnvFactory:
+    """Factory of ``BatchWalker``s for ``mode`` with the config's env keywords, on flat ground (training,
+    §4) unless ``terrain``/``terrain_seed`` name a rough track (``bench/continue_run.py``, D-walk-24)."""
     from armswing.sim.batch import BatchWalker
 
     def factory(n: int, seed: int):
         return BatchWalker(
-            n, arm_mode=mode, terrain="flat", terrain_seed=0,
+            n, arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
             max_episode_steps=config["train"]["max_episode_steps"], seed=seed,
             action_noise_std=config["train"].get("action_noise_std", 0.0),
             lateral_tilt_std_rad=math.radians(config["train"].get("lateral_tilt_std_deg", 0.0)),
