@@ -11,9 +11,15 @@ rough part to the requested RMS): the same relief along the walking direction, n
 The robot has no frontal-plane joint (§2: hip, knee, ankle and shoulder all turn about x), so this
 separates the sideways tilt it cannot correct from the rest of the relief (DEVIATIONS D-walk-15).
 
+`--torso-damping D` damps the torso to the world in the rollouts only (the policies were trained
+without it), on the torso's own rotation axes `--damping-axes`: `roll` (its forward axis, the
+sideways tilt the body has no joint for) or `rotations` (all three, MATLAB's assist without its
+vertical part), N·m·s/rad. It asks whether an external stabiliser alone carries the flat-trained
+gaits over the relief (D-walk-15).
+
     OMP_NUM_THREADS=1 .venv/bin/python bench/terrain_sweep.py --config config.yaml \
         --train-dir results/train [--modes fixed] [--seeds 1,2] [--rms 0.005,0.01,0.02] [--terrains 5] \
-        [--levelled]
+        [--levelled] [--torso-damping 100 --damping-axes roll]
 """
 
 from __future__ import annotations
@@ -24,7 +30,11 @@ import numpy as np
 
 from _policies import policy_parser, trained_policies
 from armswing.analysis.walk_check import rollout_policy, rough_covers
+from armswing.sim import model as model_mod
 from armswing.sim import terrain as terrain_mod
+
+#: the torso free joint's rotational DoFs (angular velocity in the torso's frame: x lateral, y forward, z up)
+DAMPING_AXES = {"roll": [4], "rotations": [3, 4, 5]}
 
 
 def level_rows(make_heightmap):
@@ -39,6 +49,16 @@ def level_rows(make_heightmap):
     return levelled
 
 
+def damp_torso(set_damping, damping: float, dofs: list[int]):
+    """``set_torso_world_damping`` that also sets rotational DoFs ``dofs`` of the torso to ``damping``."""
+
+    def damped(model, *args, **kwargs):
+        set_damping(model, *args, **kwargs)
+        model.dof_damping[dofs] = damping
+
+    return damped
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = policy_parser(__doc__)
     parser.add_argument("--rms", default="0.005,0.01,0.02", help="comma-separated RMS heights in metres")
@@ -46,9 +66,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--first-terrain", type=int, default=0,
                         help="terrain seeds first..first+n-1 (default 0: the evaluation's; e.g. a training track)")
     parser.add_argument("--levelled", action="store_true", help="no lateral slope: each row at its mean height")
+    parser.add_argument("--torso-damping", type=float, default=0.0,
+                        help="N·m·s/rad: torso-to-world damping in the rollouts only (default 0 = off)")
+    parser.add_argument("--damping-axes", choices=sorted(DAMPING_AXES), default="roll",
+                        help="which torso rotations --torso-damping damps (default roll)")
     args = parser.parse_args(argv)
+    if not args.torso_damping >= 0:
+        parser.error(f"--torso-damping must be >= 0, got {args.torso_damping}")
     if args.levelled:
         terrain_mod.make_heightmap = level_rows(terrain_mod.make_heightmap)
+    if args.torso_damping:
+        model_mod.set_torso_world_damping = damp_torso(model_mod.set_torso_world_damping, args.torso_damping,
+                                                       DAMPING_AXES[args.damping_axes])
     config, policies = trained_policies(args)
     crit = config["walk_check"]
     for mode, seed, policy in policies:
@@ -62,7 +91,8 @@ def main(argv: list[str] | None = None) -> int:
                 covered += int(rough_covers(r, crit))
                 dist.append(r.distance_m)
                 reasons[r.termination_reason or "none"] += 1
-            print(f"{mode:<12} seed {seed} rms {rms * 100:4.1f} cm: {covered}/{args.terrains} cover "
+            damped = f" damping {args.damping_axes} {args.torso_damping:g}" if args.torso_damping else ""
+            print(f"{mode:<12} seed {seed} rms {rms * 100:4.1f} cm{damped}: {covered}/{args.terrains} cover "
                   f"{crit['rough_distance_m']:.0f} m | mean distance {sum(dist) / len(dist):5.1f} m | "
                   + ", ".join(f"{k} {v}" for k, v in sorted(reasons.items())), flush=True)
     return 0

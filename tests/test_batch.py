@@ -170,3 +170,21 @@ def test_a_tilt_to_the_right_pushes_a_standing_walker_to_the_right():
 def test_tilt_settings_are_checked(kwargs, match):
     with pytest.raises(ValueError, match=match):
         BatchWalker(1, "normal", **kwargs)
+
+
+def test_skipping_the_analysis_leaves_the_dynamics_bit_identical():
+    """analysis=False (training) only drops the free moment and angular momentum (NaN): the
+    observations, rewards and done flags of the same random actions are equal bit for bit."""
+    full = BatchWalker(3, "normal", max_episode_steps=200, seed=4, reset_noise_scale=0.05)
+    lean = BatchWalker(3, "normal", max_episode_steps=200, seed=4, reset_noise_scale=0.05, analysis=False)
+    assert np.array_equal(full.reset(), lean.reset())
+    rng = np.random.default_rng(2)
+    for _ in range(120):
+        a = rng.uniform(-1.0, 1.0, (3, full.act_dim))
+        out_full, out_lean = full.step(a), lean.step(a)
+        for x, y in zip(out_full[:4], out_lean[:4], strict=True):
+            assert np.array_equal(x, y)
+        assert np.isfinite(out_full[4]["free_moment_nm"]).all()
+        assert np.isnan(out_lean[4]["free_moment_nm"]).all() and np.isnan(out_lean[4]["angular_momentum_z"]).all()
+    assert all(np.array_equal(d.qpos, e.qpos) and np.array_equal(d.qvel, e.qvel)
+               for d, e in zip(full.datas, lean.datas, strict=True))

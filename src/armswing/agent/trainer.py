@@ -112,7 +112,8 @@ def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_se
             max_episode_steps=config["train"]["max_episode_steps"], seed=seed,
             action_noise_std=config["train"].get("action_noise_std", 0.0),
             lateral_tilt_std_rad=math.radians(config["train"].get("lateral_tilt_std_deg", 0.0)),
-            lateral_tilt_time_s=config["train"].get("lateral_tilt_time_s", 0.5), **config["env"],
+            lateral_tilt_time_s=config["train"].get("lateral_tilt_time_s", 0.5), analysis=False,
+            **config["env"],
         )
 
     return factory

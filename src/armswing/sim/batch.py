@@ -35,6 +35,8 @@ class BatchWalker:
             tilting gravity: each member's φ follows an Ornstein–Uhlenbeck process (stationary
             std s, time constant τ; drawn afresh at each reset) and every body gets the lateral
             force m g sin φ (training only, ``train.lateral_tilt_*``; s = 0: off).
+        analysis: compute the info keys ``free_moment_nm`` and ``angular_momentum_z`` (False: NaN;
+            training never reads them, and they cost ~5 % of a training generation).
         **env_kwargs: every other ``WalkerEnv`` argument (config.yaml ``env:``).
 
     Members never reset themselves: once terminated or truncated a member is frozen (not simulated;
@@ -52,6 +54,7 @@ class BatchWalker:
         action_noise_std: float = 0.0,
         lateral_tilt_std_rad: float = 0.0,
         lateral_tilt_time_s: float = 0.5,
+        analysis: bool = True,
         **env_kwargs,
     ):
         if (
@@ -63,6 +66,7 @@ class BatchWalker:
         self.action_noise_std = _finite_number("action_noise_std", action_noise_std)
         self.lateral_tilt_std_rad = _finite_number("lateral_tilt_std_rad", lateral_tilt_std_rad)
         self.lateral_tilt_time_s = _finite_number("lateral_tilt_time_s", lateral_tilt_time_s, positive=True)
+        self.analysis = bool(analysis)
         self.held_actions: np.ndarray | None = None  # action dims forced to 0 (hold_actions)
         self.arm_guide_gain = 0.0  # the arm-phase guide's gain (guide_arms)
         self.params = EnvParams.from_kwargs(env_kwargs)
@@ -149,7 +153,7 @@ class BatchWalker:
                 self.tilt_rad[running] = rho * self.tilt_rad[running] + self.lateral_tilt_std_rad * math.sqrt(
                     1.0 - rho * rho) * self.tilt_rng.standard_normal(running.size)
                 self._apply_tilt(running)
-            out = self.core.step(running, a[running])
+            out = self.core.step(running, a[running], analysis=self.analysis)
             self._obs[running] = out["obs"]
             reward[running] = out["reward"]
             self.terminated[running] = out["terminated"]

@@ -479,8 +479,11 @@ class WalkerCore:
         obs[:, 9] -= self.z0
         return obs, euler
 
-    def step(self, ids: np.ndarray, actions: np.ndarray) -> dict[str, np.ndarray]:
-        """Advance members ``ids`` by one control step with (len(ids), act_dim) checked actions."""
+    def step(self, ids: np.ndarray, actions: np.ndarray, analysis: bool = True) -> dict[str, np.ndarray]:
+        """Advance members ``ids`` by one control step with (len(ids), act_dim) checked actions.
+
+        ``analysis=False`` skips the free moment and angular momentum (:meth:`analysis`; NaN in the
+        output): they only read the state, so the dynamics are the same, bit for bit."""
         self.physics_step(ids, self.action_to_ctrl(actions))
         rows = self.read_state(ids)
         torque = rows[:, self._c_force : self._c_force + self.act_dim]
@@ -515,7 +518,10 @@ class WalkerCore:
             joint_angle_rad=angle,
             power_penalty=self.params.power_penalty,
         )
-        free_moment, angmom = self.analysis(ids)
+        if analysis:
+            free_moment, angmom = self.analysis(ids)
+        else:
+            free_moment = angmom = np.full(len(ids), np.nan)
         return {
             "obs": obs,
             "reward": reward_mod.total(terms),
