@@ -17,6 +17,10 @@ sideways tilt the body has no joint for) or `rotations` (all three, MATLAB's ass
 vertical part), N·m·s/rad. It asks whether an external stabiliser alone carries the flat-trained
 gaits over the relief (D-walk-15).
 
+`--run-up Y` keeps the ground flat up to y = Y m (the default map: 1 m, then 1 m of blend) and asks
+for `walk_check.rough_distance_m` of relief beyond the blend, so that the robot meets the relief in
+its steady gait rather than in its first steps from standstill.
+
     OMP_NUM_THREADS=1 .venv/bin/python bench/terrain_sweep.py --config config.yaml \
         --train-dir results/train [--modes fixed] [--seeds 1,2] [--rms 0.005,0.01,0.02] [--terrains 5] \
         [--levelled] [--torso-damping 100 --damping-axes roll]
@@ -29,9 +33,11 @@ from collections import Counter
 import numpy as np
 
 from _policies import policy_parser, trained_policies
-from armswing.analysis.walk_check import rollout_policy, rough_covers
+from armswing.analysis.walk_check import flat_passes, rollout_policy, rough_covers
 from armswing.sim import model as model_mod
 from armswing.sim import terrain as terrain_mod
+
+FLAT_START_DEFAULT_M = terrain_mod.FLAT_START_UNTIL_Y_M
 
 #: the torso free joint's rotational DoFs (angular velocity in the torso's frame: x lateral, y forward, z up)
 DAMPING_AXES = {"roll": [4], "rotations": [3, 4, 5]}
@@ -70,7 +76,16 @@ def main(argv: list[str] | None = None) -> int:
                         help="N·m·s/rad: torso-to-world damping in the rollouts only (default 0 = off)")
     parser.add_argument("--damping-axes", choices=sorted(DAMPING_AXES), default="roll",
                         help="which torso rotations --torso-damping damps (default roll)")
+    parser.add_argument("--flat", action="store_true",
+                        help="also walk-check's flat rollout (20 s), under the same --torso-damping")
+    parser.add_argument("--run-up", type=float, default=None,
+                        help="flat ground up to this y (m) before the 1 m blend (default: the map's 1 m)")
     args = parser.parse_args(argv)
+    if args.run_up is not None:
+        if not args.run_up >= 0:
+            parser.error(f"--run-up must be >= 0, got {args.run_up}")
+        terrain_mod.FLAT_START_UNTIL_Y_M = args.run_up
+    extra_m = terrain_mod.FLAT_START_UNTIL_Y_M - FLAT_START_DEFAULT_M  # beyond the default map's run-up
     if not args.torso_damping >= 0:
         parser.error(f"--torso-damping must be >= 0, got {args.torso_damping}")
     if args.levelled:
@@ -79,7 +94,8 @@ def main(argv: list[str] | None = None) -> int:
         model_mod.set_torso_world_damping = damp_torso(model_mod.set_torso_world_damping, args.torso_damping,
                                                        DAMPING_AXES[args.damping_axes])
     config, policies = trained_policies(args)
-    crit = config["walk_check"]
+    crit = dict(config["walk_check"])
+    crit["rough_distance_m"] += extra_m  # with --run-up: the same distance of relief
     for mode, seed, policy in policies:
         for rms in (float(r) for r in args.rms.split(",")):
             env = {**config["env"], "terrain_rms_height_m": rms}
@@ -92,9 +108,16 @@ def main(argv: list[str] | None = None) -> int:
                 dist.append(r.distance_m)
                 reasons[r.termination_reason or "none"] += 1
             damped = f" damping {args.damping_axes} {args.torso_damping:g}" if args.torso_damping else ""
+            damped += f" run-up {terrain_mod.FLAT_START_UNTIL_Y_M:g} m" if args.run_up is not None else ""
             print(f"{mode:<12} seed {seed} rms {rms * 100:4.1f} cm{damped}: {covered}/{args.terrains} cover "
                   f"{crit['rough_distance_m']:.0f} m | mean distance {sum(dist) / len(dist):5.1f} m | "
                   + ", ".join(f"{k} {v}" for k, v in sorted(reasons.items())), flush=True)
+        if args.flat:
+            r, _ = rollout_policy(policy, mode, seed, "flat", 0, config["env"], crit["flat_horizon_s"],
+                                  contact_debounce_s=config["metrics"]["contact_debounce_s"])
+            print(f"{mode:<12} seed {seed} flat{damped}: {'walks' if flat_passes(r, crit) else 'fails'} "
+                  f"({'fell' if r.fell else 'no fall'} at {r.duration_s:.1f} s, V_y {r.mean_vy_mps:.2f} m/s)",
+                  flush=True)
     return 0
 
 
