@@ -81,13 +81,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--run-up", type=float, default=None,
                         help="flat ground up to this y (m) before the 1 m blend (default: the map's 1 m)")
     args = parser.parse_args(argv)
-    if args.run_up is not None:
-        if not args.run_up >= 0:
-            parser.error(f"--run-up must be >= 0, got {args.run_up}")
-        terrain_mod.FLAT_START_UNTIL_Y_M = args.run_up
-    extra_m = terrain_mod.FLAT_START_UNTIL_Y_M - FLAT_START_DEFAULT_M  # beyond the default map's run-up
+    if args.run_up is not None and not args.run_up >= 0:
+        parser.error(f"--run-up must be >= 0, got {args.run_up}")
     if not args.torso_damping >= 0:
         parser.error(f"--torso-damping must be >= 0, got {args.torso_damping}")
+    if args.run_up is not None:
+        terrain_mod.FLAT_START_UNTIL_Y_M = args.run_up
+    extra_m = terrain_mod.FLAT_START_UNTIL_Y_M - FLAT_START_DEFAULT_M  # beyond the default map's run-up
+    damped = f" damping {args.damping_axes} {args.torso_damping:g}" if args.torso_damping else ""
+    run_up = f" run-up {terrain_mod.FLAT_START_UNTIL_Y_M:g} m" if args.run_up is not None else ""
     if args.levelled:
         terrain_mod.make_heightmap = level_rows(terrain_mod.make_heightmap)
     if args.torso_damping:
@@ -107,9 +109,7 @@ def main(argv: list[str] | None = None) -> int:
                 covered += int(rough_covers(r, crit))
                 dist.append(r.distance_m)
                 reasons[r.termination_reason or "none"] += 1
-            damped = f" damping {args.damping_axes} {args.torso_damping:g}" if args.torso_damping else ""
-            damped += f" run-up {terrain_mod.FLAT_START_UNTIL_Y_M:g} m" if args.run_up is not None else ""
-            print(f"{mode:<12} seed {seed} rms {rms * 100:4.1f} cm{damped}: {covered}/{args.terrains} cover "
+            print(f"{mode:<12} seed {seed} rms {rms * 100:4.1f} cm{damped}{run_up}: {covered}/{args.terrains} cover "
                   f"{crit['rough_distance_m']:.0f} m | mean distance {sum(dist) / len(dist):5.1f} m | "
                   + ", ".join(f"{k} {v}" for k, v in sorted(reasons.items())), flush=True)
         if args.flat:
