@@ -1,6 +1,8 @@
 # armswing: regenerate every result of the paper's reproduction.
 #   snakemake --cores 2                                        # default config.yaml (2-core overnight budget)
 #   snakemake --cores 2 --configfile workflow/configs/smoke.yaml   # tiny CI setting (merged over config.yaml)
+#   snakemake --cores 2 --config policies=shipped              # the report from the shipped policies (paper/results), no training
+#   snakemake --cores 2 release                                # copy a finished results/ into paper/results
 #   snakemake --profile workflow/profiles/slurm --configfile workflow/configs/paper.yaml
 # Rules live in workflow/rules/; each calls one `armswing <stage>` CLI (see DEVELOPING.md).
 
@@ -20,6 +22,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/tune.smk"
 include: "workflow/rules/ablation.smk"
+include: "workflow/rules/release.smk"
 
 
 rule all:

@@ -7,6 +7,10 @@
 modes: [normal, anti_normal, fixed]      # §4, Table 5: the three arm configurations
 seeds: [0, 1, 2, 3, 4]                   # §3.5: five independent seeds per condition
 terrain_seeds: [0, 1, 2, 3, 4]           # §4, Table 8: five terrain realisations, same for every mode
+seeds_by_mode: {}                        # not in paper: per-mode seeds replacing `seeds` ({} = all modes run `seeds`), D-pipeline-6
+policies: trained                        # not in paper: evaluate trained (results/train) or shipped (release_dir/train) policies, D-pipeline-6
+release_dir: paper/results               # not in paper: the released result set (`snakemake release` writes it), D-pipeline-6
+release_max_mb: 20                       # not in paper: size cap of the released set; evaluation Parquets ship only within it, D-pipeline-6
 
 # Constructor arguments of armswing/Walker-v0 (src/armswing/sim/env.py documents each one).
 env:

@@ -90,6 +90,39 @@ def test_slurm_profile_plans_the_paper_run_without_a_cluster(tmp_path):
     assert counts == FULL_RUN
 
 
+def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs(tmp_path):
+    release = tmp_path / "release"
+    for mode, seed in (("normal", 4), ("fixed", 2)):
+        run = release / "train" / mode / f"seed{seed}"
+        run.mkdir(parents=True)
+        for name in ("policy.pt", "learning_curve.parquet", "provenance.json"):
+            (run / name).write_bytes(b"")
+    work = tmp_path / "work"
+    work.mkdir()
+    counts = planned("--config", "policies=shipped", f"release_dir={release}", workdir=work)
+    # 2 shipped runs x (flat + 5 rough); nothing trains
+    assert counts == {"evaluate": 12, "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
+    proc = snakemake("--dry-run", "--printshellcmds", "--config", "policies=shipped", f"release_dir={release}",
+                     workdir=work)
+    assert f"--policy {release}/train/normal/seed4/policy.pt" in proc.stdout + proc.stderr
+
+
+def test_shipped_policies_without_a_released_set_stop_with_the_allowed_values(tmp_path):
+    proc = snakemake("--dry-run", "--config", "policies=shipped", f"release_dir={tmp_path / 'none'}",
+                     workdir=tmp_path, check=False)
+    assert proc.returncode != 0
+    assert "holds no policy of the configured runs" in proc.stdout + proc.stderr
+    assert "allowed: policies=trained" in proc.stdout + proc.stderr
+
+
+def test_release_plans_the_whole_pipeline_and_walk_check_first(tmp_path):
+    # the target first: --quiet and --config take every argument after them
+    proc = snakemake("release", "--dry-run", "--quiet", "rules", "--config", f"release_dir={tmp_path / 'rel'}",
+                     workdir=tmp_path)
+    counts = job_counts(proc.stdout + proc.stderr)
+    assert counts == {**{k: v for k, v in FULL_RUN.items() if k != "all"}, "walk_check": 1, "release": 1}
+
+
 def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outputs(tmp_path):
     proc = snakemake("--dry-run", "--printshellcmds", "results/train/normal/seed3/policy.pt", workdir=tmp_path)
     lines = (proc.stdout + proc.stderr).splitlines()

@@ -118,7 +118,7 @@ def test_time_to_walk_reads_provenance(tmp_path):
     run.mkdir(parents=True)
     (run / "provenance.json").write_text(json.dumps({"time_to_walk": {"generation": 41, "wall_s": 612.5,
                                                                       "env_steps": 9000, "vy_mps": 1.2}}))
-    got = time_to_walk(tmp_path, ["normal", "fixed"], [3])
+    got = time_to_walk(tmp_path, [("normal", 3), ("fixed", 3)])
     assert got == {"normal": {"3": {"generation": 41, "wall_s": 612.5, "env_steps": 9000, "vy_mps": 1.2}},
                    "fixed": {"3": None}}
 
@@ -132,7 +132,7 @@ def test_training_attempts_read_provenance(tmp_path):
         run = tmp_path / "anti_normal" / f"seed{seed}"
         run.mkdir(parents=True)
         (run / "provenance.json").write_text(json.dumps(doc))
-    got = training_attempts(tmp_path, ["anti_normal"], [0, 1, 2])
+    got = training_attempts(tmp_path, [("anti_normal", 0), ("anti_normal", 1), ("anti_normal", 2)])
     assert got == {"anti_normal": {"0": {"trained": 2, "returned": 1, "minutes": [10.0, 15.5]},
                                    "1": {"trained": 1, "returned": 0, "minutes": None}, "2": None}}
 

@@ -20,6 +20,7 @@ STAGES: dict[str, tuple[str, str]] = {
     "walk-check": ("armswing.analysis.walk_check", "does each returned policy walk? (measured rollouts)"),
     "ablation": ("armswing.analysis.ablation", "ES-SAC vs plain SAC and plain ES at one env-step budget (figure, table)"),
     "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),
+    "release": ("armswing.release", "copy a finished results/ into the released result set paper/results/ + MANIFEST"),
     "validate-config": ("armswing.config", "validate a config file against the schema"),
 }
 

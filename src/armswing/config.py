@@ -76,6 +76,13 @@ def load_config(path: str | Path) -> dict[str, Any]:
     return validate_config(raw)
 
 
+def runs(config: dict[str, Any]) -> list[tuple[str, int]]:
+    """The (mode, seed) pairs a config trains and evaluates, in mode order: each mode's
+    ``seeds_by_mode`` entry where it has one, else ``seeds`` (D-pipeline-6)."""
+    by_mode = config.get("seeds_by_mode") or {}
+    return [(mode, int(seed)) for mode in config["modes"] for seed in by_mode.get(mode, config["seeds"])]
+
+
 def horizon_free(config: dict[str, Any]) -> bool:
     """True when nothing in a training run depends on ``train.generations``.
 

@@ -23,6 +23,7 @@ import yaml
 from armswing.config import (
     TRAINING_SECTIONS,
     checkpoint_settings,
+    runs,
     training_settings,
     with_run_overrides,
     without_late_episodes,
@@ -39,8 +40,32 @@ validate(config, schema="../schemas/config.schema.yaml")
 shell.prefix(f'set -euo pipefail; export PATH={shlex.quote(os.path.dirname(sys.executable))}:"$PATH"; ')
 
 
+#: the released result set (`snakemake release` writes it; `--config policies=shipped` evaluates its policies)
+RELEASE_DIR = (config["release_dir"] if os.path.isabs(config["release_dir"])
+               else os.path.join(workflow.basedir, config["release_dir"]))
+SHIPPED_TRAIN_DIR = f"{RELEASE_DIR}/train"
+
+
+def shipped_runs():
+    """The configured (mode, seed) runs whose policy the released set ships (policies=shipped)."""
+    shipped = [(mode, seed) for mode, seed in runs(config)
+               if os.path.isfile(f"{SHIPPED_TRAIN_DIR}/{mode}/seed{seed}/policy.pt")]
+    if not shipped:
+        raise ValueError(f"policies=shipped: {SHIPPED_TRAIN_DIR} holds no policy of the configured runs "
+                         f"(modes {config['modes']}, seeds {config['seeds']}); allowed: policies=trained")
+    return shipped
+
+
+if config["policies"] == "shipped":
+    # evaluate exactly the shipped runs: every stage CLI then sees them as the config's runs
+    _shipped = shipped_runs()
+    config["modes"] = [m for m in config["modes"] if any(mode == m for mode, _ in _shipped)]
+    config["seeds_by_mode"] = {m: [s for mode, s in _shipped if mode == m] for m in config["modes"]}
+
 MODES = list(config["modes"])
 SEEDS = list(config["seeds"])
+#: every (mode, seed) run the pipeline trains (or, with policies=shipped, takes from the released set)
+RUNS = runs(config)
 #: evaluation terrains: flat plus one rough surface per terrain seed (roughK uses terrain_seeds[K])
 TERRAINS = ["flat"] + [f"rough{k}" for k in range(len(config["terrain_seeds"]))]
 
@@ -53,6 +78,8 @@ wildcard_constraints:
 
 RESULTS = "results"
 TRAIN_DIR = f"{RESULTS}/train"
+#: where evaluation, metrics and walk-check read the policies and learning curves (policies: trained | shipped)
+POLICY_DIR = TRAIN_DIR if config["policies"] == "trained" else SHIPPED_TRAIN_DIR
 CHECKPOINT_DIR = f"{RESULTS}/checkpoints"
 EVAL_DIR = f"{RESULTS}/eval"
 METRICS_DIR = f"{RESULTS}/metrics"
@@ -185,21 +212,29 @@ def parent_dir(path, levels=1):
     return path
 
 
+def per_run(pattern, **wildcards):
+    """`pattern` expanded over every run in RUNS (mode and seed zipped) and the product of `wildcards`."""
+    return [path for mode, seed in RUNS for path in expand(pattern, mode=mode, seed=seed, **wildcards)]
+
+
 def train_outputs():
-    return expand(
-        f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/{{name}}",
-        mode=MODES,
-        seed=SEEDS,
-        name=["policy.pt", "learning_curve.parquet", "provenance.json"],
-    )
+    """The training outputs the default target needs: none with policies=shipped."""
+    if config["policies"] == "shipped":
+        return []
+    return per_run(f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/{{name}}",
+                   name=["policy.pt", "learning_curve.parquet", "provenance.json"])
 
 
 def eval_outputs():
-    return expand(f"{EVAL_DIR}/{{mode}}/seed{{seed}}/{{terrain}}.parquet", mode=MODES, seed=SEEDS, terrain=TERRAINS)
+    return per_run(f"{EVAL_DIR}/{{mode}}/seed{{seed}}/{{terrain}}.parquet", terrain=TERRAINS)
+
+
+def policies():
+    return per_run(f"{POLICY_DIR}/{{mode}}/seed{{seed}}/policy.pt")
 
 
 def learning_curves():
-    return expand(f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/learning_curve.parquet", mode=MODES, seed=SEEDS)
+    return per_run(f"{POLICY_DIR}/{{mode}}/seed{{seed}}/learning_curve.parquet")
 
 
 METRICS_OUTPUTS = {

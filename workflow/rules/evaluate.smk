@@ -5,7 +5,7 @@
 
 rule evaluate:
     input:
-        policy=rules.train.output.policy,
+        policy=f"{POLICY_DIR}/{{mode}}/seed{{seed}}/policy.pt",
     output:
         f"{EVAL_DIR}/{{mode}}/seed{{seed}}/{{terrain}}.parquet",
     params:

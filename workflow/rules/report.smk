@@ -21,6 +21,10 @@ rule report:
         deviations=lambda wildcards, input: "".join(f" --deviations {path}" for path in input.deviations),
         # the benchmark TSVs of this run's jobs, tabulated in the report's provenance section
         benchmarks_dir="benchmarks",
+        # which result set this is: the policies' source, and the shipped set its tables are compared with
+        # (params, not inputs: `snakemake release` rewrites the shipped set after the report is built)
+        policies_dir=POLICY_DIR,
+        release_dir=RELEASE_DIR,
     log:
         "logs/report/report.log",
     benchmark:
@@ -32,4 +36,5 @@ rule report:
     shell:
         "armswing report --config {params.config_file} --stats-dir {params.stats_dir}"
         " --figures-dir {params.figures_dir} --reported {input.reported}"
-        " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --out {output} > {log} 2>&1"
+        " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --policies-dir {params.policies_dir}"
+        " --release-dir {params.release_dir} --out {output} > {log} 2>&1"

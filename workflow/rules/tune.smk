@@ -30,7 +30,7 @@ rule tune:
 
 rule walk_check:
     input:
-        policies=expand(f"{TRAIN_DIR}/{{mode}}/seed{{seed}}/policy.pt", mode=MODES, seed=SEEDS),
+        policies=policies(),
         code=source("src/armswing/analysis/walk_check.py"),
     output:
         table=f"{WALK_CHECK_DIR}/walk_check.csv",

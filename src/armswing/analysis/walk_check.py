@@ -38,7 +38,7 @@ import numpy as np
 import pandas as pd
 
 from armswing.analysis.metrics import debounce_samples, heel_strikes
-from armswing.config import load_config
+from armswing.config import load_config, runs
 
 #: issue 4's criteria live in config.yaml's ``walk_check:`` section (schema defaults)
 ROBUSTNESS_FIRST_RESET_SEED = 100
@@ -178,16 +178,16 @@ def robustness_reset_seeds(crit: dict) -> list[int]:
     return [ROBUSTNESS_FIRST_RESET_SEED + k for k in range(int(crit["robustness_start_states"]))]
 
 
-def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | None = None,
+def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | dict[str, int] | None = None,
               missing: list[str] | None = None) -> dict:
     """Issue 4's verdicts. A mode passes when ``min_passing_seeds`` of its seeds walk, counted against
-    ``n_seeds`` configured seeds (default: the rolled-out ones), so untrained (``missing``) seeds count as
-    not walking."""
+    ``n_seeds`` configured seeds (an int, or one per mode; default: the rolled-out ones), so untrained
+    (``missing``) seeds count as not walking."""
     out: dict = {"criteria": dict(crit), "modes": {}, "missing_policies": list(missing or [])}
     for mode in modes:
         flat = [r for r in rows if r.mode == mode and r.terrain == "flat"]
         passing = [r.seed for r in flat if flat_passes(r, crit)]
-        configured = len(flat) if n_seeds is None else n_seeds
+        configured = len(flat) if n_seeds is None else n_seeds[mode] if isinstance(n_seeds, dict) else n_seeds
         out["modes"][mode] = {
             "flat_passing_seeds": passing,
             "flat_trained_seeds": sorted(r.seed for r in flat),
@@ -202,14 +202,13 @@ def summarise(rows: list[Rollout], modes: list[str], crit: dict, n_seeds: int | 
     return out
 
 
-def _per_run(train_dir: Path, modes: list[str], seeds: list[int], read) -> dict:
-    """``{mode: {str(seed): read(provenance)}}`` over the runs' ``provenance.json``; None for a missing run."""
+def _per_run(train_dir: Path, pairs: list[tuple[str, int]], read) -> dict:
+    """``{mode: {str(seed): read(provenance)}}`` over the (mode, seed) runs' ``provenance.json``; None for a
+    missing run."""
     out: dict = {}
-    for mode in modes:
-        out[mode] = {}
-        for seed in seeds:
-            prov = train_dir / mode / f"seed{seed}" / "provenance.json"
-            out[mode][str(seed)] = read(json.loads(prov.read_text())) if prov.is_file() else None
+    for mode, seed in pairs:
+        prov = train_dir / mode / f"seed{seed}" / "provenance.json"
+        out.setdefault(mode, {})[str(seed)] = read(json.loads(prov.read_text())) if prov.is_file() else None
     return out
 
 
@@ -221,18 +220,18 @@ def _attempts_of(doc: dict) -> dict:
             "minutes": [round(a["wall_s"] / 60, 1) for a in attempts]}
 
 
-def training_attempts(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
+def training_attempts(train_dir: Path, pairs: list[tuple[str, int]]) -> dict:
     """Per mode and seed, the attempts the run trained and the one it returned (``provenance.json``
     ``attempts``, ``train.walk_restarts``, D-walk-23): ``{"trained": n, "returned": k, "minutes": [...]}``;
     a run without restarts counts as one attempt, 0 returned; None when the run is missing."""
-    return _per_run(train_dir, modes, seeds, _attempts_of)
+    return _per_run(train_dir, pairs, _attempts_of)
 
 
-def time_to_walk(train_dir: Path, modes: list[str], seeds: list[int]) -> dict:
+def time_to_walk(train_dir: Path, pairs: list[tuple[str, int]]) -> dict:
     """Per mode and seed, the trainer's first walk-probe pass (``provenance.json`` ``time_to_walk``:
     generation, wall_s, env_steps; with ``train.walk_restarts`` also the attempt, and wall_s counts the
     earlier attempts, D-walk-23) or None when no probe passed or the run predates the probe."""
-    return _per_run(train_dir, modes, seeds, lambda doc: doc.get("time_to_walk"))
+    return _per_run(train_dir, pairs, lambda doc: doc.get("time_to_walk"))
 
 
 def render_filmstrip(states: np.ndarray, mode: str, env_kwargs: dict, out_png: Path, every_s: float = 0.15,
@@ -269,44 +268,44 @@ def main(argv: list[str] | None = None) -> int:
     film_seed: dict[str, int] = {}
     missing: list[str] = []
     robustness: dict[str, dict[str, int]] = {}
-    for mode in config["modes"]:
-        for seed in config["seeds"]:
-            path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
-            if not path.is_file() and args.skip_missing:
-                missing.append(str(path))
-                print(f"{mode:<12} seed {seed}: no policy at {path} (not trained; counts as not walking)")
-                continue
-            if not path.is_file():
-                raise FileNotFoundError(f"--train-dir: no policy at {path} (train {mode} seed {seed} first)")
-            policy = load_policy(path)
-            r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, crit["flat_horizon_s"],
-                                       record_states=mode not in film_walks, contact_debounce_s=debounce)
-            rows.append(r)
-            walks = flat_passes(r, crit)
-            others = [flat_passes(rollout_policy(policy, mode, reset, "flat", 0, env_kwargs, crit["flat_horizon_s"],
-                                                 contact_debounce_s=debounce)[0], crit)
-                      for reset in robustness_reset_seeds(crit)]
-            robustness.setdefault(mode, {})[str(seed)] = int(sum(others))
-            if states is not None and (mode not in film_states or walks):
-                film_states[mode] = states  # the first walking seed's gait, else the first seed's
-                film_seed[mode] = seed
-                if walks:
-                    film_walks.add(mode)
-            for ts in config["terrain_seeds"]:
-                rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, crit["rough_max_s"],
-                                       stop_at_y_m=crit["rough_distance_m"], contact_debounce_s=debounce)
-                rows.append(rr)
-            print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
-                  f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
-                  f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
-                  f"flat_pass={walks} walks from {sum(others)} of {len(others)} other start states", flush=True)
-    summary = summarise(rows, config["modes"], crit, n_seeds=len(config["seeds"]), missing=missing)
-    summary["time_to_walk"] = time_to_walk(args.train_dir, config["modes"], config["seeds"])
-    summary["training_attempts"] = training_attempts(args.train_dir, config["modes"], config["seeds"])
+    for mode, seed in runs(config):
+        path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
+        if not path.is_file() and args.skip_missing:
+            missing.append(str(path))
+            print(f"{mode:<12} seed {seed}: no policy at {path} (not trained; counts as not walking)")
+            continue
+        if not path.is_file():
+            raise FileNotFoundError(f"--train-dir: no policy at {path} (train {mode} seed {seed} first)")
+        policy = load_policy(path)
+        r, states = rollout_policy(policy, mode, seed, "flat", 0, env_kwargs, crit["flat_horizon_s"],
+                                   record_states=mode not in film_walks, contact_debounce_s=debounce)
+        rows.append(r)
+        walks = flat_passes(r, crit)
+        others = [flat_passes(rollout_policy(policy, mode, reset, "flat", 0, env_kwargs, crit["flat_horizon_s"],
+                                             contact_debounce_s=debounce)[0], crit)
+                  for reset in robustness_reset_seeds(crit)]
+        robustness.setdefault(mode, {})[str(seed)] = int(sum(others))
+        if states is not None and (mode not in film_states or walks):
+            film_states[mode] = states  # the first walking seed's gait, else the first seed's
+            film_seed[mode] = seed
+            if walks:
+                film_walks.add(mode)
+        for ts in config["terrain_seeds"]:
+            rr, _ = rollout_policy(policy, mode, seed, "rough", ts, env_kwargs, crit["rough_max_s"],
+                                   stop_at_y_m=crit["rough_distance_m"], contact_debounce_s=debounce)
+            rows.append(rr)
+        print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
+              f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
+              f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
+              f"flat_pass={walks} walks from {sum(others)} of {len(others)} other start states", flush=True)
+    configured = {mode: sum(m == mode for m, _ in runs(config)) for mode in config["modes"]}
+    summary = summarise(rows, config["modes"], crit, n_seeds=configured, missing=missing)
+    summary["time_to_walk"] = time_to_walk(args.train_dir, runs(config))
+    summary["training_attempts"] = training_attempts(args.train_dir, runs(config))
     summary["filmstrip_seeds"] = film_seed
     summary["robustness"] = {"reset_seeds": robustness_reset_seeds(crit), "flat_walks_from": robustness}
-    for mode, runs in summary["time_to_walk"].items():
-        for seed, t in runs.items():
+    for mode, by_seed in summary["time_to_walk"].items():
+        for seed, t in by_seed.items():
             attempt = (f", attempt {t['attempt']}, whose own {t['attempt_wall_s'] / 60:.1f} min"
                        if t and t.get("attempt") else "")
             print(f"time-to-walk {mode} seed {seed}: "

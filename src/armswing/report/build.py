@@ -297,8 +297,72 @@ def filmstrip_figures(walk_dir: Path | None) -> list[dict[str, Any]]:
     return out
 
 
+#: the stats tables a report compares with the shipped set's, and the columns that name a row
+COMPARED_TABLES = {"table6.csv": ("mode",), "table7.csv": ("mode",), "table8.csv": ("mode",),
+                   "tests.csv": ("scope", "metric", "test", "groups")}
+
+
+def _csv_rows(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _keyed(rows: list[dict[str, str]], key_cols: tuple[str, ...]) -> dict[str, list[dict[str, str]]]:
+    """Rows grouped by their key columns' values, joined with ' · '."""
+    out: dict[str, list[dict[str, str]]] = {}
+    for row in rows:
+        out.setdefault(" · ".join(row.get(c, "") for c in key_cols if c in row) or "(row)", []).append(row)
+    return out
+
+
+def compare_tables(stats_dir: Path, shipped_stats: Path) -> list[dict[str, Any]]:
+    """Per compared table: equal to the shipped set's, or the rows (by their key columns) that differ,
+    are missing here or are new here. Values are compared as written (the CSVs' full precision)."""
+    out = []
+    for name, key_cols in COMPARED_TABLES.items():
+        ours_path, theirs_path = stats_dir / name, shipped_stats / name
+        if not theirs_path.is_file() or not ours_path.is_file():
+            out.append({"table": name, "equal": None, "differs": [], "note": "not in both sets"})
+            continue
+        ours, theirs = _csv_rows(ours_path), _csv_rows(theirs_path)
+        a, b = _keyed(ours, key_cols), _keyed(theirs, key_cols)
+        differs = [k for k in a if k in b and a[k] != b[k]]
+        differs += [f"{k} (only here)" for k in a if k not in b] + [f"{k} (only shipped)" for k in b if k not in a]
+        same_columns = bool(ours) and bool(theirs) and list(ours[0]) == list(theirs[0])
+        out.append({"table": name, "equal": not differs and (same_columns or ours == theirs), "differs": differs,
+                    "note": ""})
+    return out
+
+
+def result_set(config: dict, policies_dir: Path | None, release_dir: Path | None, stats_dir: Path) -> dict[str, Any]:
+    """Which result set the report shows: the policies' source and training commit, and how its tables
+    compare with the shipped set's (release_dir, D-pipeline-6)."""
+    from armswing.config import runs
+    from armswing.release import read_manifest
+
+    shas: set[str] = set()
+    if policies_dir is not None:
+        for mode, seed in runs(config):
+            prov = policies_dir / mode / f"seed{seed}" / "provenance.json"
+            if prov.is_file():
+                doc = json.loads(prov.read_text())
+                shas.add(f"{doc.get('git_sha')}{' (dirty)' if doc.get('git_dirty') else ''}")
+    manifest = {}
+    if release_dir is not None and (release_dir / "MANIFEST").is_file():
+        manifest, _ = read_manifest(release_dir / "MANIFEST")
+    shipped_stats = release_dir / "stats" if release_dir is not None else None
+    comparison = compare_tables(stats_dir, shipped_stats) if shipped_stats and shipped_stats.is_dir() else []
+    return {"policies": config.get("policies", "trained"), "policies_dir": str(policies_dir or "–"),
+            "runs": [f"{m}/seed{s}" for m, s in runs(config)], "training_git_sha": ", ".join(sorted(shas)) or "unknown",
+            "manifest": {k: manifest.get(k) for k in ("set", "training_git_sha", "config_hash", "released_utc")}
+            if manifest else None, "release_dir": str(release_dir or "–"), "comparison": comparison,
+            "all_equal": bool(comparison) and all(c["equal"] for c in comparison)}
+
+
 def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path,
-                  bench_dir: Path | None, deviations: Path | None, walk_dir: Path | None = None) -> dict[str, Any]:
+                  bench_dir: Path | None, deviations: Path | None, walk_dir: Path | None = None,
+                  policies_dir: Path | None = None, release_dir: Path | None = None,
+                  stats_dir: Path | None = None) -> dict[str, Any]:
     walk = numbers.get("walk", {})
     prov = numbers.get("provenance", {}).get("metrics_metadata", {})
     synthetic = bool(prov.get("synthetic"))
@@ -320,6 +384,7 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "mass_kg": fmt(prov.get("total_mass_kg")) if isinstance(prov.get("total_mass_kg"), float)
         else prov.get("total_mass_kg"),
         "skip_s": prov.get("steady_state_skip_s"),
+        "result_set": result_set(config, policies_dir, release_dir, stats_dir) if stats_dir is not None else None,
     }
 
 
@@ -331,12 +396,14 @@ def render(context: dict[str, Any]) -> str:
 
 def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path: Path, out: Path,
                  bench_dir: Path | None = None, deviations: Path | None = None,
-                 walk_dir: Path | None = None) -> Path:
+                 walk_dir: Path | None = None, policies_dir: Path | None = None,
+                 release_dir: Path | None = None) -> Path:
     numbers = json.loads((stats_dir / "numbers.json").read_text())
     if not reported_path.is_file():
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
-    text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir))
+    text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir,
+                                policies_dir, release_dir, stats_dir))
     return atomic_write(out, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
@@ -356,6 +423,10 @@ def main(argv: list[str] | None = None) -> int:
                         help="deviations Markdown to render (default: paper/DEVIATIONS.md when it exists)")
     parser.add_argument("--walk-check-dir", default=None,
                         help="armswing walk-check output whose filmstrip_{mode}.png to embed (optional)")
+    parser.add_argument("--policies-dir", default=None,
+                        help="where the report's policies came from (their provenance.json names the training commit)")
+    parser.add_argument("--release-dir", default=None,
+                        help="the shipped result set whose MANIFEST and stats tables the report compares with")
     args = parser.parse_args(argv)
     config = load_config(args.config)
     deviations = Path(args.deviations) if args.deviations else None
@@ -365,6 +436,8 @@ def main(argv: list[str] | None = None) -> int:
     if bench is None and Path("benchmarks").is_dir():
         bench = Path("benchmarks")
     out = build_report(config, Path(args.stats_dir), Path(args.figures_dir), Path(args.reported), Path(args.out),
-                       bench, deviations, Path(args.walk_check_dir) if args.walk_check_dir else None)
+                       bench, deviations, Path(args.walk_check_dir) if args.walk_check_dir else None,
+                       Path(args.policies_dir) if args.policies_dir else None,
+                       Path(args.release_dir) if args.release_dir else None)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0

@@ -49,6 +49,36 @@ properties:
     minItems: 1
     uniqueItems: true
     default: [0, 1, 2, 3, 4]
+  seeds_by_mode:
+    description: >
+      per-mode seed lists that replace `seeds` for the modes they name (not in paper, D-pipeline-6), e.g.
+      a partial result set of one seed per mode; {} = every mode runs `seeds`
+    type: object
+    propertyNames: {$ref: "#/$defs/arm_mode"}
+    additionalProperties:
+      type: array
+      items: {$ref: "#/$defs/nonneg_int"}
+      minItems: 1
+      uniqueItems: true
+    default: {}
+  policies:
+    description: >
+      where evaluation takes the policies from (not in paper, D-pipeline-6): trained = results/train,
+      training whatever is missing; shipped = the released set's train/ under release_dir, training nothing
+    type: string
+    enum: [trained, shipped]
+    default: trained
+  release_dir:
+    description: >
+      the released result set (not in paper, D-pipeline-6): written by `snakemake release`, read by
+      policies=shipped; a relative path is taken from the repository's root
+    type: string
+    minLength: 1
+    default: paper/results
+  release_max_mb:
+    description: the released set's size cap in MB (not in paper, D-pipeline-6); per-rollout evaluation files ship only within it
+    $ref: "#/$defs/pos_number"
+    default: 20
   terrain_seeds:
     description: rough-terrain realisations, evaluated as rough0..rough{n-1} (§4, Table 8)
     type: array

@@ -1,0 +1,209 @@
+"""The released result set: a finished ``results/`` copied, small enough to commit (D-pipeline-6).
+
+``armswing release --config FILE --results-dir results --train-dir results/train --out-dir paper/results``
+(the ``release`` rule: ``snakemake --cores 2 release``) writes:
+
+- ``config.yaml``: the resolved config the runs used;
+- ``train/{mode}/seed{s}/``: each run's ``policy.pt``, ``provenance.json`` and ``learning_curve.parquet``;
+- ``metrics/*.parquet``, ``stats/*``, ``figures/*.png``, ``report/index.html``, ``walk_check/*``;
+- ``eval/{mode}/seed{s}/{terrain}.parquet``, the per-rollout evaluations, only if the whole set then
+  stays within ``release_max_mb``;
+- ``MANIFEST``: ``key: value`` lines (the training code's git SHA, the config hash, the runs with
+  their machine and wall time, the release's date), then one ``<sha256>  <path>`` line per file.
+
+The set is built in a temporary folder beside ``--out-dir`` and swapped in at the end, so a failure
+leaves the previous set as it was. :func:`read_manifest` reads a MANIFEST back.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import platform
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from armswing.config import load_config, runs
+from armswing.provenance import git_state
+
+RUN_FILES = ("policy.pt", "provenance.json", "learning_curve.parquet")
+#: (folder under results/, glob) copied whenever present; the evaluation Parquets are added within the cap
+ALWAYS = (("metrics", "*.parquet"), ("stats", "*"), ("figures", "*.png"), ("report", "index.html"),
+          ("walk_check", "*.csv"), ("walk_check", "*.json"), ("walk_check", "*.png"), ("stability", "*.parquet"))
+#: results/ outputs the set needs (the release rule's inputs): a set without them is not released
+REQUIRED = ("stats/numbers.json", "report/index.html", "walk_check/summary.json")
+
+
+def sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def machine() -> dict[str, Any]:
+    """This machine, as the MANIFEST names it: the CPU model, its feature flags' digest (the last bits
+    of MuJoCo and torch follow them, D-agent-18), the core count and the platform."""
+    model, flags = platform.processor() or "unknown", ""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() == "flags":
+                flags = " ".join(sorted(value.split()))
+    except OSError:
+        pass
+    return {"cpu": model, "cpu_flags_sha256": hashlib.sha256(flags.encode()).hexdigest()[:12] if flags else "unknown",
+            "cores": os.cpu_count(), "platform": f"{platform.system()} {platform.machine()}"}
+
+
+def _run_record(mode: str, seed: int, run_dir: Path, bench: Path | None) -> dict[str, Any]:
+    prov = json.loads((run_dir / "provenance.json").read_text())
+    attempts = prov.get("attempts") or []
+    wall_s = prov.get("wall_s_all_attempts")
+    if wall_s is None and attempts:
+        wall_s = sum(a["wall_s"] for a in attempts)
+    record = {"run": f"{mode}/seed{seed}", "git_sha": prov.get("git_sha"), "git_dirty": prov.get("git_dirty"),
+              "attempts": max(len(attempts), 1),
+              "returned_attempt": (prov.get("returned_policy") or {}).get("attempt", 0),
+              "trainer_wall_min": None if wall_s is None else round(wall_s / 60, 1),
+              "machine": prov.get("machine")}
+    if bench is not None and bench.is_file():  # Snakemake's benchmark of the train job: elapsed seconds
+        lines = bench.read_text().splitlines()
+        if len(lines) >= 2:
+            record["elapsed_min"] = round(float(lines[-1].split("\t")[0]) / 60, 1)
+    return record
+
+
+def _copy(src: Path, dst: Path) -> None:
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(src, dst)
+
+
+def build_set(config_path: Path, results: Path, train_dir: Path, out: Path, max_mb: float,
+              benchmarks: Path | None = None) -> dict[str, Any]:
+    """Write the set into ``out`` (an empty folder); return its MANIFEST header."""
+    config = load_config(config_path)
+    missing = [str(results / rel) for rel in REQUIRED if not (results / rel).is_file()]
+    pairs = runs(config)
+    for mode, seed in pairs:
+        missing += [str(train_dir / mode / f"seed{seed}" / name) for name in RUN_FILES
+                    if not (train_dir / mode / f"seed{seed}" / name).is_file()]
+    if missing:
+        raise ValueError("--results-dir/--train-dir: a release needs a finished pipeline; missing " + ", ".join(missing))
+    _copy(config_path, out / "config.yaml")
+    records = []
+    for mode, seed in pairs:
+        run_dir = train_dir / mode / f"seed{seed}"
+        for name in RUN_FILES:
+            _copy(run_dir / name, out / "train" / mode / f"seed{seed}" / name)
+        bench = benchmarks / "train" / mode / f"seed{seed}.tsv" if benchmarks else None
+        records.append(_run_record(mode, seed, run_dir, bench))
+    for folder, pattern in ALWAYS:
+        for src in sorted((results / folder).glob(pattern)):
+            if src.is_file():
+                _copy(src, out / folder / src.name)
+    size = sum(p.stat().st_size for p in out.rglob("*") if p.is_file())
+    evals = sorted((results / "eval").glob("*/seed*/*.parquet"))
+    eval_size = sum(p.stat().st_size for p in evals)
+    cap = max_mb * 1e6
+    if size > cap:
+        raise ValueError(f"release_max_mb: the set without its evaluation Parquets is {size / 1e6:.1f} MB, "
+                         f"over the cap of {max_mb} MB")
+    ship_evals = bool(evals) and size + eval_size <= cap
+    if ship_evals:
+        for src in evals:
+            _copy(src, out / src.relative_to(results))
+        size += eval_size
+    git = git_state()
+    shas = sorted({str(r["git_sha"]) + (" (dirty)" if r["git_dirty"] else "") for r in records})
+    configured = len(runs({**config, "seeds_by_mode": {}}))
+    return {
+        "set": "full" if len(pairs) == configured and not config["seeds_by_mode"] else
+               f"partial ({len(pairs)} runs: {', '.join(r['run'] for r in records)})",
+        "training_git_sha": ", ".join(shas),
+        "release_git_sha": f"{git['sha']}{' (dirty)' if git['dirty'] else ''}",
+        "config_hash": sha256(out / "config.yaml")[:12],
+        "released_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
+        "release_machine": machine(),
+        "runs": records,
+        "evaluation_parquets": (f"shipped ({len(evals)} files, {eval_size / 1e6:.1f} MB)" if ship_evals
+                                else f"not shipped ({len(evals)} files, {eval_size / 1e6:.1f} MB over the cap)"),
+        "size_mb": round(size / 1e6, 2),
+    }
+
+
+def write_manifest(out: Path, header: dict[str, Any]) -> Path:
+    lines = ["# armswing released result set (src/armswing/release.py). Header: key: JSON value;",
+             "# then <sha256>  <path> for every file of the set."]
+    lines += [f"{key}: {json.dumps(value)}" for key, value in header.items()]
+    lines.append("")
+    files = sorted(p for p in out.rglob("*") if p.is_file() and p.name != "MANIFEST")
+    lines += [f"{sha256(p)}  {p.relative_to(out).as_posix()}" for p in files]
+    path = out / "MANIFEST"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def read_manifest(path: Path) -> tuple[dict[str, Any], dict[str, str]]:
+    """A MANIFEST's header (``{key: value}``) and its files (``{path: sha256}``)."""
+    header: dict[str, Any] = {}
+    files: dict[str, str] = {}
+    for line in Path(path).read_text().splitlines():
+        if not line or line.startswith("#"):
+            continue
+        digest, sep, rel = line.partition("  ")
+        if sep and len(digest) == 64 and all(c in "0123456789abcdef" for c in digest):
+            files[rel] = digest
+        else:
+            key, _, value = line.partition(": ")
+            header[key] = json.loads(value)
+    return header, files
+
+
+def release(config_path: Path, results: Path, train_dir: Path, out: Path, max_mb: float,
+            benchmarks: Path | None = None) -> Path:
+    """Build the set beside ``out`` and swap it in; return the MANIFEST's path."""
+    out = Path(out).resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.new."))
+    old = out.parent / f".{out.name}.old"
+    try:
+        header = build_set(Path(config_path), Path(results), Path(train_dir), tmp, max_mb, benchmarks)
+        write_manifest(tmp, header)
+        if old.exists():
+            shutil.rmtree(old)
+        if out.exists():
+            out.rename(old)
+        tmp.rename(out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+    return out / "MANIFEST"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="armswing release", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--config", required=True, type=Path, help="the resolved config the runs used")
+    parser.add_argument("--results-dir", required=True, type=Path)
+    parser.add_argument("--train-dir", required=True, type=Path)
+    parser.add_argument("--out-dir", required=True, type=Path)
+    parser.add_argument("--max-mb", type=float, default=None, help="size cap (default: config release_max_mb)")
+    parser.add_argument("--benchmarks-dir", type=Path, default=None, help="Snakemake benchmark TSVs (train jobs' times)")
+    args = parser.parse_args(argv)
+    max_mb = args.max_mb if args.max_mb is not None else load_config(args.config)["release_max_mb"]
+    manifest = release(args.config, args.results_dir, args.train_dir, args.out_dir, max_mb, args.benchmarks_dir)
+    header, files = read_manifest(manifest)
+    print(f"armswing release: wrote {manifest.parent} ({len(files)} files, {header['size_mb']} MB, "
+          f"{header['set']}; evaluation Parquets {header['evaluation_parquets']})", file=sys.stderr)
+    return 0

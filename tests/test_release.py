@@ -1,0 +1,89 @@
+"""The released result set (armswing.release, D-pipeline-6): what it copies, its MANIFEST, the size cap,
+and that a failed release leaves the previous set as it was."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from armswing.config import validate_config
+from armswing.release import read_manifest, release, sha256
+from armswing.report.build import compare_tables
+
+
+def fake_results(root: Path, runs: dict[str, list[int]], eval_bytes: int = 100) -> tuple[Path, Path]:
+    """A finished-looking results/ for ``runs`` ({mode: seeds}) and its resolved config."""
+    config = validate_config({"modes": list(runs), "seeds_by_mode": runs, "terrain_seeds": [0]})
+    cfg = root / "config" / "abc.yaml"
+    cfg.parent.mkdir(parents=True)
+    cfg.write_text(yaml.safe_dump(config))
+    for mode, seeds in runs.items():
+        for seed in seeds:
+            run = root / "train" / mode / f"seed{seed}"
+            run.mkdir(parents=True)
+            (run / "policy.pt").write_bytes(b"policy")
+            (run / "learning_curve.parquet").write_bytes(b"curve")
+            prov = {"git_sha": "f00d", "git_dirty": False, "wall_s_all_attempts": 600.0,
+                    "attempts": [{"wall_s": 300.0}, {"wall_s": 300.0}], "returned_policy": {"attempt": 1}}
+            (run / "provenance.json").write_text(json.dumps(prov))
+            for terrain in ("flat", "rough0"):
+                ev = root / "eval" / mode / f"seed{seed}" / f"{terrain}.parquet"
+                ev.parent.mkdir(parents=True, exist_ok=True)
+                ev.write_bytes(b"e" * eval_bytes)
+    for rel in ("stats/numbers.json", "stats/table7.csv", "report/index.html", "walk_check/summary.json",
+                "metrics/gait_metrics.parquet", "figures/fig3.png", "figures/fig3.pdf"):
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (root / rel).write_text(rel)
+    return root, cfg
+
+
+def test_release_copies_the_set_and_writes_a_manifest_of_every_file(tmp_path):
+    results, cfg = fake_results(tmp_path / "results", {"normal": [4], "fixed": [2]})
+    manifest = release(cfg, results, results / "train", tmp_path / "paper" / "results", max_mb=1)
+    out = manifest.parent
+    header, files = read_manifest(manifest)
+    assert set(files) == {p.relative_to(out).as_posix() for p in out.rglob("*") if p.name != "MANIFEST" and p.is_file()}
+    assert all(sha256(out / rel) == digest for rel, digest in files.items())
+    assert {"config.yaml", "train/normal/seed4/policy.pt", "train/fixed/seed2/provenance.json",
+            "eval/fixed/seed2/rough0.parquet", "report/index.html", "figures/fig3.png"} <= set(files)
+    assert "figures/fig3.pdf" not in files  # PNG only
+    assert header["set"] == "partial (2 runs: normal/seed4, fixed/seed2)"
+    assert header["training_git_sha"] == "f00d"
+    assert header["config_hash"] == sha256(cfg)[:12]
+    assert header["runs"][0]["trainer_wall_min"] == 10.0 and header["runs"][0]["attempts"] == 2
+    assert header["evaluation_parquets"].startswith("shipped (4 files")
+
+
+def test_evaluation_parquets_ship_only_within_the_cap(tmp_path):
+    results, cfg = fake_results(tmp_path / "results", {"normal": [0]}, eval_bytes=600_000)
+    manifest = release(cfg, results, results / "train", tmp_path / "out", max_mb=1)
+    header, files = read_manifest(manifest)
+    assert not any(rel.startswith("eval/") for rel in files)
+    assert header["evaluation_parquets"].startswith("not shipped (2 files, 1.2 MB")
+
+
+def test_a_failed_release_names_what_is_missing_and_keeps_the_previous_set(tmp_path):
+    results, cfg = fake_results(tmp_path / "results", {"normal": [0]})
+    out = tmp_path / "out"
+    release(cfg, results, results / "train", out, max_mb=1)
+    before = (out / "MANIFEST").read_text()
+    (results / "report" / "index.html").unlink()
+    with pytest.raises(ValueError, match="report/index.html"):
+        release(cfg, results, results / "train", out, max_mb=1)
+    assert (out / "MANIFEST").read_text() == before
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".out")] == []
+
+
+def test_compare_tables_names_the_rows_that_differ(tmp_path):
+    ours, shipped = tmp_path / "ours", tmp_path / "shipped"
+    for d, vy in ((ours, "1.5"), (shipped, "1.6")):
+        d.mkdir()
+        (d / "table7.csv").write_text(f"mode,V_y\nnormal,{vy}\nfixed,1.2\n")
+        (d / "table6.csv").write_text("mode,q0\nnormal,3\n")
+    result = {c["table"]: c for c in compare_tables(ours, shipped)}
+    assert result["table6.csv"]["equal"] is True
+    assert result["table7.csv"]["equal"] is False and result["table7.csv"]["differs"] == ["normal"]
+    assert result["table8.csv"]["equal"] is None

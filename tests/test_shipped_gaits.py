@@ -1,0 +1,102 @@
+"""CI's guard of the science (D-pipeline-6): the shipped gaits still walk with the current code.
+
+For each mode, the released set (``paper/results/``) names its walking seeds and from how many other
+start states each walks (``walk_check/summary.json``). The guard is the seed that walks from the most
+of them (ties: the lower seed), so a CPU whose last bits differ is least likely to tip it over. Its
+shipped ``policy.pt`` is rolled out on flat ground for walk-check's 20 s with today's ``config.yaml`` and
+code, and must meet walk-check's criterion. Where the set ships the seed's flat evaluation Parquet and
+this CPU is the one the set was evaluated on, the rollout must also be bit-identical to it.
+A change that breaks a gait fails here, naming the mode and the seed.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from armswing.agent.policy import load_policy
+from armswing.analysis.evaluate import evaluate
+from armswing.analysis.walk_check import flat_passes, rollout_policy
+from armswing.config import load_config
+from armswing.release import machine, read_manifest, sha256
+
+REPO = Path(__file__).resolve().parents[1]
+RELEASE = REPO / "paper" / "results"
+MODES = ("normal", "anti_normal", "fixed")
+
+pytestmark = pytest.mark.shipped
+
+
+def shipped_guard_seed(summary: dict, mode: str, release: Path = RELEASE) -> int | None:
+    """The shipped seed of ``mode`` that passed walk-check and walks from the most other start states."""
+    passing = summary["modes"].get(mode, {}).get("flat_passing_seeds", [])
+    walks_from = summary.get("robustness", {}).get("flat_walks_from", {}).get(mode, {})
+    shipped = [s for s in passing if (release / "train" / mode / f"seed{s}" / "policy.pt").is_file()]
+    if not shipped:
+        return None
+    return max(shipped, key=lambda s: (walks_from.get(str(s), 0), -s))
+
+
+@pytest.fixture(scope="module")
+def shipped():
+    if not (RELEASE / "MANIFEST").is_file():
+        pytest.fail(f"no released result set at {RELEASE} (MANIFEST missing): run `snakemake --cores 2 release`")
+    header, files = read_manifest(RELEASE / "MANIFEST")
+    summary = json.loads((RELEASE / "walk_check" / "summary.json").read_text())
+    return {"header": header, "files": files, "summary": summary, "config": load_config(REPO / "config.yaml")}
+
+
+def test_manifest_lists_every_file_of_the_set_with_its_sha256(shipped):
+    on_disk = {p.relative_to(RELEASE).as_posix() for p in RELEASE.rglob("*") if p.is_file() and p.name != "MANIFEST"}
+    assert on_disk == set(shipped["files"]), "MANIFEST and paper/results/ disagree on the files"
+    wrong = [rel for rel, digest in shipped["files"].items() if sha256(RELEASE / rel) != digest]
+    assert wrong == [], f"files changed since the release (sha256 differs): {wrong}"
+    assert shipped["header"]["size_mb"] <= shipped["config"]["release_max_mb"]
+
+
+def test_every_mode_has_a_walking_shipped_seed(shipped):
+    guards = {mode: shipped_guard_seed(shipped["summary"], mode) for mode in MODES}
+    assert all(seed is not None for seed in guards.values()), (
+        f"the shipped walk-check finds no walking shipped seed for {[m for m, s in guards.items() if s is None]}")
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_shipped_gait_still_walks_20_s_on_flat_ground(shipped, mode):
+    seed = shipped_guard_seed(shipped["summary"], mode)
+    if seed is None:
+        pytest.skip(f"{mode}: no walking shipped seed to guard (test_every_mode_has_a_walking_shipped_seed fails)")
+    config = shipped["config"]
+    crit = config["walk_check"]
+    policy = load_policy(RELEASE / "train" / mode / f"seed{seed}" / "policy.pt")
+    r, _ = rollout_policy(policy, mode, seed, "flat", 0, dict(config["env"]), crit["flat_horizon_s"],
+                          contact_debounce_s=config["metrics"]["contact_debounce_s"])
+    assert flat_passes(r, crit), (
+        f"shipped policy {mode} seed {seed} no longer walks with this code: fell={r.fell} "
+        f"({r.termination_reason or 'no termination'}) after {r.duration_s:.2f} of {crit['flat_horizon_s']} s, "
+        f"V_y {r.mean_vy_mps:.3f} m/s (bound {crit['min_speed_mps'][mode]}), |X| {r.mean_abs_x_m:.3f} m "
+        f"(bound {crit['max_mean_abs_x_m']}), alternation {r.alternation:.2f}, "
+        f"corr(Rs, contra hip) {r.corr_rs_contra_hip:.2f}, corr(Rs, ipsi hip) {r.corr_rs_ipsi_hip:.2f}")
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_shipped_flat_evaluation_is_bit_identical(shipped, mode, tmp_path):
+    seed = shipped_guard_seed(shipped["summary"], mode)
+    if seed is None:
+        pytest.skip(f"{mode}: no walking shipped seed to guard")
+    rel = f"eval/{mode}/seed{seed}/flat.parquet"
+    if rel not in shipped["files"]:
+        pytest.skip(f"the set does not ship {rel} (over release_max_mb)")
+    here, there = machine(), shipped["header"]["release_machine"]
+    if (here["cpu"], here["cpu_flags_sha256"]) != (there["cpu"], there["cpu_flags_sha256"]):
+        pytest.skip(f"evaluated on {there['cpu']} (flags {there['cpu_flags_sha256']}), this is {here['cpu']} "
+                    f"(flags {here['cpu_flags_sha256']}): last bits may differ across CPU types (D-agent-18)")
+    config = shipped["config"]
+    policy = load_policy(RELEASE / "train" / mode / f"seed{seed}" / "policy.pt")
+    out = evaluate(config, policy, mode, "flat", tmp_path / "flat.parquet", seed)
+    ours, theirs = pd.read_parquet(out), pd.read_parquet(RELEASE / rel)
+    assert len(ours) == len(theirs), f"shipped policy {mode} seed {seed}: {len(ours)} steps, shipped {len(theirs)}"
+    pd.testing.assert_frame_equal(ours, theirs, check_exact=True,
+                                  obj=f"flat evaluation of shipped policy {mode} seed {seed}")
