@@ -62,6 +62,26 @@ def test_every_claim_has_a_computed_verdict(report):
     assert [r[1] for r in rows] == [c.claim_id for c in stats.CLAIMS]
 
 
+def test_report_names_its_result_set_and_compares_with_the_shipped_tables(report, tmp_path):
+    root = report.parents[1]
+    release = tmp_path / "release"
+    shutil.copytree(root / "stats", release / "stats")
+    (release / "MANIFEST").write_text('set: "partial (1 runs: normal/seed0)"\ntraining_git_sha: "abc123"\n'
+                                      'config_hash: "c0ffee"\nreleased_utc: "2026-12-18 02:00"\n')
+    args = ["--config", CONFIG, "--stats-dir", str(root / "stats"), "--figures-dir", str(root / "figures"),
+            "--reported", "paper/reported.yaml", "--release-dir", str(release), "--policies-dir", str(tmp_path)]
+    assert build.main([*args, "--out", str(tmp_path / "same.html")]) == 0
+    text = (tmp_path / "same.html").read_text()
+    assert 'id="result-set"' in text and "every compared table is equal" in text
+    assert "released 2026-12-18 02:00 UTC" in text
+    table7 = (release / "stats" / "table7.csv").read_text().splitlines()
+    table7[1] = table7[1].replace(table7[1].split(",")[2], "999", 1)  # one number of the first row
+    (release / "stats" / "table7.csv").write_text("\n".join(table7) + "\n")
+    assert build.main([*args, "--out", str(tmp_path / "differs.html")]) == 0
+    text = (tmp_path / "differs.html").read_text()
+    assert "every compared table is equal" not in text
+    assert re.search(r"table7\.csv: <b>differs</b> in \w+", text)
+
 def test_banner_when_policies_fall(tmp_path):
     text = _chain(tmp_path, fall_at_s=1.0).read_text()
     assert "THE POLICIES DID NOT WALK" in text and "100 % of the rollouts fell" in text
@@ -73,6 +93,13 @@ def test_relative_difference_and_formatting():
     assert build.fmt(float("nan")) == "–" and build.fmt(1.23456) == "1.235"
     assert build.markdown_to_html("## T\n- a `b`\n\ntext") == "<h4>T</h4>\n<ul>\n<li>a <code>b</code></li>\n</ul>\n<p>text</p>"
 
+
+
+def test_markdown_continues_wrapped_bullets_and_draws_pipe_tables():
+    # the decision records' shape: a bullet wrapped onto an indented line, and the summary table
+    got = build.markdown_to_html("- **Ours:** x\n  continues\n- y\n\n| ID | key |\n|---|---|\n| D-1 | `a` |\npara")
+    assert got == ("<ul>\n<li><b>Ours:</b> x continues</li>\n<li>y</li>\n</ul>\n<table>\n<tr><th>ID</th><th>key</th></tr>\n"
+                   "<tr><td>D-1</td><td><code>a</code></td></tr>\n</table>\n<p>para</p>")
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 

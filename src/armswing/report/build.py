@@ -86,8 +86,12 @@ def fmt_p(p: Any) -> str:
 
 
 def markdown_to_html(text: str) -> str:
-    """A very small Markdown subset (headings, bullet lists, paragraphs, `code`), escaped."""
-    out, para, in_list = [], [], False
+    """A small Markdown subset, escaped: headings, bullet lists (an indented line continues the item above),
+    pipe tables, paragraphs, `code` and **bold**."""
+    out: list[str] = []
+    para: list[str] = []
+    items: list[str] = []
+    table: list[list[str]] = []
 
     def inline(s: str) -> str:
         s = html.escape(s)
@@ -95,37 +99,42 @@ def markdown_to_html(text: str) -> str:
         return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
 
     def flush():
-        nonlocal para
         if para:
             out.append(f"<p>{inline(' '.join(para))}</p>")
-            para = []
+            para.clear()
+        if items:
+            out.append("<ul>\n" + "\n".join(f"<li>{inline(item)}</li>" for item in items) + "\n</ul>")
+            items.clear()
+        if table:
+            head, body = table[0], [r for r in table[1:] if not all(re.fullmatch(r":?-+:?", c) for c in r)]
+            rows = ["<tr>" + "".join(f"<th>{inline(c)}</th>" for c in head) + "</tr>"]
+            rows += ["<tr>" + "".join(f"<td>{inline(c)}</td>" for c in r) + "</tr>" for r in body]
+            out.append("<table>\n" + "\n".join(rows) + "\n</table>")
+            table.clear()
 
     for line in text.splitlines():
         m = re.match(r"^(#{1,6})\s+(.*)", line)
         if m:
             flush()
-            if in_list:
-                out.append("</ul>")
-                in_list = False
             level = min(6, len(m.group(1)) + 2)
             out.append(f"<h{level}>{inline(m.group(2))}</h{level}>")
+        elif line.lstrip().startswith("|") and line.rstrip().endswith("|"):
+            if not table:
+                flush()
+            table.append([c.strip() for c in line.strip()[1:-1].split("|")])
         elif re.match(r"^\s*[-*]\s+", line):
-            flush()
-            if not in_list:
-                out.append("<ul>")
-                in_list = True
-            item = re.sub(r"^\s*[-*]\s+", "", line)
-            out.append(f"<li>{inline(item)}</li>")
+            if para or table:
+                flush()
+            items.append(re.sub(r"^\s*[-*]\s+", "", line))
         elif not line.strip():
             flush()
-            if in_list:
-                out.append("</ul>")
-                in_list = False
+        elif items and line[:1].isspace():
+            items[-1] += " " + line.strip()
         else:
+            if items or table:
+                flush()
             para.append(line.strip())
     flush()
-    if in_list:
-        out.append("</ul>")
     return "\n".join(out)
 
 
