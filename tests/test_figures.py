@@ -51,7 +51,13 @@ def _inputs(chain):
 
     import pandas as pd
 
-    from armswing.analysis.schema import GAIT_CYCLE, GAIT_METRICS, LEARNING_CURVES, PHASE_PORTRAITS, read_parquet
+    from armswing.analysis.schema import (
+        GAIT_CYCLE,
+        GAIT_METRICS,
+        LEARNING_CURVES,
+        PHASE_PORTRAITS,
+        read_parquet,
+    )
 
     m = chain / "metrics"
     curves, _ = read_parquet(m / "learning_curves.parquet", LEARNING_CURVES)
