@@ -78,7 +78,7 @@ es:
   elite_weighting: log_rank              # log_rank | uniform: "weighted mixing" (§4), CEM-RL weights
   evaluations_per_individual: 1          # §4
   train_epochs: 10                       # §4: 50 SAC updates per generation; 10 = MATLAB's default, the budget split (D-walk-9)
-  update_scheme: injection               # matlab (SAC actor = θ_c) | cem_rl | injection (SAC actor replaces θ_c only by beating every member, D-walk-9)
+  update_scheme: injection               # matlab (SAC actor = θ_c) | injection (SAC actor replaces θ_c only by beating every member, D-walk-9)
   population_update: antithetic          # weighted_mixing (§4, plateaus here) | antithetic (mirrored pairs, OpenAI-ES/ARS step; D-walk-8, D-walk-9)
   step_size: 0.33                        # not in paper: antithetic only, step in noise-scale units (ARS: α/ν = 0.67, × σ 0.5)
   top_directions: 16                     # not in paper: antithetic only; 0 = centred ranks of all pairs, b > 0 = ARS V2-t's b best pairs
@@ -88,29 +88,19 @@ train:
   max_episode_steps: 400                 # not in paper: 10 s training episodes (MATLAB example Tf = 60 s)
   late_episode_steps: 800                # not in paper: 20 s training episodes from late_episode_from_generation on (0 = off), D-walk-21
   late_episode_from_generation: 700      # not in paper: the 700-generation run (D-walk-19) continued with 20 s episodes to generation 850
-  action_noise_std: 0.0                  # not in paper: Gaussian noise on every training action (a ∈ [−1, 1]); 0 = off (D-walk-16)
-  lateral_tilt_std_deg: 0.0              # not in paper: sideways gravity tilt in training (flat ground sloped sideways), std in deg; 0 = off (D-walk-18)
-  lateral_tilt_time_s: 0.5               # not in paper: its time constant (the rough track's sideways slope decorrelates in ~0.5 s of walking)
   checkpoint_every: 10                   # generations between resumable checkpoints
   torch_threads: 1
   max_env_steps: 0                       # not in paper: stop once this many env steps are collected (0 = off; the ablation's equal budget)
   walk_probe_every: 10                   # not in paper: walk-check's flat criterion on each 10th generation's best member → time-to-walk
   walk_restarts: 1                       # not in paper: a run whose walk probe never passed is trained once more, afresh with seed + 1000 (D-walk-23); 0 = off
-  assist_damping_init: 0.0               # not in paper: torso-to-world damping at generation 0, annealed to 0 (assist curriculum, DEVIATIONS D-walk)
-  assist_anneal_fraction: 0.7            # not in paper: fraction of the generations over which the assist decays to 0
-  assist_hold_fraction: 0.0              # not in paper: fraction of the generations at full assist before the decay starts
-  assist_dofs: z_rotations               # z_rotations (MATLAB's assist) | rotations (balance only); not in paper
-  assist_schedule: linear                # linear | exponential (init → assist_damping_final, then 0); not in paper
-  assist_damping_final: 1.0              # not in paper: exponential schedule's last value before the assist is switched off
   arm_reward_warmup_generations: 200     # not in paper: Table 2's w_a1, w_a2 × 0 for generations 0–199 (legs first), D-walk-12; no effect in fixed mode
   arm_reward_ramp_generations: 50        # not in paper: then × 1/51 … 50/51, and the paper's weights (× 1) from generation 250 on (D-walk-12)
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.75}  # not in paper: shoulder set-points led in the mode's arm-leg phase through the warm-up (0 = off), D-walk-22
   arm_phase_guide_fade_generations: 100  # not in paper: the guide then fades to 0 over generations 200–299; guided generations are never returned
-  arm_hold_warmup: false                 # not in paper: true holds the shoulders at the start pose (a = 0) through the warm-up (D-walk-17: the legs then learn less); no effect in fixed mode
   device: cpu                            # cpu | cuda | auto (cuda if available); not in paper: the paper trained on an RTX 5090
 
 select:                                  # the returned policy (§4: "highest-performing policy at the end of training"); not a training section
-  method: walk                           # training_return (hall of fame + final θ_c, best mean 10 s return) | survival (D-walk-13) | walk (D-walk-20)
+  method: walk                           # training_return (hall of fame + final θ_c, best mean 10 s return, D-walk-13) | walk (D-walk-20)
   probe_candidates: 8                    # not in paper: walk-probed members kept as extra candidates (best probe distance)
   episodes: 16                           # not in paper: 20 s flat rollouts per candidate, reset-noise draws shared by the candidates (8 until D-walk-20)
   horizon_s: 20.0                        # not in paper: = evaluate.horizon_s; walk: most episodes meeting walk-check's flat criterion wins

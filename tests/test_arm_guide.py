@@ -43,10 +43,6 @@ def test_guided_shoulder_actions_by_hand(mode, sign):
     env.guide_arms(100.0)
     env.step(a)
     assert env.applied_actions[0, rs] == sign * 1.0 and env.applied_actions[0, ls] == -sign * 1.0
-    env.hold_actions([rs, ls])  # a held shoulder stays held (train.arm_hold_warmup wins over the guide)
-    env.step(a)
-    assert env.applied_actions[0, rs] == 0.0 and env.applied_actions[0, ls] == 0.0
-    env.hold_actions([])
     env.guide_arms(0.0)
     env.step(a)
     assert np.array_equal(env.applied_actions, a)

@@ -97,25 +97,9 @@ def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outp
     assert re.fullmatch(
         r"armswing train --config results/config/[0-9a-f]{12}\.yaml --mode normal --seed 3"
         r" --out results/train/normal/seed3 --checkpoint-dir results/checkpoints/normal/seed3/[0-9a-f]{12}"
-        r" --resume-from results/checkpoints/normal/seed3/[0-9a-f]{12}"  # the default's late episodes, D-walk-21
         r" > logs/train/normal/seed3\.log 2>&1",
         command,
     ), command
-
-
-def test_a_late_episode_run_resumes_from_the_folder_of_the_run_without_them(tmp_path):
-    def train_command(*args):
-        # the target first: --configfile takes every argument after it
-        proc = snakemake("--dry-run", "--printshellcmds", "results/train/fixed/seed1/policy.pt", *args,
-                         workdir=tmp_path)
-        (line,) = [x for x in (proc.stdout + proc.stderr).splitlines() if "armswing train" in x]
-        return line
-
-    plain = tmp_path / "plain.yaml"
-    plain.write_text("train:\n  late_episode_steps: 0\n  late_episode_from_generation: 0\n")
-    plain_dir = re.search(r"--checkpoint-dir (\S+) >", train_command("--configfile", str(plain))).group(1)
-    own, parent = re.search(r"--checkpoint-dir (\S+) --resume-from (\S+) >", train_command()).groups()
-    assert parent == plain_dir and own != plain_dir  # its own folder; the parent's is the plain run's
 
 
 def test_resolved_config_holds_the_merged_config(tmp_path):

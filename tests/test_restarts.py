@@ -29,7 +29,7 @@ def config(restarts, generations=4, **train):
                   "late_episode_steps": 0, "late_episode_from_generation": 0, "walk_probe_every": 2,
                   "walk_restarts": restarts, **train},
         # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
-        "select": {"method": "survival"},
+        "select": {"method": "training_return"},
     })
 
 
@@ -37,7 +37,7 @@ def probe_passing_for(seeds, generations=(3,)):
     """A stand-in for Trainer.walk_probe (a MuJoCo rollout the stub actor cannot drive): it passes for
     a trainer whose seed is in ``seeds`` at the given generations, and fails everywhere else."""
 
-    def walk_probe(self, params, obs_mean, obs_var, arms_held=False):
+    def walk_probe(self, params, obs_mean, obs_var):
         g = self.next_generation
         walks = self.seed in seeds and g in generations
         return {"probe_vy_mps": 1.5 if walks else 0.1, "probe_distance_m": 30.0 if walks else 1.0,
@@ -95,9 +95,8 @@ def test_attempt_zero_is_the_run_without_restarts(tmp_path, monkeypatch):
     cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
     pd.testing.assert_frame_equal(with_restarts[cols], without[cols])
     assert len(prov["attempts"]) == 1 and "attempts" not in prov0
-    # the key neither changes the checkpoint's key nor, at 0, the run's settings
+    # the key does not change the checkpoint's key (only which attempts are trained)
     assert checkpoint_settings(config(2), "normal") == checkpoint_settings(config(0), "normal")
-    assert "walk_restarts" not in training_settings(config(0), "normal")["train"]
     assert training_settings(config(2), "normal")["train"]["walk_restarts"] == 2
 
 

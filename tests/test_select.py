@@ -15,7 +15,7 @@ def test_select_best_by_hand():
     returns = [5.0, 9.0, 7.0, 8.0]
     # training_return: the highest mean return, whatever survived
     assert select_best(returns) == 1
-    # survival: candidates 2 and 3 survived 3 of 4 episodes, candidate 1 only 1 of 4; 3 has the higher return
+    # with survived fractions: candidates 2 and 3 survived 3 of 4 episodes, candidate 1 only 1 of 4; 3 has the higher return
     assert select_best(returns, [0.5, 0.25, 0.75, 0.75]) == 3
     # a full tie goes to the first candidate
     assert select_best([1.0, 1.0], [1.0, 1.0]) == 0
@@ -49,7 +49,7 @@ def test_probe_archive_keeps_the_best_probes_only(monkeypatch):
     config["train"].update(walk_probe_every=1, arm_reward_warmup_generations=0, arm_reward_ramp_generations=0)
     trainer = Trainer(config, "normal", 0, stub_factory)
     distances = iter([3.0, 7.0, 5.0])
-    monkeypatch.setattr(Trainer, "walk_probe", lambda self, p, m, v, arms_held=False: {
+    monkeypatch.setattr(Trainer, "walk_probe", lambda self, p, m, v: {
         "probe_vy_mps": 1.0, "probe_distance_m": next(distances), "probe_walks": 0.0})
     trainer.warm_start()
     for _ in range(3):
@@ -60,22 +60,6 @@ def test_probe_archive_keeps_the_best_probes_only(monkeypatch):
     other.load_state_dict(trainer.state_dict())
     assert [c["generation"] for c in other.probe_archive] == [1, 2]
     np.testing.assert_array_equal(other.probe_archive[0]["params"], trainer.probe_archive[0]["params"])
-
-
-def test_survival_rolls_every_candidate_out_for_the_select_horizon(tmp_path):
-    config = tiny({"method": "survival", "episodes": 3, "horizon_s": 1.0})
-    run_training(config, "normal", 0, tmp_path / "out", tmp_path / "ck", progress=False, env_factory=stub_factory)
-    info = json.loads((tmp_path / "out" / "provenance.json").read_text())["returned_policy"]
-    assert info["method"] == "survival"
-    assert info["reevaluation_episodes"] == 3
-    assert info["reevaluation_steps"] == 40  # 1 s / 0.025 s control step
-    sources = [c["source"] for c in info["candidates"]]
-    assert sources[-1] == "final_centre" and set(sources) <= {"hall_of_fame", "probe_archive", "final_centre"}
-    survived = [c["survived_fraction"] for c in info["candidates"]]
-    best = [c for c in info["candidates"] if c["survived_fraction"] == max(survived)]
-    assert info["reevaluation_return_mean"] == max(c["return_mean"] for c in best)
-    for c in info["candidates"]:  # fractions of 3 episodes
-        assert round(c["survived_fraction"] * 3, 6) in (0, 1, 2, 3)
 
 
 def test_training_return_uses_the_training_horizon(tmp_path):
@@ -89,31 +73,19 @@ def test_training_return_uses_the_training_horizon(tmp_path):
 def test_a_changed_choice_reuses_the_finished_checkpoint(tmp_path):
     first = tiny({"method": "training_return"})
     second = copy.deepcopy(first)
-    second["select"]["method"] = "survival"
+    second["select"]["episodes"] = 3
     assert checkpoint_settings(first, "normal") == checkpoint_settings(second, "normal")
     a = run_training(first, "normal", 0, tmp_path / "a", tmp_path / "ck", progress=False, env_factory=stub_factory)
     b = run_training(validate_config(second), "normal", 0, tmp_path / "b", tmp_path / "ck", progress=False,
                      env_factory=stub_factory)
     assert a["pop_return_mean"].tolist() == b["pop_return_mean"].tolist()  # resumed, not retrained
     info = json.loads((tmp_path / "b" / "provenance.json").read_text())["returned_policy"]
-    assert info["method"] == "survival"
+    assert info["method"] == "training_return"
 
 
 def test_bad_method_names_the_field_and_the_choices():
-    with pytest.raises(ConfigError, match=r"select\.method.*training_return.*survival.*walk"):
+    with pytest.raises(ConfigError, match=r"select\.method.*training_return.*walk"):
         validate_config({"select": {"method": "best"}})
-
-
-def test_a_key_added_later_keys_the_checkpoint_only_away_from_its_older_value():
-    from armswing.config import KEYS_ADDED_LATER
-
-    assert KEYS_ADDED_LATER["env"]["flat_ground"] == "plane"
-    new = validate_config({})
-    old = copy.deepcopy(new)
-    del old["env"]["flat_ground"]  # a checkpoint written before env.flat_ground existed
-    assert checkpoint_settings(new, "normal") == checkpoint_settings(old, "normal")
-    new["env"]["flat_ground"] = "heightfield"
-    assert checkpoint_settings(new, "normal") != checkpoint_settings(old, "normal")
 
 
 def test_select_best_with_walked_by_hand():

@@ -29,7 +29,7 @@ def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides
         "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1,
                   "late_episode_steps": 0, "late_episode_from_generation": 0, "walk_restarts": 0},
         # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
-        "select": {"method": "survival"},
+        "select": {"method": "training_return"},
     })
 
 
@@ -66,8 +66,8 @@ def test_two_generations_each_algorithm_and_network(tmp_path, algorithm, network
     assert prov["config"]["agent"]["algorithm"] == algorithm
 
 
-def test_sigma_follows_schedule_and_cem_rl_scheme_runs(tmp_path):
-    curve = train(tmp_path, "cem", tiny_config(generations=3, update_scheme="cem_rl"))
+def test_sigma_follows_schedule(tmp_path):
+    curve = train(tmp_path, "sigma", tiny_config(generations=3))
     assert np.allclose(curve["sigma"], [0.25, np.sqrt(0.25 * 0.02), 0.02])
     assert curve["critic_loss"].notna().all()
 
@@ -148,9 +148,6 @@ def test_checkpoint_settings_drop_generations_only_when_nothing_depends_on_them(
     assert checkpoint_settings(paper)["train"]["generations"] == 2
     assert all("device" not in checkpoint_settings(c)["train"] for c in (free, paper))
     assert set(checkpoint_settings(free)) == {"env", "agent", "es", "train"}
-    assisted = copy.deepcopy(free)
-    assisted["train"]["assist_damping_init"] = 5.0
-    assert not horizon_free(assisted)
 
 
 def test_resume_ignores_sections_that_do_not_change_training(tmp_path):
@@ -322,13 +319,6 @@ def test_antithetic_population_update_trains(tmp_path, algorithm):
     curves_equal(curve, again)  # seeded: the same curve twice
 
 
-def test_antithetic_rejects_cem_rl():
-    from armswing.agent.trainer import Trainer
-
-    with pytest.raises(ValueError, match="population_update: antithetic needs es.update_scheme: matlab or injection"):
-        Trainer(tiny_config(population_update="antithetic", update_scheme="cem_rl"), "normal", 0, stub_factory)
-
-
 def _one_generation_with_fitness(monkeypatch, member0_fitness):
     """An injection trainer's first generation, with member 0's fitness forced to ``member0_fitness``;
     returns (trainer, the generation's params, its mirrored noise, the centre it started from)."""
@@ -399,18 +389,6 @@ def test_the_default_es_settings_train_and_log_injections(tmp_path):
     assert train(tmp_path, "matlab", tiny_config())["sac_injected"].isna().all()  # no gate, no column values
 
 
-def test_the_training_env_gets_the_lateral_tilt_in_radians():
-    import math
-
-    from armswing.agent.trainer import make_batch_walker
-    from armswing.config import validate_config
-
-    config = validate_config({"train": {"lateral_tilt_std_deg": 2.0, "lateral_tilt_time_s": 0.4}})
-    env = make_batch_walker(config, "fixed")(2, 0)
-    assert env.lateral_tilt_std_rad == pytest.approx(math.radians(2.0)) and env.lateral_tilt_time_s == 0.4
-    assert make_batch_walker(validate_config({}), "fixed")(1, 0).lateral_tilt_std_rad == 0.0  # off by default
-
-
 def late_config(generations, steps=30, start=2):
     config = horizon_free_config(generations)
     config["train"].update(late_episode_steps=steps, late_episode_from_generation=start)
@@ -432,29 +410,12 @@ def test_late_episode_cap_switches_at_its_generation(tmp_path):
     assert [off.episode_cap(g) for g in range(4)] == [20] * 4  # 0 = off
 
 
-def test_a_late_episode_run_continues_the_run_without_them_bit_for_bit(tmp_path):
-    """Generations 0-1 are the same with and without 30-step episodes from generation 2, so the late
-    run may start from the shorter run's checkpoint, and then equals a late run from scratch."""
-    from armswing.agent.checkpoint import load_checkpoint
-
-    train(tmp_path, "short", horizon_free_config(2))
-    continued = train(tmp_path, "late", late_config(4), resume_from=tmp_path / "ck_short")
-    scratch = train(tmp_path, "scratch", late_config(4))
-    curves_equal(scratch, continued)
-    assert load_checkpoint(tmp_path / "ck_short")["next_generation"] == 2  # the parent is read, never written
-    assert load_checkpoint(tmp_path / "ck_late")["next_generation"] == 4
-    # a second call finds its own checkpoint and ignores resume_from
-    again = train(tmp_path, "late", late_config(4), resume_from=tmp_path / "nowhere")
-    curves_equal(scratch, again)
 
 
-def test_a_late_episode_run_refuses_a_parent_past_its_switch(tmp_path):
-    train(tmp_path, "short", horizon_free_config(3))
-    with pytest.raises(ValueError, match=r"has run 3 generations, past train.late_episode_from_generation \(2\)"):
-        train(tmp_path, "late", late_config(4), resume_from=tmp_path / "ck_short")
-    train(tmp_path, "short2", horizon_free_config(2))
-    with pytest.raises(ValueError, match="only a run with train.late_episode_steps > 0"):
-        train(tmp_path, "plain", horizon_free_config(4), resume_from=tmp_path / "ck_short2")
-    with pytest.raises(ValueError, match="different config"):  # another setting differs too
-        train(tmp_path, "other", late_config(4, steps=30) | {"agent": {**late_config(4)["agent"], "gamma": 0.9}},
-              resume_from=tmp_path / "ck_short2")
+def test_a_late_episode_schedule_that_is_off_adds_no_key():
+    from armswing.config import LATE_EPISODE_KEYS, training_settings
+
+    off = training_settings(horizon_free_config(4), "normal")["train"]
+    assert not set(LATE_EPISODE_KEYS) & set(off)  # 0 = off: the run is keyed as one without the schedule
+    on = training_settings(late_config(4), "normal")["train"]
+    assert (on["late_episode_steps"], on["late_episode_from_generation"]) == (30, 2)

@@ -79,13 +79,11 @@ def load_config(path: str | Path) -> dict[str, Any]:
 def horizon_free(config: dict[str, Any]) -> bool:
     """True when nothing in a training run depends on ``train.generations``.
 
-    σ held constant (``es.sigma_init == es.sigma_final``) and no assist curriculum
-    (``train.assist_damping_init == 0``): generation g then does the same work in a run of G
-    generations as in one of G' > G, so a finished run's checkpoint can be extended by raising
+    σ held constant (``es.sigma_init == es.sigma_final``): generation g then does the same work in a
+    run of G generations as in one of G' > G, so a finished run's checkpoint can be extended by raising
     ``train.generations`` and the result is the run that had G' from the start.
     """
-    return (config["es"]["sigma_init"] == config["es"]["sigma_final"]
-            and config["train"]["assist_damping_init"] <= 0)
+    return config["es"]["sigma_init"] == config["es"]["sigma_final"]
 
 
 #: the config sections that determine a training run's dynamics (its checkpoint must match them)
@@ -93,12 +91,16 @@ TRAINING_SECTIONS = ("env", "agent", "es", "train")
 
 #: ``train`` keys that act only on the arm reward terms, which are exactly 0 in fixed mode: a fixed-arms
 #: run neither depends on them nor is keyed by them (changing them never retrains fixed mode)
-ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations", "arm_hold_warmup",
+ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations",
                               "arm_phase_guide_gain", "arm_phase_guide_fade_generations")
 
 #: ``train`` keys of the arm-phase guide (D-walk-22): ``arm_phase_guide_gain`` maps each swinging mode to its
 #: gain; a run's settings hold its own mode's gain only, and neither key when that gain is 0 (off)
 ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generations")
+
+
+#: ``train`` keys of the late-episode schedule (D-walk-21); off (``late_episode_steps`` 0) = neither key
+LATE_EPISODE_KEYS = ("late_episode_steps", "late_episode_from_generation")
 
 
 def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
@@ -110,22 +112,11 @@ def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
     return float(gain)
 
 
-#: keys added to a training section after checkpoints existed, with the value that reproduces the older
-#: runs: at that value they are left out of the checkpoint's key, so those checkpoints stay valid
-KEYS_ADDED_LATER = {
-    "env": {"flat_ground": "plane", "terrain_contact": "tangent_planes"},
-    "train": {"action_noise_std": 0.0, "arm_hold_warmup": False, "lateral_tilt_std_deg": 0.0,
-              "lateral_tilt_time_s": 0.5, "late_episode_steps": 0, "late_episode_from_generation": 0,
-              "walk_restarts": 0},
-}
-
-
 def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
-    (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run. The
-    :data:`KEYS_ADDED_LATER` at their older value are left out too, so adding a key that changes no
-    run retrains nothing."""
+    (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run; with
+    ``train.late_episode_steps`` 0 (off) the :data:`LATE_EPISODE_KEYS` are left out."""
     out = {key: config[key] for key in TRAINING_SECTIONS}
     if mode == "fixed":
         out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
@@ -135,8 +126,8 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
         if gain:
             out["train"]["arm_phase_guide_gain"] = gain
             out["train"]["arm_phase_guide_fade_generations"] = config["train"]["arm_phase_guide_fade_generations"]
-    for section, added in KEYS_ADDED_LATER.items():
-        out[section] = {k: v for k, v in out[section].items() if not (k in added and v == added[k])}
+    if not config["train"].get("late_episode_steps"):  # the late-episode schedule off: neither key
+        out["train"] = {k: v for k, v in out["train"].items() if k not in LATE_EPISODE_KEYS}
     return out
 
 
@@ -145,7 +136,7 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
 
     :func:`training_settings` of ``config`` for ``mode``, minus ``train.device`` (a checkpoint
     resumes on another device) and, when :func:`horizon_free`, minus ``train.generations`` (raising
-    it extends the run) (the :data:`KEYS_ADDED_LATER` at their older value are already left out). Other sections
+    it extends the run). Other sections
     (stats, walk_check, ...) do not change what a generation does, so editing them never invalidates
     a checkpoint; the walk probe's readings are taken with the ``walk_check`` criteria in force at
     the time.
@@ -156,23 +147,15 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
     return out
 
 
-#: ``train`` keys of the late-episode schedule: they act only from ``late_episode_from_generation`` on
-LATE_EPISODE_KEYS = ("late_episode_steps", "late_episode_from_generation")
-
-
-def without_late_episodes(config: dict[str, Any]) -> dict[str, Any]:
-    """``config`` with the late-episode schedule off: the run whose generations before
-    ``train.late_episode_from_generation`` are this run's (its checkpoint is a valid start, D-walk-21)."""
-    train = {**config["train"], **{k: KEYS_ADDED_LATER["train"][k] for k in LATE_EPISODE_KEYS}}
-    return {**config, "train": train}
-
-
 def with_run_overrides(config: dict[str, Any], *, algorithm: str | None = None, max_env_steps: int | None = None,
                        generations: int | None = None, late_episodes: bool = True) -> dict[str, Any]:
     """A copy of ``config`` with ``armswing train``'s overrides applied (the ablation runs' settings):
     ``agent.algorithm``, ``train.max_env_steps``, ``train.generations``; ``None`` keeps the config's.
-    ``late_episodes=False`` switches the late-episode schedule off (:func:`without_late_episodes`)."""
-    out = copy.deepcopy(config if late_episodes else without_late_episodes(config))
+    ``late_episodes=False`` switches the late-episode schedule off (``train.late_episode_steps`` and
+    ``train.late_episode_from_generation`` 0: the ablation's runs all train at the base episode cap)."""
+    out = copy.deepcopy(config)
+    if not late_episodes:
+        out["train"]["late_episode_steps"] = out["train"]["late_episode_from_generation"] = 0
     if algorithm is not None:
         out["agent"]["algorithm"] = algorithm
     if max_env_steps is not None:

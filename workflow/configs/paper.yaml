@@ -75,7 +75,7 @@ es:
   elite_weighting: log_rank              # log_rank | uniform: "weighted mixing" (§4), CEM-RL weights
   evaluations_per_individual: 1          # §4
   train_epochs: 50                       # §4: 50 SAC updates per generation
-  update_scheme: matlab                  # matlab | cem_rl (paper's literal reading, DEVIATIONS)
+  update_scheme: matlab                  # matlab | injection (D-agent-9)
   population_update: weighted_mixing     # paper: §4 "weighted mixing" (config.yaml: antithetic, D-walk-9)
   step_size: 0.5                         # antithetic only (unused here)
   top_directions: 0                      # antithetic only (unused here)
@@ -91,7 +91,6 @@ train:
   arm_reward_ramp_generations: 0         # paper: no curriculum
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
-  arm_hold_warmup: false                 # paper: the shoulders act from the first generation (no curriculum)
   walk_restarts: 0                       # paper: each of the five seeds is trained once
   device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu
 

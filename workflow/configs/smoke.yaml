@@ -35,7 +35,7 @@ train:
   walk_restarts: 1                       # exercises the restart: 3 generations hold no walk probe, so every run trains a second attempt
 
 select:
-  episodes: 2                            # survival choice over 2 rollouts of 1 s per candidate
+  episodes: 2                            # walk choice over 2 rollouts of 1 s per candidate
   horizon_s: 1.0
 
 evaluate:

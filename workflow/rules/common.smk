@@ -25,7 +25,6 @@ from armswing.config import (
     checkpoint_settings,
     training_settings,
     with_run_overrides,
-    without_late_episodes,
 )
 from snakemake.utils import min_version, validate
 
@@ -165,17 +164,6 @@ def checkpoint_digest(*keys, mode=None, chosen=None):
 def train_checkpoint_dir(wildcards):
     digest = checkpoint_digest(*TRAINING_SECTIONS, mode=wildcards.mode)
     return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
-
-
-def train_checkpoint_args(wildcards):
-    """The train rule's checkpoint folder; with train.late_episode_steps followed by `--resume-from`
-    the folder of the same run without the late-episode schedule (D-walk-21), which the run
-    continues when its own folder is empty."""
-    own = train_checkpoint_dir(wildcards)
-    if not config["train"]["late_episode_steps"]:
-        return own
-    digest = checkpoint_digest(mode=wildcards.mode, chosen=without_late_episodes(sections(*TRAINING_SECTIONS)))
-    return f"{own} --resume-from {CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
 
 
 def parent_dir(path, levels=1):

@@ -14,9 +14,7 @@ rule train:
     params:
         config_file=resolved_config,
         out_dir=lambda wildcards, output: parent_dir(output.policy),
-        # the checkpoint folder, and with train.late_episode_steps also `--resume-from` its parent run's
-        # (one param, so that runs without the late-episode schedule keep their rerun trigger)
-        checkpoint_dir=train_checkpoint_args,
+        checkpoint_dir=train_checkpoint_dir,
         sections=lambda wildcards: train_sections(wildcards.mode),
         # the returned policy's choice: a change re-runs only that step (the checkpoint is reused)
         selection=selection_settings(),

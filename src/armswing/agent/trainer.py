@@ -11,9 +11,6 @@ One generation (``agent.algorithm: es_sac``, ``es.update_scheme: matlab``, the d
    gradient steps (Table 4's "2 epochs per update"), so 50 × 2 = 100 gradient steps per generation.
    They refine θ_c after the ES step (§3.2: "refine the actor parameters after the ES step").
 
-``es.update_scheme: cem_rl`` (the paper's literal "SAC updates each individual performs"): all N
-members are sampled around θ_c, the first ⌊N/2⌋ each receive the SAC phase (with a fresh actor
-optimizer, critics trained along) before evaluation, then the elites' mix becomes θ_c.
 ``agent.algorithm: sac``: N stochastic copies of the SAC actor per generation (same episodes and
 env steps as the population), SAC phase, no ES step. ``es``: member 0 = θ_c deterministic, no
 gradient updates (the critics stay untrained; q0, α and losses are NaN).
@@ -36,10 +33,7 @@ with the best single-episode fitness ever seen under the paper's reward (with th
 statistics), and a probe archive the ``select.probe_candidates`` walk-probed members with the longest
 probe distance. ``select.method: training_return`` re-evaluates the hall of fame and the final θ_c
 deterministically, ⌊N/4⌋ episodes of the training horizon each, and saves the best mean return as
-policy.pt. ``survival`` rolls every candidate (hall of fame, probe archive, final θ_c) out
-``select.episodes`` times for ``select.horizon_s`` on flat ground from fresh reset-noise draws; the
-most episodes that reach the horizon wins, the mean return breaks ties. ``walk`` rolls the same
-candidates out as walk-check does, from ``select.episodes`` reset-noise draws shared by every candidate:
+policy.pt. ``walk`` rolls every candidate (hall of fame, probe archive, final θ_c) out as walk-check does, from ``select.episodes`` reset-noise draws shared by every candidate:
 the most episodes that meet walk-check's flat criterion (no fall, speed, |X|, alternation, the arm
 phase the mode asks for) wins, then the most survived, then the longest mean distance (D-walk-20).
 """
@@ -50,7 +44,6 @@ import argparse
 import copy
 import json
 import logging
-import math
 import platform
 import sys
 import time
@@ -71,20 +64,18 @@ from armswing.agent.networks import (
     PopulationActor,
     TwinCritic,
     get_flat_params,
-    param_slices,
     set_flat_params,
 )
 from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
-from armswing.config import arm_phase_guide_gain, checkpoint_settings, without_late_episodes
+from armswing.config import arm_phase_guide_gain, checkpoint_settings
 from armswing.io import atomic_write
 from armswing.provenance import git_state
 
 MODES = ("normal", "anti_normal", "fixed")
 ALGORITHMS = ("es_sac", "sac", "es")
-UPDATE_SCHEMES = ("matlab", "cem_rl", "injection")
-ASSIST_SCHEDULES = ("linear", "exponential")
+UPDATE_SCHEMES = ("matlab", "injection")
 HALL_OF_FAME_SIZE = 3
 #: select.method walk draws its reset seeds at or above this: walk-check resets with the policy seed
 #: (0–4 in the default config), the evaluation and the walk probe with 0
@@ -92,7 +83,7 @@ WALK_SELECT_MIN_RESET_SEED = 1000
 CURVE_COLUMNS = (
     "generation", "env_steps", "wall_s", "pop_return_mean", "pop_return_max", "elite_return_mean",
     "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
-    "assist_damping", "probe_vy_mps", "probe_distance_m", "probe_walks", "sac_injected",
+    "probe_vy_mps", "probe_distance_m", "probe_walks", "sac_injected",
 )
 STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch")
 
@@ -109,10 +100,7 @@ def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_se
     def factory(n: int, seed: int):
         return BatchWalker(
             n, arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
-            max_episode_steps=config["train"]["max_episode_steps"], seed=seed,
-            action_noise_std=config["train"].get("action_noise_std", 0.0),
-            lateral_tilt_std_rad=math.radians(config["train"].get("lateral_tilt_std_deg", 0.0)),
-            lateral_tilt_time_s=config["train"].get("lateral_tilt_time_s", 0.5), analysis=False,
+            max_episode_steps=config["train"]["max_episode_steps"], seed=seed, analysis=False,
             **config["env"],
         )
 
@@ -198,7 +186,7 @@ def rollout(
             actions = torch.tanh(mean).cpu().numpy()
         next_obs, reward, terminated, truncated, _ = env.step(actions)
         bufs["obs"][t] = obs
-        bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with actuation noise: what acted
+        bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with the arm-phase guide: what acted
         bufs["rewards"][t] = reward
         bufs["next_obs"][t] = next_obs
         bufs["terminated"][t] = terminated
@@ -213,23 +201,6 @@ def rollout(
 
 
 # ------------------------------------------------------------------------------------ trainer
-
-
-class HeldArmsPolicy:
-    """A policy whose action ``dims`` are replaced by 0, as ``BatchWalker.hold_actions`` does in
-    training: the walk probe of a generation whose shoulders are held (train.arm_hold_warmup)."""
-
-    def __init__(self, policy: Policy, dims: list[int]) -> None:
-        self.policy, self.dims = policy, list(dims)
-        self.arm_mode, self.obs_dim, self.act_dim = policy.arm_mode, policy.obs_dim, policy.act_dim
-
-    def reset(self) -> None:
-        self.policy.reset()
-
-    def act(self, obs: np.ndarray) -> np.ndarray:
-        a = np.array(self.policy.act(obs), dtype=np.float64)
-        a[..., self.dims] = 0.0
-        return a
 
 
 def probe_archive_rank(candidate: dict) -> tuple:
@@ -285,35 +256,6 @@ def arm_guide_factor_at(generation: int, warmup: int, fade: int) -> float:
     return 1.0 - arm_reward_scale_at(generation, warmup, fade)
 
 
-def assist_damping_at(generation: int, generations: int, init: float, anneal_fraction: float,
-                      schedule: str = "linear", final: float = 1.0, hold_fraction: float = 0.0) -> float:
-    """Assist curriculum: ``init`` until ``hold_fraction·generations``, then decaying to 0 at
-    ``anneal_fraction·generations``.
-
-    ``linear`` decays in a straight line to 0. ``exponential`` decays geometrically from ``init`` to
-    ``final`` over the same span (so every decade of damping gets the same number of generations),
-    then drops to 0. The torso-to-world damping (MATLAB's balance assist) lets early policies stay
-    upright long enough to discover stepping; it is gone for the last ``1 − anneal_fraction`` of
-    training and never used in evaluation (paper/DEVIATIONS.md, D-walk-1).
-    """
-    if schedule not in ASSIST_SCHEDULES:
-        raise ValueError(f"train.assist_schedule must be one of {ASSIST_SCHEDULES}, got {schedule!r}")
-    if not 0.0 <= hold_fraction < anneal_fraction:
-        raise ValueError(f"train.assist_hold_fraction must be in [0, train.assist_anneal_fraction), "
-                         f"got {hold_fraction!r}")
-    if init <= 0:
-        return 0.0
-    start, end = hold_fraction * generations, anneal_fraction * generations
-    if end <= 0 or generation >= end:
-        return 0.0
-    if generation <= start:
-        return float(init)
-    progress = (generation - start) / (end - start)
-    if schedule == "linear":
-        return float(init * (1.0 - progress))
-    return float(init * (min(final, init) / init) ** progress)
-
-
 class Trainer:
     """State of one training run (mode × seed); ``run_generation`` advances it by one generation."""
 
@@ -328,9 +270,6 @@ class Trainer:
         if es_cfg["population_update"] not in es.POPULATION_UPDATES:
             raise ValueError(f"es.population_update must be one of {es.POPULATION_UPDATES}, "
                              f"got {es_cfg['population_update']!r}")
-        if es_cfg["population_update"] == "antithetic" and es_cfg["update_scheme"] == "cem_rl":
-            raise ValueError("es.population_update: antithetic needs es.update_scheme: matlab or injection (cem_rl's "
-                             "gradient steps on half the members would break the mirrored pairs)")
         self.config, self.mode, self.seed = config, mode, int(seed)
         self.agent_cfg, self.es_cfg, self.train_cfg = agent, es_cfg, train
         self.algorithm = agent["algorithm"]
@@ -368,13 +307,8 @@ class Trainer:
         with torch.no_grad():
             self.actor.mean_head.weight.mul_(agent["actor_output_init_scale"])
             self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
-        # Arm hold (train.arm_hold_warmup, D-walk-17): the flat indices of the mean head's shoulder rows,
-        # whose noise scale is 0 while the arms are held (neither the ES noise nor the ES step moves them)
+        # the shoulders' action dims (none in fixed mode): the arm-phase guide acts on them
         self.arm_dims = [j for j, name in enumerate(getattr(self.env, "joint_names", [])) if name.endswith("shoulder")]
-        layout = np.arange(self.scale.size)
-        self.arm_rows = np.concatenate([layout[sl].reshape(tuple(shape))[self.arm_dims].ravel()
-                                        for sl, shape in (param_slices(self.actor)[name]
-                                                          for name in ("mean_head.weight", "mean_head.bias"))])
         # θ_c under injection (``es_centre``); the other schemes read θ_c from the SAC actor
         self.centre = get_flat_params(self.actor).numpy().copy()
         self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
@@ -400,7 +334,7 @@ class Trainer:
         self.wall_s = 0.0
         self.curve: list[dict] = []
         self.hall_of_fame: list[dict] = []
-        self.probe_archive: list[dict] = []  # walk-probed members: extra candidates for select.method survival
+        self.probe_archive: list[dict] = []  # walk-probed members: extra candidates for select.method walk
         self.warm_started = False
         self.time_to_walk: dict | None = None  # first generation whose walk probe met the flat criterion
 
@@ -428,9 +362,8 @@ class Trainer:
 
     def warm_start(self) -> None:
         """``agent.warm_start_steps`` uniform random-action steps into the replay (Table 4), rewarded
-        and held as the first generation is (the arm-reward curriculum's generation-0 weights)."""
+        as the first generation is (the arm-reward curriculum's generation-0 weights)."""
         self._apply_arm_reward_scale(self.next_generation)
-        self._apply_arm_hold(self.next_generation)
         collected = 0
         while collected < self.agent_cfg["warm_start_steps"]:
             roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.max_steps, self.act_dim, None,
@@ -470,23 +403,6 @@ class Trainer:
         return roll, roll.returns.reshape(-1, rep).mean(1)
 
     # ------------------------------------------------------------------ one generation
-    def assist(self, generation: int) -> float:
-        t = self.train_cfg
-        return assist_damping_at(generation, self.generations, t["assist_damping_init"], t["assist_anneal_fraction"],
-                                 t["assist_schedule"], t["assist_damping_final"], t["assist_hold_fraction"])
-
-    def _apply_assist(self, generation: int) -> float:
-        """Set this generation's torso-to-world damping on the population's model (base + assist)."""
-        assist = self.assist(generation)
-        model = getattr(self.env, "model", None)
-        if model is not None and self.train_cfg["assist_damping_init"] > 0:
-            from armswing.sim.model import set_torso_world_damping
-
-            base = self.config["env"]["torso_world_damping"]
-            damp_z = self.train_cfg["assist_dofs"] == "z_rotations"
-            set_torso_world_damping(model, base + assist, base + assist if damp_z else base)
-        return assist
-
     def arm_reward_scale(self, generation: int) -> float:
         """This generation's factor on the arm reward weights (always 1 in fixed mode: no arm terms)."""
         if self.mode == "fixed":
@@ -521,21 +437,6 @@ class Trainer:
             guide(gain)
         return gain
 
-    def arms_held(self, generation: int) -> bool:
-        """True while ``train.arm_hold_warmup`` holds the shoulders: the arm-reward warm-up
-        generations (w_a1, w_a2 × 0) of normal and anti-normal runs."""
-        t = self.train_cfg
-        return bool(t.get("arm_hold_warmup", False)) and bool(self.arm_dims) \
-            and generation < t["arm_reward_warmup_generations"]
-
-    def _apply_arm_hold(self, generation: int) -> bool:
-        """Hold (a = 0: the start pose under set-points) or release the population env's shoulders."""
-        held = self.arms_held(generation)
-        hold = getattr(self.env, "hold_actions", None)
-        if hold is not None:
-            hold(self.arm_dims if held else [])
-        return held
-
     def candidate_policy(self, params: np.ndarray, obs_mean, obs_var) -> Policy:
         """A deterministic Policy of one parameter vector and its observation statistics (the walk
         probe's, select.method walk's); the global torch stream does not move."""
@@ -544,15 +445,13 @@ class Trainer:
         set_flat_params(actor, torch.from_numpy(params))
         return Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode})
 
-    def walk_probe(self, params: np.ndarray, obs_mean, obs_var, arms_held: bool = False) -> dict:
-        """Issue 4's flat criterion on one parameter vector: a deterministic, unassisted rollout of
+    def walk_probe(self, params: np.ndarray, obs_mean, obs_var) -> dict:
+        """Issue 4's flat criterion on one parameter vector: a deterministic rollout of
         ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does)."""
         from armswing.analysis.walk_check import flat_passes, rollout_policy
 
         crit = self.config["walk_check"]
         policy = self.candidate_policy(params, obs_mean, obs_var)
-        if arms_held:
-            policy = HeldArmsPolicy(policy, self.arm_dims)
         r, _ = rollout_policy(policy, self.mode, 0, "flat", 0,
                               self.config["env"], crit["flat_horizon_s"],
                               contact_debounce_s=self.config["metrics"]["contact_debounce_s"])
@@ -586,17 +485,11 @@ class Trainer:
         g = self.next_generation
         t0 = time.perf_counter()
         self._apply_episode_cap(g)
-        assist = self._apply_assist(g)
         arm_scale = self._apply_arm_reward_scale(g)
-        held = self._apply_arm_hold(g)
         guided = self._apply_arm_guide(g)
         noise_scale = self.scale
-        if held:
-            noise_scale = self.scale.copy()
-            noise_scale[self.arm_rows] = 0.0
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
-        scheme = self.es_cfg["update_scheme"]
         centre = self.es_centre()
         sigma = self.sigma(g) if self.algorithm != "sac" else float("nan")
         stochastic = np.zeros(n, bool)
@@ -617,13 +510,6 @@ class Trainer:
                 stochastic[0] = True
                 if self.injection:  # member 0: the SAC actor, refined from the last θ_c
                     params[0] = get_flat_params(self.actor).numpy()
-                if scheme == "cem_rl":
-                    params[0] = es.sample_population(centre, sigma, noise_scale, 1, self.es_rng)[0]
-                    for i in range(n // 2):  # the gradient half: SAC updates before evaluation
-                        set_flat_params(self.actor, torch.from_numpy(params[i]))
-                        self.learner.actor_opt = self.learner.new_actor_optimizer()
-                        updates += self.sac_phase(obs_mean, obs_var)
-                        params[i] = get_flat_params(self.actor).numpy()
 
         roll, fitness = self.evaluate(params, stochastic, obs_mean, obs_var)
         self._store(roll)
@@ -642,10 +528,10 @@ class Trainer:
             set_flat_params(self.actor, torch.from_numpy(new_centre))  # the SAC actor restarts from θ_c
             if self.injection:
                 self.centre = np.asarray(new_centre, np.float32).copy()
-        if self.algorithm == "sac" or (self.algorithm == "es_sac" and scheme in ("matlab", "injection")):
+        if self.algorithm in ("sac", "es_sac"):
             updates += self.sac_phase(obs_mean, obs_var)
 
-        if assist == 0.0 and arm_scale == 1.0 and not guided:  # assisted, reshaped or guided: not the paper's task
+        if arm_scale == 1.0 and not guided:  # reshaped or guided: not the paper's task
             self._update_hall_of_fame(params, fitness, g, obs_mean, obs_var)
         sac_return = float("nan")
         if self.algorithm == "sac":
@@ -662,9 +548,9 @@ class Trainer:
 
         probe = {"probe_vy_mps": float("nan"), "probe_distance_m": float("nan"), "probe_walks": float("nan")}
         every = self.train_cfg["walk_probe_every"]
-        if every and (g + 1) % every == 0 and assist == 0.0:  # the generation's best member, unassisted
+        if every and (g + 1) % every == 0:  # the generation's best member
             best = int(np.argmax(fitness))
-            probe = self.walk_probe(params[best], obs_mean, obs_var, arms_held=held)
+            probe = self.walk_probe(params[best], obs_mean, obs_var)
             if arm_scale == 1.0 and not guided:
                 self._update_probe_archive(params[best], fitness[best], g, best, probe, obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0
@@ -679,7 +565,7 @@ class Trainer:
             "elite_return_mean": float(fitness[elite_idx].mean()), "sac_return": sac_return, "q0": q0,
             "alpha": self.learner.alpha if self.learner is not None else float("nan"),
             "critic_loss": mean_of("critic_loss"), "actor_loss": mean_of("actor_loss"), "sigma": sigma,
-            "mean_episode_steps": float(roll.lengths.mean()), "assist_damping": float(assist), **probe,
+            "mean_episode_steps": float(roll.lengths.mean()), **probe,
             "sac_injected": injected,
         }
         self.curve.append(row)
@@ -728,11 +614,7 @@ class Trainer:
         cands = self.returned_policy_candidates(with_probes=sel["method"] != "training_return")
         if sel["method"] == "walk":
             return self._select_by_walk(cands)
-        if sel["method"] == "survival":
-            reps = sel["episodes"]
-            steps = max(1, int(round(sel["horizon_s"] / self.config["env"]["control_dt_s"])))
-        else:
-            reps, steps = max(1, self.n_members // 4), self.max_steps
+        reps, steps = max(1, self.n_members // 4), self.max_steps
         env = self.env_factory(len(cands) * reps, int(self.env_rng.integers(2**31)))
         env.max_episode_steps = steps
         params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
@@ -748,7 +630,7 @@ class Trainer:
                        stat("obs_mean", 0.0) if norm else None, stat("obs_var", 1.0 - OBS_EPS) if norm else None)
         scores = roll.returns.reshape(len(cands), reps).mean(1)
         survived = (roll.lengths >= steps).reshape(len(cands), reps).mean(1)
-        best = select_best(scores, survived if sel["method"] == "survival" else None)
+        best = select_best(scores)
         chosen = cands[best]
         actor = self._new_actor()
         set_flat_params(actor, torch.from_numpy(chosen["params"]))
@@ -823,24 +705,9 @@ class Trainer:
             },
         })
 
-    def load_prefix_state_dict(self, state: dict) -> None:
-        """Start from the checkpoint of the same run without the late-episode schedule (D-walk-21):
-        valid while that checkpoint has not run past ``train.late_episode_from_generation``, since
-        until then the two runs are the same."""
-        t = self.train_cfg
-        if not t["late_episode_steps"]:
-            raise ValueError("--resume-from: only a run with train.late_episode_steps > 0 continues another "
-                             "run's checkpoint")
-        if state["next_generation"] > t["late_episode_from_generation"]:
-            raise ValueError(f"--resume-from: that checkpoint has run {state['next_generation']} generations, past "
-                             f"train.late_episode_from_generation ({t['late_episode_from_generation']}), so its later "
-                             "generations are not this run's; lower train.late_episode_from_generation or retrain")
-        self.load_state_dict(state, settings=without_late_episodes(self.config))
-
-    def load_state_dict(self, state: dict, settings: dict | None = None) -> None:
-        """Resume from ``state``; its config must match ``settings`` (default: this run's config) on
-        :func:`armswing.config.checkpoint_settings`."""
-        for key, mine, theirs in (("config", checkpoint_settings(settings or self.config, self.mode),
+    def load_state_dict(self, state: dict) -> None:
+        """Resume from ``state``; its config must match this run's on :func:`armswing.config.checkpoint_settings`."""
+        for key, mine, theirs in (("config", checkpoint_settings(self.config, self.mode),
                                    checkpoint_settings(state["config"], self.mode)),
                                   ("mode", self.mode, state["mode"]), ("seed", self.seed, state["seed"])):
             if theirs != mine:
@@ -959,7 +826,7 @@ def attempt_rank(attempt: dict) -> tuple:
             -info.get("reevaluation_distance_mean_m", 0.0), attempt["attempt"])
 
 
-def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path, resume_from: Path | None,
+def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
                    env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None) -> Trainer:
     """Run (or resume) one training to ``train.generations``; return the trainer."""
     trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
@@ -967,10 +834,6 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path, res
     if state is not None:
         trainer.load_state_dict(state)
         log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
-    elif resume_from is not None and (parent := load_checkpoint(Path(resume_from))) is not None:
-        trainer.load_prefix_state_dict(parent)
-        log.info(f"continued the checkpoint in {resume_from} (the run without the late-episode schedule) at "
-                 f"generation {trainer.next_generation}; writing to {checkpoint_dir}")
     if not trainer.warm_started:
         trainer.warm_start()
     every, total = config["train"]["checkpoint_every"], trainer.generations
@@ -1002,14 +865,11 @@ def run_training(
     env_factory: EnvFactory | None = None,
     on_generation: Callable[[dict], None] | None = None,
     command: list[str] | None = None,
-    resume_from: Path | None = None,
 ) -> pd.DataFrame:
     """Train one run; write policy.pt, learning_curve.parquet, provenance.json into ``out_dir``.
 
     Resumes from ``checkpoint_dir`` (default ``results/checkpoints/{mode}/seed{seed}``) when it
-    holds a checkpoint of the same config/mode/seed; when it holds none, a run with
-    ``train.late_episode_steps`` starts from the checkpoint in ``resume_from`` (the same run without
-    the late-episode schedule, D-walk-21) if there is one. ``env_factory(n, seed)`` replaces BatchWalker
+    holds a checkpoint of the same config/mode/seed. ``env_factory(n, seed)`` replaces BatchWalker
     (tests); ``on_generation(row)`` is called after each generation (and its checkpoint).
 
     With ``train.walk_restarts`` = R > 0 (D-walk-23): a run none of whose walk probes passed is
@@ -1034,7 +894,7 @@ def run_training(
                 log.info(f"attempt {k} of {restarts} more: no walk probe of attempt {k - 1} met the flat criterion; "
                          f"training afresh with seed {attempt_seed(seed, k)} in {attempt_dir(checkpoint_dir, k)}")
             trainer = _train_attempt(config, mode, attempt_seed(seed, k), attempt_dir(checkpoint_dir, k),
-                                     resume_from if k == 0 else None, env_factory, on_generation)
+                                     env_factory, on_generation)
             actor, info = trainer.select_returned_policy()
             score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
                      f"rollouts, survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
@@ -1096,9 +956,6 @@ def main(argv: list[str] | None = None) -> int:
                         help="override train.max_env_steps (the ablation's equal env-step budget)")
     parser.add_argument("--generations", type=int, default=None,
                         help="override train.generations (the ablation's cap, so that the env-step budget binds)")
-    parser.add_argument("--resume-from", type=Path, default=None,
-                        help="with train.late_episode_steps: the checkpoint folder of the same run without the "
-                             "late-episode schedule, continued when --checkpoint-dir holds no checkpoint (D-walk-21)")
     parser.add_argument("--no-late-episodes", action="store_true",
                         help="switch train.late_episode_steps off (the ablation: every algorithm at the base cap)")
     args = parser.parse_args(argv)
@@ -1113,7 +970,7 @@ def main(argv: list[str] | None = None) -> int:
                                                     late_episodes=not args.no_late_episodes))
     command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
     run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
-                 command=command, resume_from=args.resume_from)
+                 command=command)
     return 0
 
 

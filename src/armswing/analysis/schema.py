@@ -179,7 +179,6 @@ CURVE_COLUMNS: list[tuple[str, str, str, str]] = [
     ("actor_loss", "float64", "-", "actor loss"),
     ("sigma", "float64", "-", "ES standard deviation"),
     ("mean_episode_steps", "float64", "steps", "mean episode length of the population"),
-    ("assist_damping", "float64", "N·s/m", "torso-to-world assist damping this generation (0 = unassisted)"),
     ("probe_vy_mps", "float64", "m/s", "walk probe: forward speed of the generation's best member (NaN = no probe)"),
     ("probe_distance_m", "float64", "m", "walk probe: distance covered in the flat rollout"),
     ("probe_walks", "float64", "-", "walk probe: 1 if it met walk-check's flat criterion, 0 if not, NaN = no probe"),

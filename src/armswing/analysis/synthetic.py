@@ -110,7 +110,7 @@ def make_learning_curve(mode: str, seed: int, generations: int = 50) -> pd.DataF
         "elite_return_mean": ret * 1.05, "sac_return": ret * 0.95,
         "q0": q0 * (1 - np.exp(-g / tau)), "alpha": 0.2 * np.exp(-g / 20), "critic_loss": 1 / (g + 1),
         "actor_loss": -ret / 100, "sigma": 0.25 * np.exp(-g / 20), "mean_episode_steps": 400 * (1 - np.exp(-g / tau)),
-        "assist_damping": np.zeros(generations), "probe_vy_mps": np.full(generations, np.nan),
+        "probe_vy_mps": np.full(generations, np.nan),
         "probe_distance_m": np.full(generations, np.nan), "probe_walks": np.full(generations, np.nan),
         "sac_injected": np.full(generations, np.nan),
     })

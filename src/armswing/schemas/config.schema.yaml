@@ -151,7 +151,7 @@ properties:
       elite_weighting: {type: string, enum: [log_rank, uniform], default: log_rank}
       evaluations_per_individual: {$ref: "#/$defs/pos_int", default: 1}
       train_epochs: {$ref: "#/$defs/nonneg_int", default: 10}
-      update_scheme: {type: string, enum: [matlab, cem_rl, injection], default: injection}
+      update_scheme: {type: string, enum: [matlab, injection], default: injection}
       population_update:
         description: "how θ_c moves: weighted_mixing of the elites (§4, the paper's) or antithetic (mirrored pairs, rank-normalised gradient step as in OpenAI-ES/ARS; not the paper's)"
         enum: [weighted_mixing, antithetic]
@@ -176,16 +176,13 @@ properties:
       generations: {$ref: "#/$defs/pos_int", default: 850}
       max_episode_steps: {$ref: "#/$defs/pos_int", default: 400}
       late_episode_steps:
-        description: "training episode cap from train.late_episode_from_generation on (0 = max_episode_steps throughout); a run with it continues the checkpoint of the same run without it (D-walk-21)"
+        description: "training episode cap from train.late_episode_from_generation on (0 = max_episode_steps throughout; D-walk-21)"
         $ref: "#/$defs/nonneg_int"
         default: 800
       late_episode_from_generation:
         description: "first generation whose episodes are capped at train.late_episode_steps"
         $ref: "#/$defs/nonneg_int"
         default: 700
-      action_noise_std: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "std of Gaussian noise added to every action of the training rollouts and of the returned-policy test (not the walk probe or the evaluation); 0 = off (DEVIATIONS D-walk-16)"}
-      lateral_tilt_std_deg: {$ref: "#/$defs/nonneg_number", default: 0.0, description: "training only: std (deg) of a sideways tilt of gravity, as if the flat ground sloped sideways; an Ornstein–Uhlenbeck process per member with time constant lateral_tilt_time_s, drawn afresh at each reset; also in the returned-policy test, not in the walk probe or the evaluation; 0 = off (DEVIATIONS D-walk-18)"}
-      lateral_tilt_time_s: {type: number, exclusiveMinimum: 0, default: 0.5, description: "time constant (s) of the lateral tilt process (the rough track's sideways slope decorrelates over ~0.8 m, ~0.5 s of walking)"}
       checkpoint_every: {$ref: "#/$defs/pos_int", default: 10}
       torch_threads: {$ref: "#/$defs/pos_int", default: 1}
       max_env_steps:
@@ -194,7 +191,7 @@ properties:
         minimum: 0
         default: 0
       walk_probe_every:
-        description: "every this many generations, roll the generation's best member out with walk-check's flat criterion (unassisted); the first pass is the time-to-walk. 0 = off"
+        description: "every this many generations, roll the generation's best member out with walk-check's flat criterion; the first pass is the time-to-walk. 0 = off"
         type: integer
         minimum: 0
         default: 10
@@ -203,35 +200,6 @@ properties:
         type: integer
         minimum: 0
         default: 1
-      assist_damping_init:
-        description: "torso-to-world damping (N·s/m, N·m·s/rad) added at generation 0 and annealed to 0 (train.assist_schedule); 0 = no assist"
-        $ref: "#/$defs/nonneg_number"
-        default: 0.0
-      assist_anneal_fraction:
-        description: "fraction of train.generations over which the assist decays to 0 (afterwards training is unassisted)"
-        type: number
-        exclusiveMinimum: 0
-        maximum: 1
-        default: 0.7
-      assist_hold_fraction:
-        description: "fraction of train.generations during which the assist stays at assist_damping_init before it starts to decay (< assist_anneal_fraction)"
-        type: number
-        minimum: 0
-        maximum: 1
-        default: 0.0
-      assist_dofs:
-        description: "which torso DoFs the assist damps: z_rotations (MATLAB: vertical and the three rotations) or rotations (balance only; the legs carry the weight)"
-        enum: [z_rotations, rotations]
-        default: z_rotations
-      assist_schedule:
-        description: "how the assist decays: linear to 0, or exponential from assist_damping_init to assist_damping_final and then 0"
-        enum: [linear, exponential]
-        default: linear
-      assist_damping_final:
-        description: "exponential schedule only: the damping reached at the end of the anneal, just before the assist is switched off"
-        type: number
-        exclusiveMinimum: 0
-        default: 1.0
       arm_reward_warmup_generations:
         description: "arm-reward curriculum (not in paper, DEVIATIONS D-walk-12): generations at the start of training with the arm terms w_a1, w_a2 switched off (0 = the paper's reward from the start); no effect in fixed mode"
         type: integer
@@ -255,10 +223,6 @@ properties:
         type: integer
         minimum: 0
         default: 100
-      arm_hold_warmup:
-        description: "arm-reward curriculum (not in paper, DEVIATIONS D-walk-17): during the warm-up generations the shoulder actions are held at 0 (the start pose under set-points) and the actor's shoulder outputs take no ES noise, so the legs learn to walk with still arms and the arms start from rest when their reward comes in (measured: the legs then learn less, so off by default); false = the shoulders act freely from the start; no effect in fixed mode"
-        type: boolean
-        default: false
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string
@@ -276,19 +240,19 @@ properties:
     default: {}
     properties:
       method:
-        description: "training_return: hall of fame + final θ_c, re-evaluated on ⌊N/4⌋ episodes of the training horizon, best mean return; survival: hall of fame + probe archive + final θ_c, each rolled out select.episodes times for select.horizon_s on flat ground, most episodes survived wins, mean return breaks ties; walk: the same candidates, each rolled out as walk-check does from the same select.episodes reset draws, most episodes meeting walk-check's flat criterion wins, then most survived, then the longest mean distance (D-walk-20)"
-        enum: [training_return, survival, walk]
+        description: "training_return: hall of fame + final θ_c, re-evaluated on ⌊N/4⌋ episodes of the training horizon, best mean return; walk: hall of fame + probe archive + final θ_c, each rolled out as walk-check does from the same select.episodes reset draws, most episodes meeting walk-check's flat criterion wins, then most survived, then the longest mean distance (D-walk-20)"
+        enum: [training_return, walk]
         default: walk
       probe_candidates:
-        description: "walk-probed members (every train.walk_probe_every generations, unassisted, paper reward) kept as extra candidates, the best by probe distance; survival and walk"
+        description: "walk-probed members (every train.walk_probe_every generations, paper reward) kept as extra candidates, the best by probe distance; walk only"
         $ref: "#/$defs/nonneg_int"
         default: 8
       episodes:
-        description: "survival and walk: deterministic flat-ground rollouts per candidate, each from its own reset-noise draw (not the evaluation's seeds)"
+        description: "walk only: deterministic flat-ground rollouts per candidate, each from its own reset-noise draw (not the evaluation's seeds)"
         $ref: "#/$defs/pos_int"
         default: 16
       horizon_s:
-        description: "survival and walk: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
+        description: "walk only: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
         $ref: "#/$defs/pos_number"
         default: 20.0
 

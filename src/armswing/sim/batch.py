@@ -13,12 +13,11 @@ from armswing.sim.reward import TERM_NAMES
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 
 
-def _finite_number(name: str, value, positive: bool = False) -> float:
-    """``value`` as a float; ValueError naming ``name`` unless it is a finite number >= 0 (> 0 when
-    ``positive``)."""
+def _finite_number(name: str, value) -> float:
+    """``value`` as a float; ValueError naming ``name`` unless it is a finite number >= 0."""
     ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    if not ok or (value <= 0 if positive else value < 0):
-        raise ValueError(f"{name} must be a finite number {'> 0' if positive else '>= 0'}, got {value!r}")
+    if not ok or value < 0:
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
     return float(value)
 
 
@@ -30,11 +29,6 @@ class BatchWalker:
         arm_mode, terrain, terrain_seed: as ``WalkerEnv``.
         max_episode_steps: a member is truncated after this many steps (≥ 1).
         seed: member i's reset noise comes from ``Generator(PCG64(SeedSequence(seed).spawn(n)[i]))``.
-        action_noise_std: std of seeded Gaussian noise added to every action (training only; 0 = off).
-        lateral_tilt_std_rad, lateral_tilt_time_s: a sideways slope of the flat ground emulated by
-            tilting gravity: each member's φ follows an Ornstein–Uhlenbeck process (stationary
-            std s, time constant τ; drawn afresh at each reset) and every body gets the lateral
-            force m g sin φ (training only, ``train.lateral_tilt_*``; s = 0: off).
         analysis: compute the info keys ``free_moment_nm`` and ``angular_momentum_z`` (False: NaN;
             training never reads them, and they cost ~5 % of a training generation).
         **env_kwargs: every other ``WalkerEnv`` argument (config.yaml ``env:``).
@@ -51,9 +45,6 @@ class BatchWalker:
         terrain_seed: int = 0,
         max_episode_steps: int = 2400,
         seed: int | None = None,
-        action_noise_std: float = 0.0,
-        lateral_tilt_std_rad: float = 0.0,
-        lateral_tilt_time_s: float = 0.5,
         analysis: bool = True,
         **env_kwargs,
     ):
@@ -63,11 +54,7 @@ class BatchWalker:
             or max_episode_steps < 1
         ):
             raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
-        self.action_noise_std = _finite_number("action_noise_std", action_noise_std)
-        self.lateral_tilt_std_rad = _finite_number("lateral_tilt_std_rad", lateral_tilt_std_rad)
-        self.lateral_tilt_time_s = _finite_number("lateral_tilt_time_s", lateral_tilt_time_s, positive=True)
         self.analysis = bool(analysis)
-        self.held_actions: np.ndarray | None = None  # action dims forced to 0 (hold_actions)
         self.arm_guide_gain = 0.0  # the arm-phase guide's gain (guide_arms)
         self.params = EnvParams.from_kwargs(env_kwargs)
         self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
@@ -80,10 +67,6 @@ class BatchWalker:
         self.observation_names = list(self.core.observation_names)
         self.obs_dim, self.act_dim = self.core.obs_dim, self.core.act_dim
         self.dt = self.params.control_dt_s
-        # the sideways tilt of gravity (a flat ground sloped sideways by φ): every body's weight gets the
-        # lateral component m g sin φ, applied as an external force (mj_resetData clears it)
-        self._body_weight_n = np.asarray(self.model.body_mass, float) * float(np.linalg.norm(self.model.opt.gravity))
-        self.tilt_rad = np.zeros(self.n)
         self.seed(seed)
         self._obs = np.zeros((self.n, self.obs_dim))
         self.terminated = np.zeros(self.n, dtype=bool)
@@ -91,18 +74,8 @@ class BatchWalker:
         self.episode_steps = np.zeros(self.n, dtype=np.int64)
 
     def seed(self, seed: int | None) -> None:
-        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)``, the
-        action-noise generator from the next child and the lateral-tilt generator from the one after
-        (child k does not depend on how many are spawned, so adding a stream moves none of the others)."""
-        children = np.random.SeedSequence(seed).spawn(self.n + 2)
-        self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in children[: self.n]]
-        self.noise_rng = np.random.Generator(np.random.PCG64(children[self.n]))
-        self.tilt_rng = np.random.Generator(np.random.PCG64(children[self.n + 1]))
-
-    def _apply_tilt(self, ids: np.ndarray) -> None:
-        """Members ``ids``' lateral gravity component for their current tilt φ (x, the robot's right)."""
-        for i in ids:
-            self.datas[i].xfrc_applied[:, 0] = self._body_weight_n * math.sin(self.tilt_rad[i])
+        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)``."""
+        self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in np.random.SeedSequence(seed).spawn(self.n)]
 
     def _ids(self, ids: Sequence[int] | np.ndarray | None) -> np.ndarray:
         if ids is None:
@@ -117,9 +90,6 @@ class BatchWalker:
         idx = self._ids(ids)
         for i in idx:
             self.core.reset_member(int(i), self.rngs[i])
-        if self.lateral_tilt_std_rad > 0 and idx.size:  # a fresh tilt from the stationary N(0, s²)
-            self.tilt_rad[idx] = self.tilt_rng.normal(0.0, self.lateral_tilt_std_rad, idx.size)
-            self._apply_tilt(idx)
         if idx.size:
             self._obs[idx] = self.core.reset_obs(idx)
         self.terminated[idx] = False
@@ -136,23 +106,13 @@ class BatchWalker:
         reward terms, which are 0).
         """
         a = self.core.check_actions(actions, (self.n, self.act_dim))
-        if self.action_noise_std > 0:  # training-time actuation noise (train.action_noise_std, D-walk-16)
-            a = np.clip(a + self.noise_rng.normal(0.0, self.action_noise_std, a.shape), -1.0, 1.0)
         if self.arm_guide_gain:  # the arm-phase guide (train.arm_phase_guide_gain, D-walk-22)
             a = self.guided_actions(a)
-        if self.held_actions is not None:  # dims held at a = 0 (train.arm_hold_warmup, D-walk-17): holds win
-            a = a.copy()
-            a[:, self.held_actions] = 0.0
         self.applied_actions = a
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
         infos = self._empty_infos()
         if running.size:
-            if self.lateral_tilt_std_rad > 0:  # Ornstein–Uhlenbeck tilt, time constant τ
-                rho = math.exp(-self.dt / self.lateral_tilt_time_s)
-                self.tilt_rad[running] = rho * self.tilt_rad[running] + self.lateral_tilt_std_rad * math.sqrt(
-                    1.0 - rho * rho) * self.tilt_rng.standard_normal(running.size)
-                self._apply_tilt(running)
             out = self.core.step(running, a[running], analysis=self.analysis)
             self._obs[running] = out["obs"]
             reward[running] = out["reward"]
@@ -170,15 +130,6 @@ class BatchWalker:
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
 
-    def hold_actions(self, dims: Sequence[int]) -> None:
-        """Apply a = 0 on action ``dims`` from the next step on, whatever the policy asks (an empty
-        sequence releases them). With ``action_mode: setpoint`` and ``setpoint_center: initial_pose``,
-        a = 0 holds those joints at the start pose. ``applied_actions`` shows the held zeros."""
-        dims = np.asarray(list(dims), np.int64)
-        if dims.size and (dims.min() < 0 or dims.max() >= self.act_dim):
-            raise ValueError(f"hold_actions: dims must lie in 0..{self.act_dim - 1}, got {dims.tolist()}")
-        self.held_actions = dims if dims.size else None
-
     def guide_arms(self, gain: float) -> None:
         """From the next step on, add the arm-phase guide with ``gain`` (0 = off) to the shoulder actions.
 
@@ -187,8 +138,7 @@ class BatchWalker:
         (``reward.HIP_SIGN_*``: normal −1, anti-normal +1). That is a counter-phase arm swing, mean-free
         and with θRs + θLs = 0 (Eq 3.8's term 0), in the phase that makes Eq 3.7 positive for the mode:
         r_a1 = gain · (θLh − θRh)²/2 ≥ 0 when the shoulders follow it. The guided action is clipped to
-        [−1, 1] and is what ``applied_actions`` (and so the replay) shows; shoulders held by
-        ``hold_actions`` stay held. Set-point actuation only.
+        [−1, 1] and is what ``applied_actions`` (and so the replay) shows. Set-point actuation only.
         """
         gain = _finite_number("gain", gain)
         if gain and self.arm_mode not in ("normal", "anti_normal"):

@@ -478,8 +478,7 @@ def load_model(
 def set_torso_world_damping(model: mujoco.MjModel, damping: float, z_damping: float | None = None) -> None:
     """Damp the torso to the world in z and the three rotations (N·s/m, N·m·s/rad); 0 = off.
 
-    MATLAB's humanoid example damps the torso this way as a balance assist; the trainer can anneal it
-    to zero over training (``train.assist_damping_init``, an assist curriculum as in Yu, Turk & Liu 2018).
+    MATLAB's humanoid example damps the torso this way as a balance assist (``env.torso_world_damping``).
     ``z_damping`` (default: ``damping``) sets the vertical DoF separately.
     """
     z = damping if z_damping is None else z_damping
