@@ -40,8 +40,6 @@ env:
   terrain_feature_height_m: 0.03         # not in paper
   terrain_feature_radius_m: 0.3          # not in paper
   terrain_resolution_m: 0.05             # not in paper: heightfield grid spacing
-  flat_ground: plane                     # plane | heightfield (flat = the rough track's height field at 0: one contact model, D-walk-14)
-  terrain_contact: tangent_planes        # tangent_planes | heightfield: how the feet touch rough ground (not in paper; D-walk-15)
 
 agent:
   algorithm: es_sac                      # es_sac | sac | es (ablations under the same budget)

@@ -132,21 +132,3 @@ def test_builder_rejects_bad_choices(kwargs, name):
         M.build_mjcf(**kwargs)
 
 
-def test_flat_heightfield_is_the_rough_track_at_height_zero():
-    m = M.load_model("normal", "flat", flat_ground="heightfield")
-    rough = M.load_model("normal", "rough", 0)
-    assert m.geom("floor").type == mujoco.mjtGeom.mjGEOM_HFIELD
-    # the rough track's grid, every elevation 0, its surface at z = 0 (the plane's height)
-    assert (m.hfield_nrow[0], m.hfield_ncol[0]) == (rough.hfield_nrow[0], rough.hfield_ncol[0])
-    np.testing.assert_array_equal(m.hfield_data, 0.0)
-    assert m.geom("floor").pos[2] == 0.0
-    # the robot starts at the same height as on the plane
-    plane, hf = (mujoco.MjData(x) for x in (M.load_model("normal", "flat"), m))
-    for x, d in ((M.load_model("normal", "flat"), plane), (m, hf)):
-        mujoco.mj_forward(x, d)
-    np.testing.assert_array_equal(plane.qpos, hf.qpos)
-
-
-def test_flat_ground_choice_is_checked():
-    with pytest.raises(ValueError, match=r"flat_ground.*plane.*heightfield"):
-        M.build_mjcf("normal", "flat", flat_ground="mesh")

@@ -2,7 +2,6 @@
 
 import mujoco
 import numpy as np
-import pytest
 
 from armswing.sim import model as M
 from armswing.sim.core import EnvParams, WalkerCore
@@ -78,12 +77,16 @@ def test_feet_touch_only_their_planes_and_the_body_the_height_field():
     assert m.geom("floor").contype == 2  # the height field: body segments only
 
 
-def test_a_flat_map_is_exactly_the_plane():
+def test_a_flat_map_is_exactly_the_plane(monkeypatch):
     # the same random actions on the plane and on a zero-height map touched through tangent planes:
     # bit-identical while only the feet touch the ground (the robot falls at step ~75; its body then
     # meets the height field itself, which is not a plane)
     plane = WalkerCore(1, "normal", "flat", 0, EnvParams())
-    flat_map = WalkerCore(1, "normal", "flat", 0, EnvParams(flat_ground="heightfield"))
+    heights, meta = M.ground_heights("rough", 0)
+    zero = np.zeros_like(heights)
+    zero.setflags(write=False)
+    monkeypatch.setattr(M, "ground_heights", lambda terrain, seed, **kw: (zero, meta))  # rough 0 levelled
+    flat_map = WalkerCore(1, "normal", "rough", 0, EnvParams())
     assert flat_map.tangent_planes is not None and plane.tangent_planes is None
     rng = np.random.default_rng(3)
     for core in (plane, flat_map):
@@ -94,13 +97,6 @@ def test_a_flat_map_is_exactly_the_plane():
             core.physics_step(np.array([0]), core.action_to_ctrl(a))
         np.testing.assert_array_equal(flat_map.datas[0].qpos, plane.datas[0].qpos)
     assert plane.datas[0].qpos[2] > 1.0  # still standing: the comparison covered foot contacts only
-
-
-def test_terrain_contact_choice_is_checked():
-    with pytest.raises(ValueError, match=r"terrain_contact.*tangent_planes.*heightfield"):
-        EnvParams(terrain_contact="mesh").validate()
-    with pytest.raises(ValueError, match="terrain_contact"):
-        M.build_mjcf("normal", "rough", terrain_contact="boxes")
 
 
 def test_one_height_map_per_env(monkeypatch):

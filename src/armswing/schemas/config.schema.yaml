@@ -93,14 +93,6 @@ properties:
       terrain_feature_height_m: {$ref: "#/$defs/nonneg_number", default: 0.03}
       terrain_feature_radius_m: {$ref: "#/$defs/pos_number", default: 0.3}
       terrain_resolution_m: {$ref: "#/$defs/pos_number", default: 0.05}
-      flat_ground:
-        description: "how flat ground is modelled: plane (a MuJoCo plane) or heightfield (the rough track's height field with every height 0, so flat and rough ground share one contact model; DEVIATIONS D-walk-14)"
-        enum: [plane, heightfield]
-        default: plane
-      terrain_contact:
-        description: "how the feet touch a height field (rough ground): tangent_planes (one plane per foot sphere on the terrain's tangent plane below it; a flat map is exactly a plane) or heightfield (MuJoCo's height-field prisms; DEVIATIONS D-walk-15)"
-        enum: [tangent_planes, heightfield]
-        default: tangent_planes
 
   agent:
     description: SAC agent and networks (§3.2–3.3, Table 4)

@@ -59,8 +59,6 @@ class EnvParams:
     terrain_feature_height_m: float = 0.03
     terrain_feature_radius_m: float = 0.3
     terrain_resolution_m: float = 0.05
-    flat_ground: str = "plane"
-    terrain_contact: str = "tangent_planes"
 
     @classmethod
     def from_kwargs(cls, kwargs: dict) -> EnvParams:
@@ -78,8 +76,6 @@ class EnvParams:
         model_mod.check_choice("action_mode", self.action_mode, model_mod.ACTION_MODES)
         model_mod.check_choice("power_penalty", self.power_penalty, reward_mod.POWER_PENALTIES)
         model_mod.check_choice("setpoint_center", self.setpoint_center, SETPOINT_CENTERS)
-        model_mod.check_choice("flat_ground", self.flat_ground, model_mod.FLAT_GROUNDS)
-        model_mod.check_choice("terrain_contact", self.terrain_contact, model_mod.TERRAIN_CONTACTS)
         for name in (
             "control_dt_s",
             "physics_dt_s",
@@ -119,7 +115,7 @@ class EnvParams:
         keys = (
             "physics_dt_s action_mode torque_limit_nm setpoint_stiffness_nm_per_rad setpoint_damping_nms_per_rad "
             "torso_world_damping terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
-            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m flat_ground terrain_contact"
+            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m"
         ).split()
         return {k: getattr(self, k) for k in keys}
 
@@ -313,10 +309,8 @@ class WalkerCore:
         self._layout()
 
     def _tangent_planes(self) -> terrain_mod.TangentPlanes | None:
-        """The feet's tangent planes when the ground is a height map touched through them, else None."""
+        """The feet's tangent planes when the ground is a height map (rough terrain), else None."""
         p = self.params
-        if p.terrain_contact != "tangent_planes":
-            return None
         ground = {k: getattr(p, k) for k in model_mod.GROUND_KEYWORDS}
         heights, meta = model_mod.ground_heights(self.terrain, self.terrain_seed, **ground)
         if heights is None:

@@ -34,15 +34,9 @@ from armswing.sim import terrain as terrain_mod
 
 ARM_MODES = ("normal", "anti_normal", "fixed")
 TERRAINS = ("flat", "rough")
-FLAT_GROUNDS = ("plane", "heightfield")
-"""How terrain="flat" is modelled: a plane, or the rough track's height field with every height 0 (the
-same sphere–height-field contacts as rough ground; DEVIATIONS D-walk-14)."""
-TERRAIN_CONTACTS = ("tangent_planes", "heightfield")
-"""How the feet touch a height map (rough ground, or ``flat_ground="heightfield"``): through one mocap
-plane per foot sphere that the env keeps on the terrain's tangent plane below the sphere (the default:
-exactly the plane's contact where the map is flat), or through MuJoCo's height-field prisms, whose cell
-edges add tilted contacts (DEVIATIONS D-walk-14, D-walk-15). The body's segments touch the height field
-in both."""
+"""Flat terrain is a MuJoCo plane (D-walk-14). On rough terrain the feet touch the height map through one
+mocap plane per foot sphere that the env keeps on the terrain's tangent plane below the sphere (exactly the
+plane's contact where the map is flat; D-walk-15); the body's segments touch the height field itself."""
 ACTION_MODES = ("torque", "setpoint")
 
 LEG_JOINTS = ("right_hip", "right_knee", "right_ankle", "left_hip", "left_knee", "left_ankle")
@@ -249,19 +243,17 @@ def _tangent_planes() -> tuple[str, str]:
 def _ground(
     heights_m: np.ndarray | None,
     meta: terrain_mod.HeightmapMeta | None,
-    terrain_contact: str = "heightfield",
 ) -> tuple[str, str]:
     """(asset xml, worldbody xml) of the ground: a plane without a height map, else its height field.
 
-    With ``terrain_contact="tangent_planes"`` the height field and the plane beneath it touch the body's
-    segments only (contype 2); the feet touch their tangent planes (``_tangent_planes``).
+    The height field and the plane beneath it touch the body's segments only (contype 2); the feet touch
+    their tangent planes (``_tangent_planes``).
     """
     floor_attrs = 'class="ground" material="grid"'
     if heights_m is None:
         return "", f'    <geom name="floor" type="plane" size="0 0 0.05" {floor_attrs}/>'
     assert meta is not None
-    if terrain_contact == "tangent_planes":
-        floor_attrs += ' contype="2"'  # bit 1 (the feet) is left to the tangent planes
+    floor_attrs += ' contype="2"'  # bit 1 (the feet) is left to the tangent planes
     z_min, z_max = float(heights_m.min()), float(heights_m.max())
     span = max(z_max - z_min, 1e-6)
     # MuJoCo's `elevation` lists rows from +y to −y and rescales them to [0, 1] × size[2].
@@ -282,7 +274,7 @@ def _ground(
 
 
 GROUND_KEYWORDS = (
-    "flat_ground", "track_length_m", "terrain_resolution_m", "terrain_rms_height_m", "terrain_correlation_length_m",
+    "track_length_m", "terrain_resolution_m", "terrain_rms_height_m", "terrain_correlation_length_m",
     "terrain_feature_density_per_m2", "terrain_feature_height_m", "terrain_feature_radius_m",
 )
 """The keyword arguments of ``ground_heights`` (all of them ``build_mjcf``'s and ``EnvParams``' too)."""
@@ -292,7 +284,6 @@ def ground_heights(
     terrain: str,
     terrain_seed: int = 0,
     *,
-    flat_ground: str = "plane",
     track_length_m: float = 50.0,
     terrain_resolution_m: float = 0.05,
     terrain_rms_height_m: float = 0.02,
@@ -305,7 +296,7 @@ def ground_heights(
 
     ``build_mjcf`` and ``WalkerCore`` (its tangent planes) both need the map of one env; it is made
     once per set of arguments and shared (``_cached_ground``)."""
-    if terrain != "rough" and flat_ground != "heightfield":
+    if terrain != "rough":
         return None, None
     return _cached_ground(
         terrain, terrain_seed, track_length_m, terrain_resolution_m, terrain_rms_height_m,
@@ -328,8 +319,6 @@ def _cached_ground(terrain, terrain_seed, track_length_m, resolution_m, rms_heig
         feature_height_m=feature_height_m,
         feature_radius_m=feature_radius_m,
     )
-    if terrain == "flat":  # the rough track's grid and contacts, every height 0
-        heights = np.zeros_like(heights)
     heights.setflags(write=False)  # shared between callers
     return heights, meta
 
@@ -352,8 +341,6 @@ def build_mjcf(
     terrain_feature_radius_m: float = 0.3,
     terrain_resolution_m: float = 0.05,
     track_length_m: float = 50.0,
-    flat_ground: str = "plane",
-    terrain_contact: str = "tangent_planes",
 ) -> str:
     """Return the MJCF text of the walker for one arm mode, terrain and actuation.
 
@@ -362,17 +349,13 @@ def build_mjcf(
     the joint range, force = K(θ0 − θ) − Bθ̇ clipped at ±torque_limit_nm (MATLAB's stiffness
     controller, evaluated by MuJoCo at every physics step). ``torso_world_damping`` (N·s/m and
     N·m·s/rad) is stored as custom numeric data and applied by ``load_model`` to the torso's z and
-    rotational DoFs. ``terrain_seed`` is ignored for flat terrain. ``flat_ground`` (FLAT_GROUNDS)
-    models flat terrain as a plane (the default, also the env's and the shipped walker.xml's) or as
-    the rough track's height field with every height 0 (DEVIATIONS D-walk-14). ``terrain_contact``
-    (TERRAIN_CONTACTS) says how the feet touch a height field (DEVIATIONS D-walk-15); with
-    "tangent_planes" the caller must place the planes (``terrain.TangentPlanes``), as ``WalkerCore`` does.
+    rotational DoFs. ``terrain_seed`` is ignored for flat terrain (a plane).
+    On rough terrain the feet touch tangent planes that the caller must place (``terrain.TangentPlanes``),
+    as ``WalkerCore`` does (D-walk-15).
     """
     check_choice("arm_mode", arm_mode, ARM_MODES)
     check_choice("terrain", terrain, TERRAINS)
     check_choice("action_mode", action_mode, ACTION_MODES)
-    check_choice("flat_ground", flat_ground, FLAT_GROUNDS)
-    check_choice("terrain_contact", terrain_contact, TERRAIN_CONTACTS)
     if not (physics_dt_s > 0):
         raise ValueError(f"physics_dt_s must be > 0, got {physics_dt_s!r}")
     if not (torque_limit_nm > 0):
@@ -382,7 +365,6 @@ def build_mjcf(
     heights, meta = ground_heights(
         terrain,
         terrain_seed,
-        flat_ground=flat_ground,
         track_length_m=track_length_m,
         terrain_resolution_m=terrain_resolution_m,
         terrain_rms_height_m=terrain_rms_height_m,
@@ -391,9 +373,9 @@ def build_mjcf(
         terrain_feature_height_m=terrain_feature_height_m,
         terrain_feature_radius_m=terrain_feature_radius_m,
     )
-    hfield_asset, ground = _ground(heights, meta, terrain_contact)
+    hfield_asset, ground = _ground(heights, meta)
     contact_pairs = ""
-    if heights is not None and terrain_contact == "tangent_planes":
+    if heights is not None:
         planes, contact_pairs = _tangent_planes()
         ground += "\n" + planes
     actuated_arms = arm_mode != "fixed"
