@@ -106,7 +106,7 @@ def _rollout(duration_s, vy, fell=False, contra=0.5):
 
 
 def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walked(monkeypatch):
-    import armswing.analysis.walk_check as wc
+    import armswing.gait as wc
 
     config = tiny({"method": "walk", "episodes": 3, "horizon_s": 20.0})
     trainer = Trainer(config, "normal", 0, stub_factory)

@@ -16,6 +16,8 @@ from typing import Any
 import jsonschema
 import yaml
 
+from armswing.modes import arm_mode
+
 SCHEMA_RESOURCE = "schemas/config.schema.yaml"
 
 
@@ -118,7 +120,7 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run; with
     ``train.late_episode_steps`` 0 (off) the :data:`LATE_EPISODE_KEYS` are left out."""
     out = {key: config[key] for key in TRAINING_SECTIONS}
-    if mode == "fixed":
+    if mode is not None and not arm_mode(mode).shoulders_actuated:
         out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
     elif mode is not None and any(k in config["train"] for k in ARM_PHASE_GUIDE_KEYS):
         gain = arm_phase_guide_gain(config["train"], mode)  # this mode's gain only; off = no key

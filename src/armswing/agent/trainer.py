@@ -56,6 +56,7 @@ import numpy as np
 import pandas as pd
 import torch
 
+from armswing import gait
 from armswing.agent import es
 from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
 from armswing.agent.device import resolve_device, to_cpu
@@ -71,9 +72,10 @@ from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
 from armswing.config import arm_phase_guide_gain, checkpoint_settings
 from armswing.io import atomic_write
+from armswing.modes import MODE_NAMES, arm_mode
 from armswing.provenance import git_state
 
-MODES = ("normal", "anti_normal", "fixed")
+MODES = MODE_NAMES
 ALGORITHMS = ("es_sac", "sac", "es")
 UPDATE_SCHEMES = ("matlab", "injection")
 HALL_OF_FAME_SIZE = 3
@@ -260,8 +262,7 @@ class Trainer:
     """State of one training run (mode × seed); ``run_generation`` advances it by one generation."""
 
     def __init__(self, config: dict, mode: str, seed: int, env_factory: EnvFactory) -> None:
-        if mode not in MODES:
-            raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+        arm_mode(mode)  # ValueError naming the allowed modes
         agent, es_cfg, train = config["agent"], config["es"], config["train"]
         if agent["algorithm"] not in ALGORITHMS:
             raise ValueError(f"agent.algorithm must be one of {ALGORITHMS}, got {agent['algorithm']!r}")
@@ -405,7 +406,7 @@ class Trainer:
     # ------------------------------------------------------------------ one generation
     def arm_reward_scale(self, generation: int) -> float:
         """This generation's factor on the arm reward weights (always 1 in fixed mode: no arm terms)."""
-        if self.mode == "fixed":
+        if not arm_mode(self.mode).shoulders_actuated:
             return 1.0
         t = self.train_cfg
         return arm_reward_scale_at(generation, t["arm_reward_warmup_generations"], t["arm_reward_ramp_generations"])
@@ -448,15 +449,13 @@ class Trainer:
     def walk_probe(self, params: np.ndarray, obs_mean, obs_var) -> dict:
         """Issue 4's flat criterion on one parameter vector: a deterministic rollout of
         ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does)."""
-        from armswing.analysis.walk_check import flat_passes, rollout_policy
-
         crit = self.config["walk_check"]
         policy = self.candidate_policy(params, obs_mean, obs_var)
-        r, _ = rollout_policy(policy, self.mode, 0, "flat", 0,
+        r, _ = gait.rollout_policy(policy, self.mode, 0, "flat", 0,
                               self.config["env"], crit["flat_horizon_s"],
                               contact_debounce_s=self.config["metrics"]["contact_debounce_s"])
         return {"probe_vy_mps": r.mean_vy_mps, "probe_distance_m": r.distance_m,
-                "probe_walks": float(flat_passes(r, crit))}
+                "probe_walks": float(gait.flat_passes(r, crit))}
 
     def es_centre(self) -> np.ndarray:
         """θ_c: the SAC actor's parameters, except under ``update_scheme: injection`` (es_sac), where
@@ -653,18 +652,16 @@ class Trainer:
         ``select.horizon_s`` on flat ground, the rollout walk-check does; the most episodes that meet
         walk-check's flat criterion wins, then the most that reach the horizon, then the longest mean
         distance."""
-        from armswing.analysis.walk_check import flat_passes, rollout_policy
-
         sel = self.config["select"]
         crit = {**self.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
         resets = [int(r) for r in self.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
         walked, survived, distance = [], [], []
         for c in cands:
             policy = self.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
-            rolls = [rollout_policy(policy, self.mode, r, "flat", 0, self.config["env"], sel["horizon_s"],
+            rolls = [gait.rollout_policy(policy, self.mode, r, "flat", 0, self.config["env"], sel["horizon_s"],
                                     contact_debounce_s=self.config["metrics"]["contact_debounce_s"])[0]
                      for r in resets]
-            walked.append(float(np.mean([flat_passes(r, crit) for r in rolls])))
+            walked.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
             survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
             distance.append(float(np.mean([r.distance_m for r in rolls])))
         best = select_best(distance, survived, walked)

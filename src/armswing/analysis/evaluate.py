@@ -18,20 +18,15 @@ import argparse
 import re
 import sys
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
-import numpy as np
 import pandas as pd
 
 from armswing.analysis.schema import ARM_MODES, REWARD_TERMS, active_joints, eval_schema, write_parquet
+from armswing.gait import PolicyLike, episode_steps
 
 EVAL_RESET_SEED = 0
 _TERRAIN_RE = re.compile(r"^(flat|rough(\d+))$")
-
-
-class PolicyLike(Protocol):
-    def reset(self) -> None: ...
-    def act(self, obs: np.ndarray) -> np.ndarray: ...
 
 
 def parse_terrain(terrain: str, terrain_seeds: list[int]) -> tuple[str, int]:
@@ -91,19 +86,6 @@ def step_row(t_s: float, info: dict[str, Any], reward: float, joints: tuple[str,
     row["reward"] = reward
     row["fell"] = bool(info["fell"])
     return row
-
-
-def episode_steps(env, policy: PolicyLike, max_steps: int, reset_seed: int):
-    """Reset ``env`` (``reset_seed``) and ``policy``, then yield ``(reward, terminated, truncated, info)``
-    for each control step of the deterministic rollout, ending after the first termination or
-    truncation, or after ``max_steps``. The one rollout loop of evaluation and walk-check."""
-    obs, _ = env.reset(seed=reset_seed)
-    policy.reset()
-    for _ in range(max_steps):
-        obs, reward, terminated, truncated, info = env.step(np.asarray(policy.act(obs), dtype=np.float64))
-        yield float(reward), bool(terminated), bool(truncated), info
-        if terminated or truncated:
-            return
 
 
 def rollout(env, policy: PolicyLike, mode: str, max_steps: int) -> tuple[pd.DataFrame, str]:

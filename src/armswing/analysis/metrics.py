@@ -41,49 +41,9 @@ from armswing.analysis.schema import (
     validate_frame,
     write_parquet,
 )
+from armswing.gait import debounce_contact, debounce_samples, heel_strikes  # noqa: F401  (metrics.* names)
 
 GRAVITY_MPS2 = 9.81
-
-
-def _runs(c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Run-length encoding of a boolean series: (starts, lengths, values)."""
-    edges = np.flatnonzero(c[1:] != c[:-1]) + 1
-    starts = np.concatenate([[0], edges])
-    lengths = np.diff(np.concatenate([starts, [c.size]]))
-    return starts, lengths, c[starts]
-
-
-def debounce_samples(debounce_s: float, dt_s: float) -> int:
-    """``metrics.contact_debounce_s`` in samples of a series sampled every ``dt_s`` seconds."""
-    return int(round(float(debounce_s) / float(dt_s)))
-
-
-def debounce_contact(contact: np.ndarray, min_steps: int) -> np.ndarray:
-    """A foot-contact series without chatter (D-walk-9): gaps of ≤ ``min_steps`` samples inside a
-    stance are filled first, then contacts of ≤ ``min_steps`` samples (a toe scuff in swing) are
-    dropped. ``min_steps`` = 0 returns the series unchanged."""
-    c = np.asarray(contact, dtype=bool).copy()
-    if min_steps <= 0 or c.size == 0:
-        return c
-    starts, lengths, values = _runs(c)
-    for s, n, v in zip(starts, lengths, values, strict=True):
-        if not v and n <= min_steps and s > 0 and s + n < c.size:  # a gap with contact on both sides
-            c[s : s + n] = True
-    starts, lengths, values = _runs(c)
-    for s, n, v in zip(starts, lengths, values, strict=True):
-        if v and n <= min_steps:
-            c[s : s + n] = False
-    return c
-
-
-def heel_strikes(contact: np.ndarray, min_steps: int = 0) -> np.ndarray:
-    """Indices of heel strikes: rising edges (False -> True) of a foot's contact flag, after
-    ``debounce_contact(contact, min_steps)`` (0 = the raw flag).
-
-    A foot already on the ground at index 0 is not a strike.
-    """
-    c = debounce_contact(contact, min_steps)
-    return np.flatnonzero(c[1:] & ~c[:-1]) + 1
 
 
 def total_abs_power_w(df: pd.DataFrame, joints: list[str]) -> np.ndarray:

@@ -21,14 +21,10 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from armswing.io import atomic_write
+from armswing.modes import JOINTS, LEG_JOINTS, MODE_NAMES  # noqa: F401  (schema.JOINTS etc.)
+from armswing.modes import arm_mode as get_arm_mode
 
-#: all actuated joints in action order (DEVELOPING.md); fixed mode uses the first six
-JOINTS: tuple[str, ...] = (
-    "right_hip", "right_knee", "right_ankle", "left_hip", "left_knee", "left_ankle",
-    "right_shoulder", "left_shoulder",
-)
-LEG_JOINTS: tuple[str, ...] = JOINTS[:6]
-ARM_MODES: tuple[str, ...] = ("normal", "anti_normal", "fixed")
+ARM_MODES: tuple[str, ...] = MODE_NAMES
 REWARD_TERMS: tuple[str, ...] = (
     "reward_duration", "reward_forward", "reward_lateral", "reward_vertical", "reward_power",
     "reward_arm_antiphase", "reward_arm_symmetry",
@@ -64,10 +60,8 @@ class Schema:
 
 
 def active_joints(arm_mode: str) -> tuple[str, ...]:
-    """Joints with columns in an evaluation file: fixed mode has no shoulder columns (deviation A2)."""
-    if arm_mode not in ARM_MODES:
-        raise ValueError(f"arm_mode must be one of {list(ARM_MODES)}, got {arm_mode!r}")
-    return LEG_JOINTS if arm_mode == "fixed" else JOINTS
+    """Joints with columns in an evaluation file: fixed mode has no shoulder columns (D-analysis-2)."""
+    return get_arm_mode(arm_mode).joints
 
 
 def eval_schema(arm_mode: str) -> Schema:

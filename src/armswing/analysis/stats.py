@@ -31,6 +31,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from armswing.analysis.schema import ARM_MODES, GAIT_METRICS, LEARNING_CURVES, read_metadata, read_parquet
+from armswing.gait import min_speed_mps
 from armswing.io import atomic_write
 
 #: the eight columns of Tables 7 and 8, in the paper's order
@@ -424,8 +425,9 @@ def collins_comparison(gm: pd.DataFrame) -> pd.DataFrame:
 
 
 # ----------------------------------------------------------------------------- walk status
-def walk_status(gm: pd.DataFrame, min_speed_mps: float = 0.2) -> dict[str, Any]:
-    """Did the policies walk? Banner when most rollouts fell or the median forward speed is tiny."""
+def walk_status(gm: pd.DataFrame, crit: dict[str, Any]) -> dict[str, Any]:
+    """Did the policies walk? Banner when most rollouts fell or a mode's median forward speed is below
+    the flat criterion's speed bound for that mode (``walk_check.min_speed_mps``, ``armswing.gait``)."""
     if gm.empty:
         return {"walked": False, "fell_fraction": float("nan"), "median_V_y": float("nan"), "n_rollouts": 0,
                 "reason": "no rollouts"}
@@ -434,10 +436,14 @@ def walk_status(gm: pd.DataFrame, min_speed_mps: float = 0.2) -> dict[str, Any]:
     reasons = []
     if fell > 0.5:
         reasons.append(f"{100 * fell:.0f} % of the rollouts fell")
-    if not (np.isfinite(vy) and vy >= min_speed_mps):
-        reasons.append(f"median steady-state forward speed {vy:.3g} m/s < {min_speed_mps} m/s")
+    bounds = {}
+    for mode, g in gm.groupby("mode"):
+        bounds[mode] = bound = min_speed_mps(crit, mode)
+        mode_vy = float(np.nanmedian(g["V_y"])) if g["V_y"].notna().any() else float("nan")
+        if not (np.isfinite(mode_vy) and mode_vy >= bound):
+            reasons.append(f"{mode}: median steady-state forward speed {mode_vy:.3g} m/s < {bound} m/s")
     return {"walked": not reasons, "fell_fraction": fell, "median_V_y": vy, "n_rollouts": int(len(gm)),
-            "min_speed_mps": min_speed_mps, "reason": "; ".join(reasons),
+            "min_speed_mps": bounds, "reason": "; ".join(reasons),
             "fell_by_mode": {m: float(g["fell"].mean()) for m, g in gm.groupby("mode")}}
 
 
@@ -475,7 +481,7 @@ def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any]
     collins = collins_comparison(gm)
     numbers = {
         "options": opt.__dict__, "final_window_fraction": FINAL_WINDOW_FRACTION, "reward_column": REWARD_COLUMN,
-        "walk": walk_status(gm), "runs": _records(runs),
+        "walk": walk_status(gm, config["walk_check"]), "runs": _records(runs),
         "table6": _nest(t6), "table7": _nest(t7), "table8": _nest(t8),
         "tests": _records(tests), "claims": _records(claims), "collins": _records(collins),
         "claim_counts": {v: int((claims["verdict"] == v).sum())

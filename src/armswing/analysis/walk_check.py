@@ -31,144 +31,24 @@ import os
 import subprocess
 import sys
 import tempfile
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from armswing.analysis.metrics import debounce_samples, heel_strikes
 from armswing.config import load_config
+from armswing.gait import (  # noqa: F401  (walk_check.* names)
+    Rollout,
+    alternation_fraction,
+    flat_passes,
+    heel_strikes,
+    rollout_policy,
+    rough_covers,
+)
 
 #: issue 4's criteria live in config.yaml's ``walk_check:`` section (schema defaults)
 ROBUSTNESS_FIRST_RESET_SEED = 100
-
-
-@dataclass
-class Rollout:
-    mode: str
-    seed: int
-    terrain: str
-    steps: int
-    duration_s: float
-    fell: bool
-    termination_reason: str
-    distance_m: float
-    mean_vy_mps: float
-    mean_abs_x_m: float
-    step_frequency_hz: float
-    alternation: float
-    corr_rs_contra_hip: float
-    corr_rs_ipsi_hip: float
-    shoulder_range_rad: float
-
-
-def alternation_fraction(right: np.ndarray, left: np.ndarray, same_step: int = 1, debounce_steps: int = 0) -> float:
-    """Fraction of consecutive heel-strike events that switch feet (1.0 = perfect R-L-R-L).
-
-    Strikes of both feet within ``same_step`` control steps merge into one two-footed event (a hop),
-    which never counts as alternating. Contacts are debounced first (``metrics.debounce_contact``).
-    """
-    events = sorted([(int(i), "R") for i in heel_strikes(right, debounce_steps)]
-                    + [(int(i), "L") for i in heel_strikes(left, debounce_steps)])
-    merged: list[tuple[int, str]] = []
-    for i, foot in events:
-        if merged and i - merged[-1][0] <= same_step and merged[-1][1] not in (foot, "both"):
-            merged[-1] = (merged[-1][0], "both")
-        else:
-            merged.append((i, foot))
-    if len(merged) < 2:
-        return 0.0
-    feet = [f for _, f in merged]
-    return float(np.mean([a != b and "both" not in (a, b) for a, b in zip(feet[:-1], feet[1:], strict=False)]))
-
-
-def _corr(a: np.ndarray, b: np.ndarray) -> float:
-    if len(a) < 3 or np.std(a) < 1e-9 or np.std(b) < 1e-9:
-        return float("nan")
-    return float(np.corrcoef(a, b)[0, 1])
-
-
-def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int, env_kwargs: dict,
-                   horizon_s: float, stop_at_y_m: float | None = None, record_states: bool = False,
-                   contact_debounce_s: float = 0.0):
-    """Roll out ``policy`` deterministically; return a Rollout and (optionally) the qpos history.
-
-    Heel strikes (step frequency, alternation) are counted on contacts debounced over
-    ``contact_debounce_s`` (config ``metrics.contact_debounce_s``; 0 = the raw contact flags)."""
-    import gymnasium as gym
-
-    import armswing  # noqa: F401  (registers the env)
-    from armswing.analysis.evaluate import episode_steps
-
-    kwargs = dict(env_kwargs)
-    dt = float(kwargs.get("control_dt_s", 0.025))
-    max_steps = int(round(horizon_s / dt))
-    env = gym.make("armswing/Walker-v0", arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
-                   max_episode_steps=max_steps, **kwargs)
-    joints = list(env.unwrapped.joint_names)
-    ys, xs, q, cr, cl, states = [], [], [], [], [], []
-    fell, reason, steps = False, "", 0
-    y0 = float(env.unwrapped.core.index.initial_qpos[1])  # reset puts the root here (noise is on the joints)
-    for _, terminated, truncated, info in episode_steps(env, policy, max_steps, seed):
-        steps += 1
-        pos = info["torso_pos_m"]
-        xs.append(pos[0])
-        ys.append(pos[1])
-        q.append(np.asarray(info["joint_angle_rad"], dtype=float))
-        cr.append(bool(info["foot_contact"][0]))
-        cl.append(bool(info["foot_contact"][1]))
-        if record_states:
-            states.append(np.array(env.unwrapped.data.qpos, dtype=float))
-        if terminated or truncated:
-            fell = bool(info.get("fell", False)) or (terminated and info.get("termination_reason") != "track_end")
-            reason = str(info.get("termination_reason", "")) if terminated else ""
-            break
-        if stop_at_y_m is not None and pos[1] - y0 >= stop_at_y_m:
-            break
-    env.close()
-    q = np.array(q)
-    duration = steps * dt
-    distance = (ys[-1] - y0) if ys else 0.0
-    k = debounce_samples(contact_debounce_s, dt)
-    strikes = len(heel_strikes(np.array(cr), k)) + len(heel_strikes(np.array(cl), k))
-    col = {name: i for i, name in enumerate(joints)}
-    corr_contra = corr_ipsi = float("nan")
-    shoulder_range = 0.0
-    if "right_shoulder" in col:
-        rs = q[:, col["right_shoulder"]]
-        # Eq 3.7 sign convention: a hip's forward swing is −θ_hip (hip flexion is negative, §2 range −90…30°).
-        corr_contra = _corr(rs, -q[:, col["left_hip"]])
-        corr_ipsi = _corr(rs, -q[:, col["right_hip"]])
-        shoulder_range = float(np.ptp(q[:, [col["right_shoulder"], col["left_shoulder"]]], axis=0).max())
-    result = Rollout(
-        mode=mode, seed=seed, terrain=terrain if terrain == "flat" else f"rough{terrain_seed}",
-        steps=steps, duration_s=duration, fell=fell, termination_reason=reason, distance_m=float(distance),
-        mean_vy_mps=float(distance / duration) if duration > 0 else 0.0,
-        mean_abs_x_m=float(np.mean(np.abs(xs))) if xs else float("nan"),
-        step_frequency_hz=float(strikes / duration) if duration > 0 else 0.0,
-        alternation=alternation_fraction(np.array(cr), np.array(cl), debounce_steps=k),
-        corr_rs_contra_hip=corr_contra, corr_rs_ipsi_hip=corr_ipsi, shoulder_range_rad=shoulder_range,
-    )
-    return result, (np.array(states) if record_states else None)
-
-
-def flat_passes(r: Rollout, crit: dict) -> bool:
-    """Issue 4's flat criterion for one policy: no fall, speed, lateral bound, an alternating gait and
-    arms that move as the mode asks (``crit`` = config ``walk_check``)."""
-    arms_ok = True
-    if r.mode == "normal":
-        arms_ok = r.corr_rs_contra_hip > 0
-    elif r.mode == "anti_normal":
-        arms_ok = r.corr_rs_ipsi_hip > 0
-    return (not r.fell and r.duration_s >= crit["flat_horizon_s"] - 1e-6
-            and r.mean_vy_mps >= crit["min_speed_mps"][r.mode] and r.mean_abs_x_m <= crit["max_mean_abs_x_m"]
-            and r.alternation >= crit["min_alternation"] and arms_ok)
-
-
-def rough_covers(r: Rollout, crit: dict) -> bool:
-    """Issue 4's rough criterion for one policy × terrain rollout: ``rough_distance_m`` without a fall."""
-    return bool(not r.fell and r.distance_m >= crit["rough_distance_m"] - 1e-6)
 
 
 def robustness_reset_seeds(crit: dict) -> list[int]:

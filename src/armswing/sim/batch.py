@@ -7,6 +7,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from armswing.modes import ARM_MODES, arm_mode
 from armswing.sim.core import TERMINATION_REASONS, EnvParams, WalkerCore
 from armswing.sim.reward import TERM_NAMES
 
@@ -135,14 +136,15 @@ class BatchWalker:
 
         The guide moves each shoulder's set-point by g = gain · s · (θLh − θRh)/2 (right shoulder) and
         −g (left shoulder), with the current hip angles and the mode's hip sign s of Eq 3.7
-        (``reward.HIP_SIGN_*``: normal −1, anti-normal +1). That is a counter-phase arm swing, mean-free
+        (``armswing.modes``: normal −1, anti-normal +1). That is a counter-phase arm swing, mean-free
         and with θRs + θLs = 0 (Eq 3.8's term 0), in the phase that makes Eq 3.7 positive for the mode:
         r_a1 = gain · (θLh − θRh)²/2 ≥ 0 when the shoulders follow it. The guided action is clipped to
         [−1, 1] and is what ``applied_actions`` (and so the replay) shows. Set-point actuation only.
         """
         gain = _finite_number("gain", gain)
-        if gain and self.arm_mode not in ("normal", "anti_normal"):
-            raise ValueError(f"guide_arms: arm_mode must be one of ['normal', 'anti_normal'] (fixed arms have no "
+        if gain and not arm_mode(self.arm_mode).shoulders_actuated:
+            swinging = [m.name for m in ARM_MODES.values() if m.shoulders_actuated]
+            raise ValueError(f"guide_arms: arm_mode must be one of {swinging} (fixed arms have no "
                              f"shoulders), got {self.arm_mode!r}")
         if gain and self.params.action_mode != "setpoint":
             raise ValueError(f"guide_arms: env.action_mode must be 'setpoint' (the guide moves set-points), "

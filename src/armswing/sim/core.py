@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from armswing.modes import arm_mode as arm_mode_of
 from armswing.sim import model as model_mod
 from armswing.sim import reward as reward_mod
 from armswing.sim import terrain as terrain_mod
@@ -393,9 +394,7 @@ class WalkerCore:
         self._gather_single = self._gather.copy()
         prev = self._gather_single >= self._c_prev
         self._gather_single[prev] += self._c_force - self._c_prev
-        self._hip_sign = (
-            reward_mod.HIP_SIGN_NORMAL if self.arm_mode == "normal" else reward_mod.HIP_SIGN_ANTI_NORMAL
-        )
+        self._hip_sign = arm_mode_of(self.arm_mode).hip_sign
 
     # --- reset ----------------------------------------------------------------------------------
     def reset_member(self, i: int, rng: np.random.Generator) -> None:
@@ -592,7 +591,7 @@ class WalkerCore:
             "reward_arm_antiphase": 0.0,
             "reward_arm_symmetry": 0.0,
         }
-        if self.arm_mode != "fixed":
+        if arm_mode_of(self.arm_mode).shoulders_actuated:
             q = values[angle_cols]
             terms["reward_arm_antiphase"] = w["arm_antiphase_weight"] * reward_mod.arm_antiphase(
                 q[6], q[7], q[0], q[3], self._hip_sign

@@ -30,19 +30,18 @@ from importlib import resources
 import mujoco
 import numpy as np
 
+from armswing.modes import JOINTS, LEG_JOINTS, MODE_NAMES, SHOULDER_JOINTS  # noqa: F401  (model.JOINTS etc.)
+from armswing.modes import arm_mode as get_arm_mode
 from armswing.sim import terrain as terrain_mod
 
-ARM_MODES = ("normal", "anti_normal", "fixed")
+ARM_MODES = MODE_NAMES
 TERRAINS = ("flat", "rough")
 """Flat terrain is a MuJoCo plane (D-walk-14). On rough terrain the feet touch the height map through one
 mocap plane per foot sphere that the env keeps on the terrain's tangent plane below the sphere (exactly the
 plane's contact where the map is flat; D-walk-15); the body's segments touch the height field itself."""
 ACTION_MODES = ("torque", "setpoint")
 
-LEG_JOINTS = ("right_hip", "right_knee", "right_ankle", "left_hip", "left_knee", "left_ankle")
-SHOULDER_JOINTS = ("right_shoulder", "left_shoulder")
-JOINTS = LEG_JOINTS + SHOULDER_JOINTS
-"""Every actuated joint in action order (fixed mode uses the first six)."""
+# LEG_JOINTS, SHOULDER_JOINTS, JOINTS (every actuated joint in action order) come from armswing.modes
 
 # --- Joint limits, degrees (paper §2 = REFERENCES.md "Joints") -------------------------------------
 JOINT_RANGE_DEG = {
@@ -111,8 +110,7 @@ def joint_type(name: str) -> str:
 
 def active_joints(arm_mode: str) -> tuple[str, ...]:
     """Actuated joints in action order for ``arm_mode``."""
-    check_choice("arm_mode", arm_mode, ARM_MODES)
-    return LEG_JOINTS if arm_mode == "fixed" else JOINTS
+    return get_arm_mode(arm_mode).joints
 
 
 def check_choice(name: str, value: object, allowed: tuple[str, ...]) -> None:
@@ -378,7 +376,7 @@ def build_mjcf(
     if heights is not None:
         planes, contact_pairs = _tangent_planes()
         ground += "\n" + planes
-    actuated_arms = arm_mode != "fixed"
+    actuated_arms = get_arm_mode(arm_mode).shoulders_actuated
     pitch = math.radians(TORSO_PITCH_DEG)
     quat = (math.cos(pitch / 2), -math.sin(pitch / 2), 0.0, 0.0)  # forward lean = rotation about −x
     seed_note = f" terrain_seed={terrain_seed}" if terrain == "rough" else ""

@@ -14,6 +14,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from armswing.modes import arm_mode as get_arm_mode
+
 POWER_PENALTIES = ("signed", "absolute")
 
 TERM_NAMES = (
@@ -26,14 +28,11 @@ TERM_NAMES = (
     "reward_arm_symmetry",
 )
 
-HIP_SIGN_NORMAL = -1.0
-"""Normal mode: the paper's hip-angle sign correction (×−1) makes hip flexion positive like the
-shoulder's, so Eq 3.7 becomes θRs·(−θLh) + θLs·(−θRh): positive when each arm swings forward
-together with the contralateral leg (human counter-phase gait)."""
-
-HIP_SIGN_ANTI_NORMAL = 1.0
-"""Anti-normal mode (Table 3): the hips are negated once more, θRs·θLh + θLs·θRh: since left and
-right hips move in anti-phase, this is positive when each arm swings with the same-side leg."""
+HIP_SIGN_NORMAL = get_arm_mode("normal").hip_sign
+"""Normal mode's s in Eq 3.7 (−1, ``armswing.modes``): positive when each arm swings forward with the
+contralateral leg."""
+HIP_SIGN_ANTI_NORMAL = get_arm_mode("anti_normal").hip_sign
+"""Anti-normal mode's s (+1): positive when each arm swings with the same-side leg."""
 
 
 def duration(upright: np.ndarray, duration_reward: float) -> np.ndarray:
@@ -118,12 +117,13 @@ def reward_terms(
         "reward_vertical": weights["vertical_penalty_weight"] * vertical(v_z_mps),
         "reward_power": weights["power_penalty_weight"] * power(torque_nm, velocity_radps, power_penalty),
     }
-    if arm_mode == "fixed":
+    mode = get_arm_mode(arm_mode)
+    if not mode.shoulders_actuated:
         zeros = np.zeros_like(terms["reward_forward"])
         terms["reward_arm_antiphase"] = zeros
         terms["reward_arm_symmetry"] = zeros.copy()
     else:
-        hip_sign = HIP_SIGN_NORMAL if arm_mode == "normal" else HIP_SIGN_ANTI_NORMAL
+        hip_sign = mode.hip_sign
         q = joint_angle_rad
         terms["reward_arm_antiphase"] = weights["arm_antiphase_weight"] * arm_antiphase(
             q[..., 6], q[..., 7], q[..., 0], q[..., 3], hip_sign
