@@ -14,8 +14,8 @@ import numpy as np
 import torch
 
 from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat_params
+from armswing.agent.population import reset_env, rollout
 from armswing.agent.sac import SACLearner
-from armswing.agent.trainer import reset_env, rollout
 from armswing.config import load_config
 from armswing.sim.batch import BatchWalker
 

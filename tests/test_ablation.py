@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from armswing.agent.trainer import run_training
+from armswing.agent.run import run_training
 from armswing.analysis.ablation import final_return, main, on_grid
 from armswing.config import validate_config
 

@@ -5,7 +5,7 @@ import copy
 import pandas as pd
 import pytest
 
-from armswing.agent.trainer import arm_reward_scale_at
+from armswing.agent.schedules import arm_reward_scale_at
 from armswing.config import ARM_REWARD_CURRICULUM_KEYS, checkpoint_settings, validate_config
 
 
@@ -60,7 +60,8 @@ def test_fixed_mode_ignores_the_arm_curriculum():
 
 def test_a_warm_up_that_spans_the_run_is_the_run_without_arm_terms(tmp_path):
     """Arm weights × 0 for every generation (warm-up included) trains exactly as w_a1 = w_a2 = 0."""
-    from armswing.agent.trainer import CURVE_COLUMNS, run_training
+    from armswing.agent.run import run_training
+    from armswing.agent.trainer import CURVE_COLUMNS
 
     curves = []
     for name, train, env in (("warm", {"arm_reward_warmup_generations": 5}, {}),

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from armswing.agent.trainer import arm_guide_factor_at
+from armswing.agent.schedules import arm_guide_factor_at
 from armswing.config import checkpoint_settings, training_settings, validate_config
 from armswing.sim.batch import BatchWalker
 

@@ -6,17 +6,10 @@ import pandas as pd
 import pytest
 
 from agent_stub_env import stub_factory
-from armswing.agent import trainer as trainer_mod
+from armswing.agent import run as trainer_mod
 from armswing.agent.checkpoint import load_checkpoint
-from armswing.agent.trainer import (
-    CURVE_COLUMNS,
-    Trainer,
-    attempt_dir,
-    attempt_rank,
-    attempt_seed,
-    run_training,
-    walk_restarts,
-)
+from armswing.agent.run import attempt_dir, attempt_rank, attempt_seed, run_training, walk_restarts
+from armswing.agent.trainer import CURVE_COLUMNS, Trainer
 from armswing.config import checkpoint_settings, training_settings, validate_config
 
 

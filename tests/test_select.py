@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 
 from agent_stub_env import stub_factory
-from armswing.agent.trainer import Trainer, probe_archive_rank, run_training, select_best
+from armswing.agent.run import run_training
+from armswing.agent.selection import candidate, probe_archive_rank, select_best
+from armswing.agent.trainer import Trainer
 from armswing.config import ConfigError, checkpoint_settings, validate_config
 
 
@@ -111,9 +113,9 @@ def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walk
     config = tiny({"method": "walk", "episodes": 3, "horizon_s": 20.0})
     trainer = Trainer(config, "normal", 0, stub_factory)
     centre = trainer.es_centre()
-    trainer.hall_of_fame = [trainer._candidate(centre + k, 1.0, k, 0, None, None) for k in (1, 2)]
-    trainer.probe_archive = [trainer._candidate(centre + 3, 1.0, 3, 0, None, None,
-                                                probe_distance_m=30.0, probe_walks=1.0)]
+    trainer.hall_of_fame = [candidate(centre + k, 1.0, k, 0, None, None) for k in (1, 2)]
+    trainer.probe_archive = [candidate(centre + 3, 1.0, 3, 0, None, None,
+                                       probe_distance_m=30.0, probe_walks=1.0)]
     # per candidate (hall of fame ×2, probe archive, final θ_c), 3 episodes each:
     script = [
         # 1 of 3 walked (the 2nd falls at 12 s, the 3rd is too slow), 2 of 3 survived

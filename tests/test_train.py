@@ -12,7 +12,8 @@ import yaml
 from agent_stub_env import stub_factory
 from armswing.agent.device import resolve_device
 from armswing.agent.policy import load_policy
-from armswing.agent.trainer import CURVE_COLUMNS, main, run_training
+from armswing.agent.run import main, run_training
+from armswing.agent.trainer import CURVE_COLUMNS
 from armswing.config import ConfigError, validate_config
 
 

@@ -73,7 +73,7 @@ def test_summary_counts_seeds_and_rough_pairs():
 
 
 def test_cli_on_a_trained_policy(tmp_path):
-    from armswing.agent.trainer import run_training
+    from armswing.agent.run import run_training
 
     config = validate_config({
         "modes": ["normal"], "seeds": [0], "terrain_seeds": [0],

@@ -11,7 +11,7 @@ import sys
 
 #: subcommand -> (module, one-line help)
 STAGES: dict[str, tuple[str, str]] = {
-    "train": ("armswing.agent.trainer", "train one ES-SAC run (mode x seed) -> policy.pt, learning_curve.parquet"),
+    "train": ("armswing.agent.run", "train one ES-SAC run (mode x seed) -> policy.pt, learning_curve.parquet"),
     "evaluate": ("armswing.analysis.evaluate", "roll out a returned policy on flat or rough terrain -> Parquet"),
     "metrics": ("armswing.analysis.metrics", "steady-state gait metrics, gait-cycle series, learning curves"),
     "stats": ("armswing.analysis.stats", "Tables 6-8, Kruskal-Wallis, eta^2_H, Mann-Whitney, bootstrap -> numbers.json"),

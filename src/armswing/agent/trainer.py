@@ -28,37 +28,22 @@ Checkpoints and policy.pt hold CPU tensors only; a checkpoint resumes on another
 the same device type; across types the learner's and rollout's torch Generators are re-seeded,
 since CPU and CUDA Generator states differ). Same-seed determinism is promised on the CPU only.
 
-Returned policy (``select`` section, DEVIATIONS D-walk-13): a hall of fame keeps the 3 individuals
-with the best single-episode fitness ever seen under the paper's reward (with their observation
-statistics), and a probe archive the ``select.probe_candidates`` walk-probed members with the longest
-probe distance. ``select.method: training_return`` re-evaluates the hall of fame and the final θ_c
-deterministically, ⌊N/4⌋ episodes of the training horizon each, and saves the best mean return as
-policy.pt. ``walk`` rolls every candidate (hall of fame, probe archive, final θ_c) out as walk-check does, from ``select.episodes`` reset-noise draws shared by every candidate:
-the most episodes that meet walk-check's flat criterion (no fall, speed, |X|, alternation, the arm
-phase the mode asks for) wins, then the most survived, then the longest mean distance (D-walk-20).
+The returned policy: ``armswing.agent.selection``; the run with restarts, provenance and the CLI:
+``armswing.agent.run``.
 """
 
 from __future__ import annotations
 
-import argparse
 import copy
-import json
 import logging
-import platform
-import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
-from importlib import metadata
-from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import torch
 
 from armswing import gait
-from armswing.agent import es
-from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
+from armswing.agent import es, selection
 from armswing.agent.device import resolve_device, to_cpu
 from armswing.agent.networks import (
     Actor,
@@ -67,21 +52,17 @@ from armswing.agent.networks import (
     get_flat_params,
     set_flat_params,
 )
-from armswing.agent.policy import OBS_EPS, Policy, normalize_obs, save_policy
+from armswing.agent.policy import Policy, normalize_obs
+from armswing.agent.population import Rollout, reset_env, rollout
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, reseed_from_state
+from armswing.agent.schedules import arm_guide_factor_at, arm_reward_scale_at, episode_cap_at
 from armswing.config import arm_phase_guide_gain, checkpoint_settings
-from armswing.io import atomic_write
 from armswing.modes import MODE_NAMES, arm_mode
-from armswing.provenance import git_state
 
 MODES = MODE_NAMES
 ALGORITHMS = ("es_sac", "sac", "es")
 UPDATE_SCHEMES = ("matlab", "injection")
-HALL_OF_FAME_SIZE = 3
-#: select.method walk draws its reset seeds at or above this: walk-check resets with the policy seed
-#: (0–4 in the default config), the evaluation and the walk probe with 0
-WALK_SELECT_MIN_RESET_SEED = 1000
 CURVE_COLUMNS = (
     "generation", "env_steps", "wall_s", "pop_return_mean", "pop_return_max", "elite_return_mean",
     "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
@@ -109,153 +90,11 @@ def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_se
     return factory
 
 
-# ------------------------------------------------------------------------------------ rollouts
-
-
-@dataclass
-class Rollout:
-    """One episode per environment, stored time-major: obs (T, n, obs_dim) etc.; lengths (n,)."""
-
-    obs: np.ndarray
-    actions: np.ndarray
-    rewards: np.ndarray
-    next_obs: np.ndarray
-    terminated: np.ndarray
-    lengths: np.ndarray
-
-    @property
-    def returns(self) -> np.ndarray:
-        t = np.arange(self.rewards.shape[0])[:, None]
-        return np.where(t < self.lengths[None, :], self.rewards, 0.0).sum(0)
-
-    def episode(self, j: int) -> tuple[np.ndarray, ...]:
-        n = self.lengths[j]
-        return (self.obs[:n, j], self.actions[:n, j], self.rewards[:n, j], self.next_obs[:n, j],
-                self.terminated[:n, j])
-
-
-def reset_env(env, seed: int) -> np.ndarray:
-    """Re-seed every member's reset noise (``BatchWalker.seed``), then reset all; obs (n, obs_dim)."""
-    env.seed(int(seed))
-    return np.asarray(env.reset(), np.float32)
-
-
-def rollout(
-    env,
-    reset_seed: int,
-    max_steps: int,
-    act_dim: int,
-    actor: PopulationActor | None,
-    obs_mean: np.ndarray | None,
-    obs_var: np.ndarray | None,
-    stochastic: np.ndarray | None = None,
-    generator: torch.Generator | None = None,
-    random_rng: np.random.Generator | None = None,
-) -> Rollout:
-    """Run every environment of ``env`` for one episode in lockstep.
-
-    ``actor`` has one member per environment (None: uniform random actions from ``random_rng``);
-    observations go to ``actor.device`` once per control step, actions come back as numpy.
-    Rows with ``stochastic[j]`` sample a ~ tanh(N(μ, σ²)) with ``generator`` (a Generator of
-    ``actor.device``), the others act
-    tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
-    Environments that finished keep being stepped (lockstep) but their data is ignored.
-    """
-    obs = reset_env(env, reset_seed)
-    n, obs_dim = obs.shape
-    bufs = {
-        "obs": np.zeros((max_steps, n, obs_dim), np.float32),
-        "actions": np.zeros((max_steps, n, act_dim), np.float32),
-        "rewards": np.zeros((max_steps, n), np.float32),
-        "next_obs": np.zeros((max_steps, n, obs_dim), np.float32),
-        "terminated": np.zeros((max_steps, n), np.float32),
-    }
-    lengths = np.full(n, max_steps, np.int64)
-    alive = np.ones(n, bool)
-    state = actor.initial_state() if actor is not None else None
-    device = actor.device if actor is not None else torch.device("cpu")
-    stochastic_t = torch.as_tensor(stochastic if stochastic is not None else np.zeros(n, bool), device=device)
-    any_stochastic = bool(stochastic_t.any())
-    for t in range(max_steps):
-        if actor is None:
-            actions = random_rng.uniform(-1.0, 1.0, (n, act_dim)).astype(np.float32)
-        else:
-            x = torch.from_numpy(normalize_obs(obs, obs_mean, obs_var)).to(device)  # one transfer
-            mean, log_std, state = actor(x, state)
-            if any_stochastic:
-                noise = torch.randn(mean.shape, generator=generator, device=device)
-                mean = torch.where(stochastic_t[:, None], mean + log_std.exp() * noise, mean)
-            actions = torch.tanh(mean).cpu().numpy()
-        next_obs, reward, terminated, truncated, _ = env.step(actions)
-        bufs["obs"][t] = obs
-        bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with the arm-phase guide: what acted
-        bufs["rewards"][t] = reward
-        bufs["next_obs"][t] = next_obs
-        bufs["terminated"][t] = terminated
-        done = alive & (np.asarray(terminated) | np.asarray(truncated))
-        lengths[done] = t + 1
-        alive &= ~done
-        if not alive.any():
-            break
-        obs = np.asarray(next_obs, np.float32)
-    steps = int(lengths.max())
-    return Rollout(**{k: v[:steps] for k, v in bufs.items()}, lengths=lengths)
-
-
 # ------------------------------------------------------------------------------------ trainer
-
-
-def probe_archive_rank(candidate: dict) -> tuple:
-    """Sort key of the probe archive: probes that met the flat criterion first, then the longest probe
-    distance, then the earlier generation."""
-    distance = candidate["probe_distance_m"]
-    return (-candidate["probe_walks"], -(distance if np.isfinite(distance) else -np.inf), candidate["generation"])
-
-
-def select_best(returns: np.ndarray, survived: np.ndarray | None = None, walked: np.ndarray | None = None) -> int:
-    """Index of the returned policy: the highest mean return (``returns``: any score, higher is
-    better); with ``survived`` (fraction of the re-evaluation episodes that reached the horizon) the
-    most survived first; with ``walked`` (fraction that met walk-check's flat criterion) the most
-    walked before that. A remaining tie goes to the first candidate."""
-    keys = [np.asarray(k, float) for k in (walked, survived) if k is not None] + [np.asarray(returns, float)]
-    top = np.arange(len(keys[-1]))
-    for key in keys:
-        top = top[key[top] == key[top].max()]
-    return int(top[0])
 
 
 def _seed_int(seq: np.random.SeedSequence) -> int:
     return int(seq.generate_state(1, np.uint64)[0] % (2**63 - 1))
-
-
-def arm_reward_scale_at(generation: int, warmup: int, ramp: int) -> float:
-    """Arm-reward curriculum: the factor on w_a1 and w_a2 (Table 2) in generation ``generation``.
-
-    0 for the first ``warmup`` generations, then ``ramp`` generations rising in equal steps,
-    (g − warmup + 1)/(ramp + 1), then 1 (the paper's weights) from generation warmup + ramp on.
-    ``warmup = 0`` and ``ramp = 0`` (the default) is the paper's reward throughout. Set in absolute
-    generations, so it does not depend on ``train.generations`` (paper/DEVIATIONS.md, D-walk-12).
-    """
-    if warmup < 0 or ramp < 0:
-        raise ValueError(f"train.arm_reward_warmup_generations and train.arm_reward_ramp_generations must be "
-                         f">= 0, got {warmup!r} and {ramp!r}")
-    if generation < warmup:
-        return 0.0
-    if generation >= warmup + ramp:
-        return 1.0
-    return (generation - warmup + 1) / (ramp + 1)
-
-
-def arm_guide_factor_at(generation: int, warmup: int, fade: int) -> float:
-    """Arm-phase guide (D-walk-22): the factor on ``train.arm_phase_guide_gain`` in generation ``generation``.
-
-    1 through the arm-reward warm-up (generations 0 … warmup − 1), then ``fade`` generations falling in
-    equal steps, 1 − (g − warmup + 1)/(fade + 1), then 0 from generation warmup + fade on: the complement
-    of :func:`arm_reward_scale_at` with ``fade`` as its ramp.
-    """
-    if fade < 0:
-        raise ValueError(f"train.arm_phase_guide_fade_generations must be >= 0, got {fade!r}")
-    return 1.0 - arm_reward_scale_at(generation, warmup, fade)
 
 
 class Trainer:
@@ -414,10 +253,9 @@ class Trainer:
     def _apply_arm_reward_scale(self, generation: int) -> float:
         """Set this generation's arm reward weights (scale × Table 2's w_a1, w_a2) on the population's env."""
         scale = self.arm_reward_scale(generation)
-        weights = getattr(getattr(self.env, "core", None), "weights", None)
-        if weights is not None:
-            for key in ("arm_antiphase_weight", "arm_symmetry_weight"):
-                weights[key] = scale * self.config["env"][key]
+        scale_arms = getattr(self.env, "scale_arm_reward", None)  # the test stub has no arm reward
+        if scale_arms is not None:
+            scale_arms(scale)
         return scale
 
     def arm_guide_gain(self, generation: int) -> float:
@@ -473,8 +311,7 @@ class Trainer:
         """Generation ``generation``'s training episode cap: ``train.late_episode_steps`` from
         ``train.late_episode_from_generation`` on, when set, else ``train.max_episode_steps``."""
         t = self.train_cfg
-        late = t["late_episode_steps"]
-        return late if late and generation >= t["late_episode_from_generation"] else self.max_steps
+        return episode_cap_at(generation, self.max_steps, t["late_episode_steps"], t["late_episode_from_generation"])
 
     def _apply_episode_cap(self, generation: int) -> None:
         self.episode_steps = self.episode_cap(generation)
@@ -531,7 +368,7 @@ class Trainer:
             updates += self.sac_phase(obs_mean, obs_var)
 
         if arm_scale == 1.0 and not guided:  # reshaped or guided: not the paper's task
-            self._update_hall_of_fame(params, fitness, g, obs_mean, obs_var)
+            selection.update_hall_of_fame(self.hall_of_fame, params, fitness, g, obs_mean, obs_var)
         sac_return = float("nan")
         if self.algorithm == "sac":
             sac_return = float(fitness.mean())
@@ -551,7 +388,8 @@ class Trainer:
             best = int(np.argmax(fitness))
             probe = self.walk_probe(params[best], obs_mean, obs_var)
             if arm_scale == 1.0 and not guided:
-                self._update_probe_archive(params[best], fitness[best], g, best, probe, obs_mean, obs_var)
+                selection.update_probe_archive(self.probe_archive, self.config["select"]["probe_candidates"],
+                                               params[best], fitness[best], g, best, probe, obs_mean, obs_var)
         self.wall_s += time.perf_counter() - t0
         if probe["probe_walks"] == 1.0 and self.time_to_walk is None:
             self.time_to_walk = {"generation": g, "wall_s": self.wall_s, "env_steps": self.env_steps,
@@ -571,116 +409,9 @@ class Trainer:
         self.next_generation = g + 1
         return row
 
-    @staticmethod
-    def _candidate(params, fitness, generation, member, obs_mean, obs_var, **extra) -> dict:
-        """A returned-policy candidate: copies of its parameters and observation statistics."""
-        return {
-            "fitness": float(fitness), "generation": generation, "member": member, "params": params.copy(),
-            "obs_mean": None if obs_mean is None else obs_mean.copy(),
-            "obs_var": None if obs_var is None else obs_var.copy(), **extra,
-        }
-
-    def _update_hall_of_fame(self, params, fitness, generation, obs_mean, obs_var) -> None:
-        b = int(np.argmax(fitness))
-        self.hall_of_fame.append(self._candidate(params[b], fitness[b], generation, b, obs_mean, obs_var))
-        self.hall_of_fame.sort(key=lambda c: (-c["fitness"], c["generation"]))
-        del self.hall_of_fame[HALL_OF_FAME_SIZE:]
-
-    def _update_probe_archive(self, params, fitness, generation, member, probe, obs_mean, obs_var) -> None:
-        keep = self.config["select"]["probe_candidates"]
-        if not keep:
-            return
-        self.probe_archive.append(self._candidate(
-            params, fitness, generation, member, obs_mean, obs_var,
-            probe_distance_m=float(probe["probe_distance_m"]), probe_walks=float(probe["probe_walks"])))
-        self.probe_archive.sort(key=probe_archive_rank)
-        del self.probe_archive[keep:]
-
-    # ------------------------------------------------------------------ the returned policy
-    def returned_policy_candidates(self, with_probes: bool) -> list[dict]:
-        """What the returned policy is chosen among: the hall of fame, the probe archive (``with_probes``)
-        and the final θ_c, each with its ``source``."""
-        obs_mean, obs_var = self.obs_stats()
-        final = {"fitness": float("nan"), "generation": self.next_generation - 1, "member": -1,
-                 "params": self.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var, "source": "final_centre"}
-        return ([{**c, "source": "hall_of_fame"} for c in self.hall_of_fame]
-                + ([{**c, "source": "probe_archive"} for c in self.probe_archive] if with_probes else [])
-                + [final])
-
     def select_returned_policy(self) -> tuple[Actor, dict]:
-        """The returned policy among the run's candidates, by ``select.method`` (module docstring)."""
-        sel = self.config["select"]
-        cands = self.returned_policy_candidates(with_probes=sel["method"] != "training_return")
-        if sel["method"] == "walk":
-            return self._select_by_walk(cands)
-        reps, steps = max(1, self.n_members // 4), self.max_steps
-        env = self.env_factory(len(cands) * reps, int(self.env_rng.integers(2**31)))
-        env.max_episode_steps = steps
-        params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
-        dim = self.obs_dim
-
-        def stat(key, fill):
-            return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
-                                       for c in cands]), reps, axis=0)
-
-        norm = self.agent_cfg["obs_normalization"] != "none"
-        roll = rollout(env, int(self.env_rng.integers(2**31)), steps, self.act_dim,
-                       PopulationActor(self.actor, torch.from_numpy(params)),
-                       stat("obs_mean", 0.0) if norm else None, stat("obs_var", 1.0 - OBS_EPS) if norm else None)
-        scores = roll.returns.reshape(len(cands), reps).mean(1)
-        survived = (roll.lengths >= steps).reshape(len(cands), reps).mean(1)
-        best = select_best(scores)
-        chosen = cands[best]
-        actor = self._new_actor()
-        set_flat_params(actor, torch.from_numpy(chosen["params"]))
-        info = {
-            "method": sel["method"], "chosen": chosen["source"],
-            "generation": int(chosen["generation"]), "member": int(chosen["member"]),
-            "training_fitness": chosen["fitness"], "reevaluation_return_mean": float(scores[best]),
-            "reevaluation_survived_fraction": float(survived[best]),
-            "reevaluation_episodes": reps, "reevaluation_steps": steps,
-            "candidates": [{"source": c["source"], "generation": int(c["generation"]),
-                            "return_mean": float(sc), "survived_fraction": float(sv)}
-                           for c, sc, sv in zip(cands, scores, survived, strict=True)],
-        }
-        self.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
-        return actor, info
-
-    def _select_by_walk(self, cands: list[dict]) -> tuple[Actor, dict]:
-        """``select.method: walk``: every candidate rolled out from the same ``select.episodes``
-        reset-noise draws (seeds ≥ WALK_SELECT_MIN_RESET_SEED, never walk-check's or the evaluation's),
-        ``select.horizon_s`` on flat ground, the rollout walk-check does; the most episodes that meet
-        walk-check's flat criterion wins, then the most that reach the horizon, then the longest mean
-        distance."""
-        sel = self.config["select"]
-        crit = {**self.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
-        resets = [int(r) for r in self.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
-        walked, survived, distance = [], [], []
-        for c in cands:
-            policy = self.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
-            rolls = [gait.rollout_policy(policy, self.mode, r, "flat", 0, self.config["env"], sel["horizon_s"],
-                                    contact_debounce_s=self.config["metrics"]["contact_debounce_s"])[0]
-                     for r in resets]
-            walked.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
-            survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
-            distance.append(float(np.mean([r.distance_m for r in rolls])))
-        best = select_best(distance, survived, walked)
-        chosen = cands[best]
-        actor = self._new_actor()
-        set_flat_params(actor, torch.from_numpy(chosen["params"]))
-        info = {
-            "method": "walk", "chosen": chosen["source"],
-            "generation": int(chosen["generation"]), "member": int(chosen["member"]),
-            "training_fitness": chosen["fitness"], "reevaluation_walk_fraction": walked[best],
-            "reevaluation_survived_fraction": survived[best], "reevaluation_distance_mean_m": distance[best],
-            "reevaluation_episodes": len(resets), "reevaluation_steps": int(round(sel["horizon_s"] / self.config["env"]["control_dt_s"])),
-            "reevaluation_reset_seeds": resets,
-            "candidates": [{"source": c["source"], "generation": int(c["generation"]), "walk_fraction": w,
-                            "survived_fraction": sv, "distance_mean_m": d}
-                           for c, w, sv, d in zip(cands, walked, survived, distance, strict=True)],
-        }
-        self.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
-        return actor, info
+        """The returned policy (``armswing.agent.selection``); sets ``returned_obs_stats``."""
+        return selection.select_returned_policy(self)
 
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict:
@@ -737,239 +468,3 @@ class Trainer:
             log.warning(f"checkpoint written on {saved_device}, resuming on {self.device}: torch noise streams "
                         "re-seeded, so the run continues but not bit-identically to an uninterrupted one")
         torch.set_rng_state(rng["torch_global"])
-
-
-# ------------------------------------------------------------------------------------ outputs
-
-
-def provenance(config: dict, command: list[str]) -> dict:
-    """git SHA, dirty flag, package versions, the resolved config and the command."""
-    versions = {}
-    for pkg in ("armswing", "torch", "numpy", "mujoco", "gymnasium", "pandas", "pyarrow"):
-        try:
-            versions[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            versions[pkg] = None
-    git = git_state()
-    return {
-        "git_sha": git["sha"], "git_dirty": git["dirty"],
-        "python": platform.python_version(), "packages": versions, "config": config, "command": command,
-    }
-
-
-def curve_frame(rows: list[dict]) -> pd.DataFrame:
-    df = pd.DataFrame(rows, columns=list(CURVE_COLUMNS))
-    df = df.astype({c: "float64" for c in CURVE_COLUMNS if c not in ("generation", "env_steps")})
-    return df.astype({"generation": "int64", "env_steps": "int64"})
-
-
-def _setup_logging(log_path: Path | None, progress: bool) -> list[logging.Handler]:
-    handlers: list[logging.Handler] = []
-    if progress:
-        handlers.append(logging.StreamHandler(sys.stderr))
-    if log_path is not None:
-        Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-        handlers.append(logging.FileHandler(log_path))
-    for h in handlers:
-        h.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
-        log.addHandler(h)
-    log.setLevel(logging.INFO)
-    log.propagate = False
-    return handlers
-
-
-def _progress_line(row: dict, generations: int, wall_session: float, done_session: int) -> str:
-    eta = (generations - row["generation"] - 1) * wall_session / max(done_session, 1)
-    return (f"gen {row['generation'] + 1}/{generations} | pop mean {row['pop_return_mean']:.3f} "
-            f"max {row['pop_return_max']:.3f} | sac {row['sac_return']:.3f} | sigma {row['sigma']:.4f} | "
-            f"steps {row['env_steps']} | ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}")
-
-
-#: attempt k of a run with ``train.walk_restarts`` trains with seed ``seed + ATTEMPT_SEED_STRIDE * k`` (D-walk-23)
-ATTEMPT_SEED_STRIDE = 1000
-
-
-def attempt_seed(seed: int, attempt: int) -> int:
-    """The training seed of attempt ``attempt`` (0 = the run itself) of policy seed ``seed``."""
-    return int(seed) + ATTEMPT_SEED_STRIDE * int(attempt)
-
-
-def attempt_dir(folder: Path, attempt: int) -> Path:
-    """Attempt ``attempt``'s checkpoint folder inside the run's: the run's own for attempt 0."""
-    return Path(folder) if attempt == 0 else Path(folder) / f"attempt{attempt}"
-
-
-def walk_restarts(config: dict) -> int:
-    """How many fresh attempts a run may add after the first (``train.walk_restarts``, D-walk-23); 0
-    under an env-step budget (``train.max_env_steps``: the ablation), which binds a run, not an attempt."""
-    t = config["train"]
-    restarts = int(t.get("walk_restarts", 0))
-    if t["max_env_steps"]:
-        return 0
-    if restarts and not t["walk_probe_every"]:
-        raise ValueError(f"train.walk_restarts ({restarts}) needs the walk probe: set train.walk_probe_every > 0 "
-                         "(or train.walk_restarts: 0)")
-    if restarts and any(int(s) >= ATTEMPT_SEED_STRIDE for s in config.get("seeds", [])):
-        raise ValueError(f"train.walk_restarts > 0 trains attempt k with seed + {ATTEMPT_SEED_STRIDE}·k: seeds must be "
-                         f"below {ATTEMPT_SEED_STRIDE}, got seeds {config['seeds']}")
-    return restarts
-
-
-def attempt_rank(attempt: dict) -> tuple:
-    """Best first among attempts none of whose walk probes passed: the returned policy's walk-select
-    score (episodes that walk, then survive, then mean distance)."""
-    info = attempt["returned_policy"]
-    return (-info.get("reevaluation_walk_fraction", 0.0), -info.get("reevaluation_survived_fraction", 0.0),
-            -info.get("reevaluation_distance_mean_m", 0.0), attempt["attempt"])
-
-
-def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
-                   env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None) -> Trainer:
-    """Run (or resume) one training to ``train.generations``; return the trainer."""
-    trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
-    state = load_checkpoint(checkpoint_dir)
-    if state is not None:
-        trainer.load_state_dict(state)
-        log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
-    if not trainer.warm_started:
-        trainer.warm_start()
-    every, total = config["train"]["checkpoint_every"], trainer.generations
-    t_session, done_session = time.perf_counter(), 0
-    while trainer.next_generation < total and not trainer.budget_spent():
-        row = trainer.run_generation()
-        done_session += 1
-        if (trainer.next_generation % every == 0 or trainer.next_generation == total
-                or trainer.budget_spent()):
-            save_checkpoint(checkpoint_dir, trainer.state_dict())
-        log.info(_progress_line(row, total, time.perf_counter() - t_session, done_session))
-        if on_generation is not None:
-            on_generation(row)
-    if trainer.budget_spent() and trainer.next_generation < total:
-        log.info(f"stopped at generation {trainer.next_generation}: train.max_env_steps "
-                 f"({config['train']['max_env_steps']}) reached")
-    return trainer
-
-
-def run_training(
-    config: dict,
-    mode: str,
-    seed: int,
-    out_dir: Path,
-    checkpoint_dir: Path | None = None,
-    log_path: Path | None = None,
-    progress: bool = True,
-    *,
-    env_factory: EnvFactory | None = None,
-    on_generation: Callable[[dict], None] | None = None,
-    command: list[str] | None = None,
-) -> pd.DataFrame:
-    """Train one run; write policy.pt, learning_curve.parquet, provenance.json into ``out_dir``.
-
-    Resumes from ``checkpoint_dir`` (default ``results/checkpoints/{mode}/seed{seed}``) when it
-    holds a checkpoint of the same config/mode/seed. ``env_factory(n, seed)`` replaces BatchWalker
-    (tests); ``on_generation(row)`` is called after each generation (and its checkpoint).
-
-    With ``train.walk_restarts`` = R > 0 (D-walk-23): a run none of whose walk probes passed is
-    followed by a fresh attempt with seed ``seed + 1000·k`` (checkpoints in ``checkpoint_dir/attempt{k}``),
-    up to R of them; the first attempt whose probe passed is returned, else the attempt whose returned
-    policy ranks best (:func:`attempt_rank`). Its learning curve is written, every
-    attempt is listed in provenance.json, and the time-to-walk counts the earlier attempts' time.
-    Returns the learning curve (one row per generation).
-    """
-    from armswing.config import validate_config
-
-    config = validate_config(config)
-    out_dir = Path(out_dir)
-    checkpoint_dir = Path(checkpoint_dir or Path("results/checkpoints") / mode / f"seed{seed}")
-    torch.set_num_threads(config["train"]["torch_threads"])
-    handlers = _setup_logging(log_path, progress)
-    try:
-        restarts = walk_restarts(config)
-        results, spent_s = [], 0.0
-        for k in range(restarts + 1):
-            if k:
-                log.info(f"attempt {k} of {restarts} more: no walk probe of attempt {k - 1} met the flat criterion; "
-                         f"training afresh with seed {attempt_seed(seed, k)} in {attempt_dir(checkpoint_dir, k)}")
-            trainer = _train_attempt(config, mode, attempt_seed(seed, k), attempt_dir(checkpoint_dir, k),
-                                     env_factory, on_generation)
-            actor, info = trainer.select_returned_policy()
-            score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
-                     f"rollouts, survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
-                     else f"re-evaluated mean return {info['reevaluation_return_mean']:.3f}")
-            log.info(f"returned policy{f' of attempt {k}' if restarts else ''}: {info['chosen']} "
-                     f"(generation {info['generation']}), {score}")
-            ttw = trainer.time_to_walk
-            if restarts and ttw is not None:  # the time-to-walk counts the earlier attempts' time
-                ttw = {**ttw, "attempt": k, "attempt_wall_s": ttw["wall_s"], "wall_s": spent_s + ttw["wall_s"]}
-            record = {"attempt": k, "seed": attempt_seed(seed, k), "checkpoint_dir": str(attempt_dir(checkpoint_dir, k)),
-                      "generations": trainer.next_generation, "wall_s": trainer.wall_s, "env_steps": trainer.env_steps,
-                      "probe_passes": int(sum(r.get("probe_walks") == 1.0 for r in trainer.curve)),
-                      "time_to_walk": ttw, "returned_policy": {key: v for key, v in info.items() if key != "candidates"}}
-            results.append({"record": record, "actor": actor, "info": info, "curve": curve_frame(trainer.curve),
-                            "obs_stats": trainer.returned_obs_stats})
-            spent_s += trainer.wall_s
-            del trainer
-            if ttw is not None:
-                break
-        # the loop stops at the first attempt that walked, so only the last can have
-        chosen = (results[-1] if results[-1]["record"]["time_to_walk"] is not None
-                  else min(results, key=lambda r: attempt_rank(r["record"])))
-        k = chosen["record"]["attempt"]
-        if restarts:
-            log.info(f"returned attempt {k} (seed {attempt_seed(seed, k)}) of the {len(results)} trained: "
-                     + ("its walk probe passed" if chosen["record"]["time_to_walk"] else
-                        "no attempt's walk probe passed; the best walk-select score"))
-        actor, info, curve = chosen["actor"], dict(chosen["info"]), chosen["curve"]
-        if restarts:
-            info["attempt"], info["training_seed"] = k, attempt_seed(seed, k)
-        obs_mean, obs_var = chosen["obs_stats"]
-        save_policy(out_dir / "policy.pt", actor, obs_mean, obs_var, mode, seed, config["env"], info)
-        atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
-        prov = provenance(config, command or ["run_training", mode, str(seed)])
-        prov["returned_policy"] = info
-        prov["time_to_walk"] = chosen["record"]["time_to_walk"]
-        if restarts:
-            prov["attempts"] = [r["record"] for r in results]
-            prov["wall_s_all_attempts"] = spent_s
-        atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
-        return curve
-    finally:
-        for h in handlers:
-            log.removeHandler(h)
-            h.close()
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="armswing train", description=__doc__.split("\n")[0])
-    parser.add_argument("--config", required=True, type=Path)
-    parser.add_argument("--mode", required=True, choices=MODES)
-    parser.add_argument("--seed", required=True, type=int)
-    parser.add_argument("--out", required=True, type=Path, help="folder for policy.pt, learning_curve.parquet, provenance.json")
-    parser.add_argument("--checkpoint-dir", type=Path, default=None)
-    parser.add_argument("--log", type=Path, default=None)
-    parser.add_argument("--algorithm", choices=ALGORITHMS, default=None,
-                        help="override agent.algorithm (the ablation runs; default: the config's)")
-    parser.add_argument("--max-env-steps", type=int, default=None,
-                        help="override train.max_env_steps (the ablation's equal env-step budget)")
-    parser.add_argument("--generations", type=int, default=None,
-                        help="override train.generations (the ablation's cap, so that the env-step budget binds)")
-    parser.add_argument("--no-late-episodes", action="store_true",
-                        help="switch train.late_episode_steps off (the ablation: every algorithm at the base cap)")
-    args = parser.parse_args(argv)
-    from armswing.config import load_config, validate_config, with_run_overrides
-
-    config = load_config(args.config)
-    if (args.algorithm is not None or args.max_env_steps is not None or args.generations is not None
-            or args.no_late_episodes):
-        config = validate_config(with_run_overrides(config, algorithm=args.algorithm,
-                                                    max_env_steps=args.max_env_steps,
-                                                    generations=args.generations,
-                                                    late_episodes=not args.no_late_episodes))
-    command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
-    run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
-                 command=command)
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

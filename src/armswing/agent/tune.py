@@ -177,7 +177,7 @@ def make_training_objective(config: dict[str, Any]) -> Objective:
     """The real objective: a short ES–SAC training of ``tune.mode`` in the trial's directory."""
 
     def objective(params: dict[str, Any], trial_dir: Path) -> float:
-        from armswing.agent.trainer import run_training
+        from armswing.agent.run import run_training
 
         curve = run_training(
             trial_config(config, params),

@@ -131,6 +131,12 @@ class BatchWalker:
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
 
+    def scale_arm_reward(self, scale: float) -> None:
+        """From the next step on, weight the arm terms by ``scale`` × Table 2's w_a1, w_a2 (the env's
+        ``arm_antiphase_weight``, ``arm_symmetry_weight``): the arm-reward curriculum (D-walk-12)."""
+        for key in ("arm_antiphase_weight", "arm_symmetry_weight"):
+            self.core.weights[key] = scale * getattr(self.params, key)
+
     def guide_arms(self, gain: float) -> None:
         """From the next step on, add the arm-phase guide with ``gain`` (0 = off) to the shoulder actions.
 

@@ -1,0 +1,102 @@
+"""The population's episodes: every member of a ``BatchWalker``-like env played in lockstep, one batched
+actor call per control step (the ES–SAC trainer's rollouts, §4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from armswing.agent.networks import PopulationActor
+from armswing.agent.policy import normalize_obs
+
+
+@dataclass
+class Rollout:
+    """One episode per environment, stored time-major: obs (T, n, obs_dim) etc.; lengths (n,)."""
+
+    obs: np.ndarray
+    actions: np.ndarray
+    rewards: np.ndarray
+    next_obs: np.ndarray
+    terminated: np.ndarray
+    lengths: np.ndarray
+
+    @property
+    def returns(self) -> np.ndarray:
+        t = np.arange(self.rewards.shape[0])[:, None]
+        return np.where(t < self.lengths[None, :], self.rewards, 0.0).sum(0)
+
+    def episode(self, j: int) -> tuple[np.ndarray, ...]:
+        n = self.lengths[j]
+        return (self.obs[:n, j], self.actions[:n, j], self.rewards[:n, j], self.next_obs[:n, j],
+                self.terminated[:n, j])
+
+
+def reset_env(env, seed: int) -> np.ndarray:
+    """Re-seed every member's reset noise (``BatchWalker.seed``), then reset all; obs (n, obs_dim)."""
+    env.seed(int(seed))
+    return np.asarray(env.reset(), np.float32)
+
+
+def rollout(
+    env,
+    reset_seed: int,
+    max_steps: int,
+    act_dim: int,
+    actor: PopulationActor | None,
+    obs_mean: np.ndarray | None,
+    obs_var: np.ndarray | None,
+    stochastic: np.ndarray | None = None,
+    generator: torch.Generator | None = None,
+    random_rng: np.random.Generator | None = None,
+) -> Rollout:
+    """Run every environment of ``env`` for one episode in lockstep.
+
+    ``actor`` has one member per environment (None: uniform random actions from ``random_rng``);
+    observations go to ``actor.device`` once per control step, actions come back as numpy.
+    Rows with ``stochastic[j]`` sample a ~ tanh(N(μ, σ²)) with ``generator`` (a Generator of
+    ``actor.device``), the others act
+    tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
+    Environments that finished keep being stepped (lockstep) but their data is ignored.
+    """
+    obs = reset_env(env, reset_seed)
+    n, obs_dim = obs.shape
+    bufs = {
+        "obs": np.zeros((max_steps, n, obs_dim), np.float32),
+        "actions": np.zeros((max_steps, n, act_dim), np.float32),
+        "rewards": np.zeros((max_steps, n), np.float32),
+        "next_obs": np.zeros((max_steps, n, obs_dim), np.float32),
+        "terminated": np.zeros((max_steps, n), np.float32),
+    }
+    lengths = np.full(n, max_steps, np.int64)
+    alive = np.ones(n, bool)
+    state = actor.initial_state() if actor is not None else None
+    device = actor.device if actor is not None else torch.device("cpu")
+    stochastic_t = torch.as_tensor(stochastic if stochastic is not None else np.zeros(n, bool), device=device)
+    any_stochastic = bool(stochastic_t.any())
+    for t in range(max_steps):
+        if actor is None:
+            actions = random_rng.uniform(-1.0, 1.0, (n, act_dim)).astype(np.float32)
+        else:
+            x = torch.from_numpy(normalize_obs(obs, obs_mean, obs_var)).to(device)  # one transfer
+            mean, log_std, state = actor(x, state)
+            if any_stochastic:
+                noise = torch.randn(mean.shape, generator=generator, device=device)
+                mean = torch.where(stochastic_t[:, None], mean + log_std.exp() * noise, mean)
+            actions = torch.tanh(mean).cpu().numpy()
+        next_obs, reward, terminated, truncated, _ = env.step(actions)
+        bufs["obs"][t] = obs
+        bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with the arm-phase guide: what acted
+        bufs["rewards"][t] = reward
+        bufs["next_obs"][t] = next_obs
+        bufs["terminated"][t] = terminated
+        done = alive & (np.asarray(terminated) | np.asarray(truncated))
+        lengths[done] = t + 1
+        alive &= ~done
+        if not alive.any():
+            break
+        obs = np.asarray(next_obs, np.float32)
+    steps = int(lengths.max())
+    return Rollout(**{k: v[:steps] for k, v in bufs.items()}, lengths=lengths)

@@ -1,0 +1,259 @@
+"""``armswing train``: one training run (mode × seed) with its restarts (``train.walk_restarts``,
+D-walk-23), its outputs (policy.pt, learning_curve.parquet, provenance.json) and the CLI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import platform
+import sys
+import time
+from collections.abc import Callable
+from importlib import metadata
+from pathlib import Path
+
+import pandas as pd
+import torch
+
+from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
+from armswing.agent.policy import save_policy
+from armswing.agent.trainer import ALGORITHMS, CURVE_COLUMNS, MODES, EnvFactory, Trainer, make_batch_walker
+from armswing.io import atomic_write
+from armswing.provenance import git_state
+
+log = logging.getLogger("armswing.train")
+
+
+def provenance(config: dict, command: list[str]) -> dict:
+    """git SHA, dirty flag, package versions, the resolved config and the command."""
+    versions = {}
+    for pkg in ("armswing", "torch", "numpy", "mujoco", "gymnasium", "pandas", "pyarrow"):
+        try:
+            versions[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            versions[pkg] = None
+    git = git_state()
+    return {
+        "git_sha": git["sha"], "git_dirty": git["dirty"],
+        "python": platform.python_version(), "packages": versions, "config": config, "command": command,
+    }
+
+
+def curve_frame(rows: list[dict]) -> pd.DataFrame:
+    df = pd.DataFrame(rows, columns=list(CURVE_COLUMNS))
+    df = df.astype({c: "float64" for c in CURVE_COLUMNS if c not in ("generation", "env_steps")})
+    return df.astype({"generation": "int64", "env_steps": "int64"})
+
+
+def _setup_logging(log_path: Path | None, progress: bool) -> list[logging.Handler]:
+    handlers: list[logging.Handler] = []
+    if progress:
+        handlers.append(logging.StreamHandler(sys.stderr))
+    if log_path is not None:
+        Path(log_path).parent.mkdir(parents=True, exist_ok=True)
+        handlers.append(logging.FileHandler(log_path))
+    for h in handlers:
+        h.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
+        log.addHandler(h)
+    log.setLevel(logging.INFO)
+    log.propagate = False
+    return handlers
+
+
+def _progress_line(row: dict, generations: int, wall_session: float, done_session: int) -> str:
+    eta = (generations - row["generation"] - 1) * wall_session / max(done_session, 1)
+    return (f"gen {row['generation'] + 1}/{generations} | pop mean {row['pop_return_mean']:.3f} "
+            f"max {row['pop_return_max']:.3f} | sac {row['sac_return']:.3f} | sigma {row['sigma']:.4f} | "
+            f"steps {row['env_steps']} | ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}")
+
+
+#: attempt k of a run with ``train.walk_restarts`` trains with seed ``seed + ATTEMPT_SEED_STRIDE * k`` (D-walk-23)
+ATTEMPT_SEED_STRIDE = 1000
+
+
+def attempt_seed(seed: int, attempt: int) -> int:
+    """The training seed of attempt ``attempt`` (0 = the run itself) of policy seed ``seed``."""
+    return int(seed) + ATTEMPT_SEED_STRIDE * int(attempt)
+
+
+def attempt_dir(folder: Path, attempt: int) -> Path:
+    """Attempt ``attempt``'s checkpoint folder inside the run's: the run's own for attempt 0."""
+    return Path(folder) if attempt == 0 else Path(folder) / f"attempt{attempt}"
+
+
+def walk_restarts(config: dict) -> int:
+    """How many fresh attempts a run may add after the first (``train.walk_restarts``, D-walk-23); 0
+    under an env-step budget (``train.max_env_steps``: the ablation), which binds a run, not an attempt."""
+    t = config["train"]
+    restarts = int(t.get("walk_restarts", 0))
+    if t["max_env_steps"]:
+        return 0
+    if restarts and not t["walk_probe_every"]:
+        raise ValueError(f"train.walk_restarts ({restarts}) needs the walk probe: set train.walk_probe_every > 0 "
+                         "(or train.walk_restarts: 0)")
+    if restarts and any(int(s) >= ATTEMPT_SEED_STRIDE for s in config.get("seeds", [])):
+        raise ValueError(f"train.walk_restarts > 0 trains attempt k with seed + {ATTEMPT_SEED_STRIDE}·k: seeds must be "
+                         f"below {ATTEMPT_SEED_STRIDE}, got seeds {config['seeds']}")
+    return restarts
+
+
+def attempt_rank(attempt: dict) -> tuple:
+    """Best first among attempts none of whose walk probes passed: the returned policy's walk-select
+    score (episodes that walk, then survive, then mean distance)."""
+    info = attempt["returned_policy"]
+    return (-info.get("reevaluation_walk_fraction", 0.0), -info.get("reevaluation_survived_fraction", 0.0),
+            -info.get("reevaluation_distance_mean_m", 0.0), attempt["attempt"])
+
+
+def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
+                   env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None) -> Trainer:
+    """Run (or resume) one training to ``train.generations``; return the trainer."""
+    trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
+    state = load_checkpoint(checkpoint_dir)
+    if state is not None:
+        trainer.load_state_dict(state)
+        log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
+    if not trainer.warm_started:
+        trainer.warm_start()
+    every, total = config["train"]["checkpoint_every"], trainer.generations
+    t_session, done_session = time.perf_counter(), 0
+    while trainer.next_generation < total and not trainer.budget_spent():
+        row = trainer.run_generation()
+        done_session += 1
+        if (trainer.next_generation % every == 0 or trainer.next_generation == total
+                or trainer.budget_spent()):
+            save_checkpoint(checkpoint_dir, trainer.state_dict())
+        log.info(_progress_line(row, total, time.perf_counter() - t_session, done_session))
+        if on_generation is not None:
+            on_generation(row)
+    if trainer.budget_spent() and trainer.next_generation < total:
+        log.info(f"stopped at generation {trainer.next_generation}: train.max_env_steps "
+                 f"({config['train']['max_env_steps']}) reached")
+    return trainer
+
+
+def run_training(
+    config: dict,
+    mode: str,
+    seed: int,
+    out_dir: Path,
+    checkpoint_dir: Path | None = None,
+    log_path: Path | None = None,
+    progress: bool = True,
+    *,
+    env_factory: EnvFactory | None = None,
+    on_generation: Callable[[dict], None] | None = None,
+    command: list[str] | None = None,
+) -> pd.DataFrame:
+    """Train one run; write policy.pt, learning_curve.parquet, provenance.json into ``out_dir``.
+
+    Resumes from ``checkpoint_dir`` (default ``results/checkpoints/{mode}/seed{seed}``) when it
+    holds a checkpoint of the same config/mode/seed. ``env_factory(n, seed)`` replaces BatchWalker
+    (tests); ``on_generation(row)`` is called after each generation (and its checkpoint).
+
+    With ``train.walk_restarts`` = R > 0 (D-walk-23): a run none of whose walk probes passed is
+    followed by a fresh attempt with seed ``seed + 1000·k`` (checkpoints in ``checkpoint_dir/attempt{k}``),
+    up to R of them; the first attempt whose probe passed is returned, else the attempt whose returned
+    policy ranks best (:func:`attempt_rank`). Its learning curve is written, every
+    attempt is listed in provenance.json, and the time-to-walk counts the earlier attempts' time.
+    Returns the learning curve (one row per generation).
+    """
+    from armswing.config import validate_config
+
+    config = validate_config(config)
+    out_dir = Path(out_dir)
+    checkpoint_dir = Path(checkpoint_dir or Path("results/checkpoints") / mode / f"seed{seed}")
+    torch.set_num_threads(config["train"]["torch_threads"])
+    handlers = _setup_logging(log_path, progress)
+    try:
+        restarts = walk_restarts(config)
+        results, spent_s = [], 0.0
+        for k in range(restarts + 1):
+            if k:
+                log.info(f"attempt {k} of {restarts} more: no walk probe of attempt {k - 1} met the flat criterion; "
+                         f"training afresh with seed {attempt_seed(seed, k)} in {attempt_dir(checkpoint_dir, k)}")
+            trainer = _train_attempt(config, mode, attempt_seed(seed, k), attempt_dir(checkpoint_dir, k),
+                                     env_factory, on_generation)
+            actor, info = trainer.select_returned_policy()
+            score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
+                     f"rollouts, survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
+                     else f"re-evaluated mean return {info['reevaluation_return_mean']:.3f}")
+            log.info(f"returned policy{f' of attempt {k}' if restarts else ''}: {info['chosen']} "
+                     f"(generation {info['generation']}), {score}")
+            ttw = trainer.time_to_walk
+            if restarts and ttw is not None:  # the time-to-walk counts the earlier attempts' time
+                ttw = {**ttw, "attempt": k, "attempt_wall_s": ttw["wall_s"], "wall_s": spent_s + ttw["wall_s"]}
+            record = {"attempt": k, "seed": attempt_seed(seed, k), "checkpoint_dir": str(attempt_dir(checkpoint_dir, k)),
+                      "generations": trainer.next_generation, "wall_s": trainer.wall_s, "env_steps": trainer.env_steps,
+                      "probe_passes": int(sum(r.get("probe_walks") == 1.0 for r in trainer.curve)),
+                      "time_to_walk": ttw, "returned_policy": {key: v for key, v in info.items() if key != "candidates"}}
+            results.append({"record": record, "actor": actor, "info": info, "curve": curve_frame(trainer.curve),
+                            "obs_stats": trainer.returned_obs_stats})
+            spent_s += trainer.wall_s
+            del trainer
+            if ttw is not None:
+                break
+        # the loop stops at the first attempt that walked, so only the last can have
+        chosen = (results[-1] if results[-1]["record"]["time_to_walk"] is not None
+                  else min(results, key=lambda r: attempt_rank(r["record"])))
+        k = chosen["record"]["attempt"]
+        if restarts:
+            log.info(f"returned attempt {k} (seed {attempt_seed(seed, k)}) of the {len(results)} trained: "
+                     + ("its walk probe passed" if chosen["record"]["time_to_walk"] else
+                        "no attempt's walk probe passed; the best walk-select score"))
+        actor, info, curve = chosen["actor"], dict(chosen["info"]), chosen["curve"]
+        if restarts:
+            info["attempt"], info["training_seed"] = k, attempt_seed(seed, k)
+        obs_mean, obs_var = chosen["obs_stats"]
+        save_policy(out_dir / "policy.pt", actor, obs_mean, obs_var, mode, seed, config["env"], info)
+        atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
+        prov = provenance(config, command or ["run_training", mode, str(seed)])
+        prov["returned_policy"] = info
+        prov["time_to_walk"] = chosen["record"]["time_to_walk"]
+        if restarts:
+            prov["attempts"] = [r["record"] for r in results]
+            prov["wall_s_all_attempts"] = spent_s
+        atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
+        return curve
+    finally:
+        for h in handlers:
+            log.removeHandler(h)
+            h.close()
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="armswing train", description=__doc__.split("\n")[0])
+    parser.add_argument("--config", required=True, type=Path)
+    parser.add_argument("--mode", required=True, choices=MODES)
+    parser.add_argument("--seed", required=True, type=int)
+    parser.add_argument("--out", required=True, type=Path, help="folder for policy.pt, learning_curve.parquet, provenance.json")
+    parser.add_argument("--checkpoint-dir", type=Path, default=None)
+    parser.add_argument("--log", type=Path, default=None)
+    parser.add_argument("--algorithm", choices=ALGORITHMS, default=None,
+                        help="override agent.algorithm (the ablation runs; default: the config's)")
+    parser.add_argument("--max-env-steps", type=int, default=None,
+                        help="override train.max_env_steps (the ablation's equal env-step budget)")
+    parser.add_argument("--generations", type=int, default=None,
+                        help="override train.generations (the ablation's cap, so that the env-step budget binds)")
+    parser.add_argument("--no-late-episodes", action="store_true",
+                        help="switch train.late_episode_steps off (the ablation: every algorithm at the base cap)")
+    args = parser.parse_args(argv)
+    from armswing.config import load_config, validate_config, with_run_overrides
+
+    config = load_config(args.config)
+    if (args.algorithm is not None or args.max_env_steps is not None or args.generations is not None
+            or args.no_late_episodes):
+        config = validate_config(with_run_overrides(config, algorithm=args.algorithm,
+                                                    max_env_steps=args.max_env_steps,
+                                                    generations=args.generations,
+                                                    late_episodes=not args.no_late_episodes))
+    command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
+    run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
+                 command=command)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

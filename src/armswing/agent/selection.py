@@ -1,0 +1,165 @@
+"""The returned policy (§4: "the highest-performing policy at the end of training"; ``select`` section,
+D-walk-13, D-walk-20).
+
+Returned policy (``select`` section, DEVIATIONS D-walk-13): a hall of fame keeps the 3 individuals
+with the best single-episode fitness ever seen under the paper's reward (with their observation
+statistics), and a probe archive the ``select.probe_candidates`` walk-probed members with the longest
+probe distance. ``select.method: training_return`` re-evaluates the hall of fame and the final θ_c
+deterministically, ⌊N/4⌋ episodes of the training horizon each, and saves the best mean return as
+policy.pt. ``walk`` rolls every candidate (hall of fame, probe archive, final θ_c) out as walk-check does, from ``select.episodes`` reset-noise draws shared by every candidate:
+the most episodes that meet walk-check's flat criterion (no fall, speed, |X|, alternation, the arm
+phase the mode asks for) wins, then the most survived, then the longest mean distance (D-walk-20).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+
+from armswing import gait
+from armswing.agent.networks import Actor, PopulationActor, set_flat_params
+from armswing.agent.policy import OBS_EPS
+from armswing.agent.population import rollout
+
+if TYPE_CHECKING:
+    from armswing.agent.trainer import Trainer
+
+HALL_OF_FAME_SIZE = 3
+#: select.method walk draws its reset seeds at or above this: walk-check resets with the policy seed
+#: (0–4 in the default config), the evaluation and the walk probe with 0
+WALK_SELECT_MIN_RESET_SEED = 1000
+
+
+def probe_archive_rank(candidate: dict) -> tuple:
+    """Sort key of the probe archive: probes that met the flat criterion first, then the longest probe
+    distance, then the earlier generation."""
+    distance = candidate["probe_distance_m"]
+    return (-candidate["probe_walks"], -(distance if np.isfinite(distance) else -np.inf), candidate["generation"])
+
+
+def select_best(returns: np.ndarray, survived: np.ndarray | None = None, walked: np.ndarray | None = None) -> int:
+    """Index of the returned policy: the highest mean return (``returns``: any score, higher is
+    better); with ``survived`` (fraction of the re-evaluation episodes that reached the horizon) the
+    most survived first; with ``walked`` (fraction that met walk-check's flat criterion) the most
+    walked before that. A remaining tie goes to the first candidate."""
+    keys = [np.asarray(k, float) for k in (walked, survived) if k is not None] + [np.asarray(returns, float)]
+    top = np.arange(len(keys[-1]))
+    for key in keys:
+        top = top[key[top] == key[top].max()]
+    return int(top[0])
+
+
+def candidate(params, fitness, generation, member, obs_mean, obs_var, **extra) -> dict:
+    """A returned-policy candidate: copies of its parameters and observation statistics."""
+    return {
+        "fitness": float(fitness), "generation": generation, "member": member, "params": params.copy(),
+        "obs_mean": None if obs_mean is None else obs_mean.copy(),
+        "obs_var": None if obs_var is None else obs_var.copy(), **extra,
+    }
+
+def update_hall_of_fame(hall: list[dict], params, fitness, generation, obs_mean, obs_var) -> None:
+    """Keep the best single-episode fitness of this generation among the :data:`HALL_OF_FAME_SIZE` best ever."""
+    b = int(np.argmax(fitness))
+    hall.append(candidate(params[b], fitness[b], generation, b, obs_mean, obs_var))
+    hall.sort(key=lambda c: (-c["fitness"], c["generation"]))
+    del hall[HALL_OF_FAME_SIZE:]
+
+def update_probe_archive(archive: list[dict], keep: int, params, fitness, generation, member, probe, obs_mean,
+                         obs_var) -> None:
+    """Add a walk-probed member to the archive, which keeps the ``keep`` best by :func:`probe_archive_rank`."""
+    if not keep:
+        return
+    archive.append(candidate(
+        params, fitness, generation, member, obs_mean, obs_var,
+        probe_distance_m=float(probe["probe_distance_m"]), probe_walks=float(probe["probe_walks"])))
+    archive.sort(key=probe_archive_rank)
+    del archive[keep:]
+
+
+def returned_policy_candidates(trainer: Trainer, with_probes: bool) -> list[dict]:
+    """What the returned policy is chosen among: the hall of fame, the probe archive (``with_probes``)
+    and the final θ_c, each with its ``source``."""
+    obs_mean, obs_var = trainer.obs_stats()
+    final = {"fitness": float("nan"), "generation": trainer.next_generation - 1, "member": -1,
+             "params": trainer.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var, "source": "final_centre"}
+    return ([{**c, "source": "hall_of_fame"} for c in trainer.hall_of_fame]
+            + ([{**c, "source": "probe_archive"} for c in trainer.probe_archive] if with_probes else [])
+            + [final])
+
+def select_returned_policy(trainer: Trainer) -> tuple[Actor, dict]:
+    """The returned policy among the run's candidates, by ``select.method`` (module docstring); sets
+    ``trainer.returned_obs_stats`` to the chosen candidate's observation statistics."""
+    sel = trainer.config["select"]
+    cands = returned_policy_candidates(trainer, with_probes=sel["method"] != "training_return")
+    if sel["method"] == "walk":
+        return _select_by_walk(trainer, cands)
+    reps, steps = max(1, trainer.n_members // 4), trainer.max_steps
+    env = trainer.env_factory(len(cands) * reps, int(trainer.env_rng.integers(2**31)))
+    env.max_episode_steps = steps
+    params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
+    dim = trainer.obs_dim
+
+    def stat(key, fill):
+        return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
+                                   for c in cands]), reps, axis=0)
+
+    norm = trainer.agent_cfg["obs_normalization"] != "none"
+    roll = rollout(env, int(trainer.env_rng.integers(2**31)), steps, trainer.act_dim,
+                   PopulationActor(trainer.actor, torch.from_numpy(params)),
+                   stat("obs_mean", 0.0) if norm else None, stat("obs_var", 1.0 - OBS_EPS) if norm else None)
+    scores = roll.returns.reshape(len(cands), reps).mean(1)
+    survived = (roll.lengths >= steps).reshape(len(cands), reps).mean(1)
+    best = select_best(scores)
+    chosen = cands[best]
+    actor = trainer._new_actor()
+    set_flat_params(actor, torch.from_numpy(chosen["params"]))
+    info = {
+        "method": sel["method"], "chosen": chosen["source"],
+        "generation": int(chosen["generation"]), "member": int(chosen["member"]),
+        "training_fitness": chosen["fitness"], "reevaluation_return_mean": float(scores[best]),
+        "reevaluation_survived_fraction": float(survived[best]),
+        "reevaluation_episodes": reps, "reevaluation_steps": steps,
+        "candidates": [{"source": c["source"], "generation": int(c["generation"]),
+                        "return_mean": float(sc), "survived_fraction": float(sv)}
+                       for c, sc, sv in zip(cands, scores, survived, strict=True)],
+    }
+    trainer.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
+    return actor, info
+
+def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
+    """``select.method: walk``: every candidate rolled out from the same ``select.episodes``
+    reset-noise draws (seeds ≥ WALK_SELECT_MIN_RESET_SEED, never walk-check's or the evaluation's),
+    ``select.horizon_s`` on flat ground, the rollout walk-check does; the most episodes that meet
+    walk-check's flat criterion wins, then the most that reach the horizon, then the longest mean
+    distance."""
+    sel = trainer.config["select"]
+    crit = {**trainer.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
+    resets = [int(r) for r in trainer.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
+    walked, survived, distance = [], [], []
+    for c in cands:
+        policy = trainer.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
+        rolls = [gait.rollout_policy(policy, trainer.mode, r, "flat", 0, trainer.config["env"], sel["horizon_s"],
+                                contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])[0]
+                 for r in resets]
+        walked.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
+        survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
+        distance.append(float(np.mean([r.distance_m for r in rolls])))
+    best = select_best(distance, survived, walked)
+    chosen = cands[best]
+    actor = trainer._new_actor()
+    set_flat_params(actor, torch.from_numpy(chosen["params"]))
+    info = {
+        "method": "walk", "chosen": chosen["source"],
+        "generation": int(chosen["generation"]), "member": int(chosen["member"]),
+        "training_fitness": chosen["fitness"], "reevaluation_walk_fraction": walked[best],
+        "reevaluation_survived_fraction": survived[best], "reevaluation_distance_mean_m": distance[best],
+        "reevaluation_episodes": len(resets), "reevaluation_steps": int(round(sel["horizon_s"] / trainer.config["env"]["control_dt_s"])),
+        "reevaluation_reset_seeds": resets,
+        "candidates": [{"source": c["source"], "generation": int(c["generation"]), "walk_fraction": w,
+                        "survived_fraction": sv, "distance_mean_m": d}
+                       for c, w, sv, d in zip(cands, walked, survived, distance, strict=True)],
+    }
+    trainer.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
+    return actor, info
