@@ -123,3 +123,41 @@ def test_validate_config_cli_exits_2_naming_the_key(tmp_path, capsys, config, ke
 def test_validate_config_cli_accepts_config_yaml(capsys):
     assert main(["--config", str(REPO / "config.yaml")]) == 0
     assert "valid" in capsys.readouterr().out
+
+
+
+def _commented_keys(path):
+    """``{section.key: comment}`` of every key line of a config file's sections."""
+    out, section = {}, None
+    for line in path.read_text().splitlines():
+        if m := re.match(r"^(\w+):", line):
+            section = m.group(1)
+        elif (m := re.match(r"^  (\w+):[^#]*(?:#\s*(.*))?$", line)) and section:
+            out[f"{section}.{m.group(1)}"] = m.group(2) or ""
+    return out
+
+
+def _section_keys(config: dict) -> set[str]:
+    return {f"{section}.{key}" for section, values in config.items() if isinstance(values, dict) for key in values}
+
+
+def test_every_config_yaml_key_gives_the_papers_value_or_its_deviation_record():
+    comments = _commented_keys(REPO / "config.yaml")
+    assert set(comments) == _section_keys(yaml.safe_load((REPO / "config.yaml").read_text()))
+    text = (REPO / "paper/DEVIATIONS.md").read_text()
+    known = set(re.findall(r"(?m)^## (D-[a-z]+-\d+)\b", text)) | set(re.findall(r"(?m)^\| (D-[a-z]+-\d+) \|", text))
+    for key, comment in comments.items():
+        cited = re.findall(r"D-[a-z]+-\d+", comment)
+        assert ("not in paper" in comment and cited) or re.search(r"§|Table|Figure", comment), (key, comment)
+        assert set(cited) <= known, (key, set(cited) - known)  # only records that exist
+        assert not re.search(r"until|\d{4}-\d{2}-\d{2}", comment), (key, comment)  # no history
+
+
+def test_paper_yaml_sets_every_key_whose_default_is_not_the_papers():
+    """A key whose config.yaml comment says "not in paper" (or cites a deviation record) is a choice of
+    ours: workflow/configs/paper.yaml must set it, so the paper's setting never inherits it silently."""
+    paper = _section_keys(yaml.safe_load((REPO / "workflow/configs/paper.yaml").read_text()))
+    ours = [key for key, comment in _commented_keys(REPO / "config.yaml").items()
+            if "not in paper" in comment or re.search(r"D-[a-z]+-\d+", comment)]
+    assert {"env.setpoint_center", "agent.actor_output_init_scale", "metrics.contact_debounce_s"} <= set(ours)
+    assert [key for key in ours if key not in paper] == []

@@ -13,11 +13,12 @@ terrain_seeds: [0, 1, 2, 3, 4]           # §4, Table 8: five terrain realisatio
 env:
   control_dt_s: 0.025                    # Table 4: sample time 0.025 s
   physics_dt_s: 0.005                    # not in paper: 5 MuJoCo steps per control step
-  action_mode: setpoint                  # torque | setpoint; paper §2 says torque inputs, MATLAB's example uses set-points (DEVIATIONS D3)
+  action_mode: setpoint                  # torque | setpoint; paper §2 says torque inputs, MATLAB's example uses set-points (D-sim-6)
   torque_limit_nm: 100.0                 # not in paper: MATLAB example saturation ±100 N·m
   setpoint_stiffness_nm_per_rad: 80.0    # not in paper: MATLAB example K
   setpoint_damping_nms_per_rad: 1.0      # not in paper: MATLAB example B
-  power_penalty: signed                  # signed | absolute; Table 1 range −1000…4000 W implies signed (DEVIATIONS D4)
+  setpoint_center: range_mid             # not in paper: MATLAB example, a maps onto the joint range (D-walk-3)
+  power_penalty: signed                  # signed | absolute; Table 1 range −1000…4000 W implies signed (D-sim-9)
   duration_reward: 0.025                 # Table 1 / Table 3: r_d = 0.025 per step upright
   duration_reward_weight: 1.0            # Table 2: w_d = 1
   forward_reward_weight: 2.0             # Table 2: w_f = 2
@@ -25,7 +26,7 @@ env:
   vertical_penalty_weight: -10.0         # Table 2: w_v = −10 (on ż²)
   power_penalty_weight: -0.0005          # Table 2: w_p = −0.0005 (on P)
   arm_antiphase_weight: 1.0              # Table 2: w_a1 = 1 (Eq 3.7)
-  arm_symmetry_weight: -1.0              # Table 2: w_a2 = −1 (Eq 3.8; Table 3's "+" sign read as a typo, DEVIATIONS D5)
+  arm_symmetry_weight: -1.0              # Table 2: w_a2 = −1 (Eq 3.8; Table 3's "+" sign read as a typo, D-sim-9)
   min_dz_m: -0.5                         # not in paper: MATLAB example, fall when torso drops 0.5 m
   max_abs_x_m: 1.5                       # not in paper: leaving the 3 m wide corridor
   max_tilt_rad: 0.5236                   # not in paper: MATLAB example |roll|,|pitch|,|yaw| ≥ 30°
@@ -64,6 +65,7 @@ agent:
   log_std_min: -5.0                      # not in paper
   log_std_max: 2.0                       # not in paper
   obs_normalization: running             # running | none (not in paper)
+  actor_output_init_scale: 1.0           # not in paper: PyTorch's default initialisation (D-walk-7)
 
 es:
   population_size: 24                    # §4: 50 % elites = 12 individuals → 24
@@ -92,10 +94,15 @@ train:
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
   walk_restarts: 0                       # paper: each of the five seeds is trained once
+  max_env_steps: 0                       # not in paper: no env-step budget (D-walk-5)
+  walk_probe_every: 10                   # not in paper: the time-to-walk probe (D-walk-4); it changes no generation
   device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu
 
 select:
   method: training_return                # §4: "the highest-performing policy at the end of training" (best return)
+  probe_candidates: 8                    # not in paper: unused by training_return (D-walk-13)
+  episodes: 16                           # not in paper: unused by training_return (D-walk-20)
+  horizon_s: 20.0                        # not in paper: unused by training_return (D-walk-20)
 
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)
@@ -103,6 +110,7 @@ evaluate:
 
 metrics:
   steady_state_skip_s: 2.0               # not in paper: drop the first 2 s (gait start-up)
+  contact_debounce_s: 0.0                # not in paper: heel strikes on the raw contact flags, the paper's "detected foot-contact events" (D-walk-10)
   gait_cycle_points: 101                 # 0..100 % of the stride
   phase_portrait_max_samples: 4000
 
@@ -112,6 +120,24 @@ stats:
   confidence_level: 0.95
   pairwise_correction: holm              # holm | bonferroni | none
   alpha: 0.05
+
+ablation:                                # `snakemake ablation`
+  mode: normal                           # not in paper (D-walk-5)
+  algorithms: [es_sac, sac, es]          # not in paper (D-walk-5)
+  seeds: [0, 1, 2]                       # not in paper (D-walk-5)
+  env_steps: 4500000                     # not in paper (D-walk-5)
+  generations: 3000                      # not in paper (D-walk-5)
+
+walk_check:                              # "it walks" (armswing walk-check)
+  flat_horizon_s: 20.0                   # not in paper (D-walk-2)
+  rough_distance_m: 20.0                 # not in paper (D-walk-2)
+  rough_max_s: 60.0                      # not in paper (D-walk-2)
+  min_speed_mps: {normal: 1.0, anti_normal: 1.0, fixed: 0.8}  # not in paper (D-walk-2)
+  max_mean_abs_x_m: 0.5                  # not in paper (D-walk-2)
+  min_alternation: 0.8                   # not in paper (D-walk-2)
+  min_passing_seeds: 4                   # not in paper (D-walk-2)
+  robustness_start_states: 16            # not in paper (D-walk-20)
+  min_rough_success_fraction: 0.6        # not in paper (D-walk-2)
 
 tune:
   n_trials: 12

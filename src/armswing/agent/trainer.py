@@ -77,7 +77,7 @@ EnvFactory = Callable[[int, int], object]  # (n environments, seed) -> a BatchWa
 
 def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_seed: int = 0) -> EnvFactory:
     """Factory of ``BatchWalker``s for ``mode`` with the config's env keywords, on flat ground (training,
-    §4) unless ``terrain``/``terrain_seed`` name a rough track (``bench/continue_run.py``, D-walk-24)."""
+    §4) unless ``terrain``/``terrain_seed`` name a rough track (a diagnostic, D-walk-24)."""
     from armswing.sim.batch import BatchWalker
 
     def factory(n: int, seed: int):

@@ -9,7 +9,7 @@ The metric definitions are the paper's (§3.4 end, §4, Tables 7–8, Figure 3 c
 the steady-state window ``t_s >= metrics.steady_state_skip_s``:
 
 * V_y = mean v_y; |V_x| = mean |v_x|; |X| = mean |x|; dz = mean (z − z_0), z_0 the torso height at
-  reset (deviation A4);
+  reset (D-analysis-4);
 * |P| = mean over steps of Σ_j |τ_j θ̇_j|; |τ| = mean of Σ_j |τ_j|; |P|/V_y and |τ|/V_y;
 * E = ∫|P| dt (trapezoid over the window), Δy = y(end) − y(start) of the window;
   W_dist = E / Δy, CoT = E / (m g Δy); W_step = mean ∫|P| dt between consecutive heel strikes of

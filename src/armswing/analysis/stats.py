@@ -44,9 +44,9 @@ EXTRA_METRICS: tuple[str, ...] = (
     "free_moment_peak", "free_moment_rms", "angmom_z_range",
 )
 ALL_METRICS = TABLE_METRICS + EXTRA_METRICS
-FINAL_WINDOW_FRACTION = 0.10   # Table 6: last 10 % of generations (deviation A6)
-REWARD_COLUMN = "pop_return_mean"  # Figure 3(a) / Table 6 "average reward" (deviation A6)
-PLATEAU_FRACTION = 0.90        # plateau = first generation reaching 90 % of the final rise (A7)
+FINAL_WINDOW_FRACTION = 0.10   # Table 6: last 10 % of generations (D-analysis-6)
+REWARD_COLUMN = "pop_return_mean"  # Figure 3(a) / Table 6 "average reward" (D-analysis-6)
+PLATEAU_FRACTION = 0.90        # plateau = first generation reaching 90 % of the final rise (D-analysis-7)
 PAIRWISE_CORRECTIONS = ("holm", "bonferroni", "none")
 
 
