@@ -6,7 +6,7 @@ sagittal plane), roll (about the walking direction y) or yaw. Other endings are 
 termination reason, rollouts that reach the distance as `covered`. Prints a line per policy and
 the total (DEVIATIONS D-walk-15).
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/fall_axis.py --config config.yaml \
+    OMP_NUM_THREADS=1 .venv/bin/python bench/diag/fall_axis.py --config config.yaml \
         --train-dir results/train [--modes normal] [--seeds 0,1] [--terrains 5]
 """
 
@@ -15,9 +15,10 @@ from __future__ import annotations
 from collections import Counter
 
 import numpy as np
-
 from _policies import policy_parser, trained_policies
-from armswing.analysis.evaluate import episode_steps, make_env
+
+from armswing.analysis.evaluate import make_env
+from armswing.gait import episode_steps
 
 AXES = ("pitch", "roll", "yaw")  # the env's torso_euler_rad order (about x, y, z)
 

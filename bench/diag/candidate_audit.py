@@ -5,7 +5,7 @@ reset (reset seed = the policy seed) and from --extra-resets other reset seeds (
 walk-check's). Prints, per run, the candidate chosen by policy.pt and each candidate's pass count;
 writes one CSV row per candidate × reset. Trains nothing; checkpoints are read, never written.
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/candidate_audit.py --config config.yaml \
+    OMP_NUM_THREADS=1 .venv/bin/python bench/diag/candidate_audit.py --config config.yaml \
         --modes fixed --seeds 1 2 3 --extra-resets 8 --out /tmp/audit.csv
 """
 
@@ -21,9 +21,10 @@ import pandas as pd
 
 from armswing.agent.checkpoint import load_checkpoint
 from armswing.agent.policy import load_policy
+from armswing.agent.selection import returned_policy_candidates
 from armswing.agent.trainer import Trainer, make_batch_walker
-from armswing.analysis.walk_check import flat_passes, rollout_policy
 from armswing.config import load_config
+from armswing.gait import flat_passes, rollout_policy
 
 
 def load_matching_checkpoint(trainer: Trainer, run_dir: Path) -> bool:
@@ -59,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{mode} seed {seed}: no checkpoint of this config under {args.checkpoint_root}", file=sys.stderr)
                 continue
             chosen = load_policy(args.train_dir / mode / f"seed{seed}" / "policy.pt").meta.get("info", {})
-            for i, c in enumerate(trainer.returned_policy_candidates(with_probes=True)):
+            for i, c in enumerate(returned_policy_candidates(trainer, with_probes=True)):
                 policy = trainer.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
                 resets = [seed] + [100 + k for k in range(args.extra_resets)]
                 passes = []

@@ -1,6 +1,6 @@
 """Throughput of the walker: raw MuJoCo vs WalkerEnv.step vs BatchWalker vs Gymnasium's Walker2d-v5.
 
-Run: ``OMP_NUM_THREADS=1 .venv/bin/python bench/env_throughput.py [--steps N] [--terrain flat|rough]``.
+Run: ``OMP_NUM_THREADS=1 .venv/bin/python bench/perf/env_throughput.py [--steps N] [--terrain flat|rough]``.
 Each rate is the median of ``--repeats`` timed blocks of ``--steps`` control steps with actions drawn
 once in advance (uniform in [−1, 1], seed 0); episodes that end are reset inside the timing. The raw
 rate is the time spent inside ``mujoco.mj_step(nstep=frame_skip)`` alone (patched with a clock for the

@@ -21,7 +21,7 @@ gaits over the relief (D-walk-15).
 for `walk_check.rough_distance_m` of relief beyond the blend, so that the robot meets the relief in
 its steady gait rather than in its first steps from standstill.
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/terrain_sweep.py --config config.yaml \
+    OMP_NUM_THREADS=1 .venv/bin/python bench/diag/terrain_sweep.py --config config.yaml \
         --train-dir results/train [--modes fixed] [--seeds 1,2] [--rms 0.005,0.01,0.02] [--terrains 5] \
         [--levelled] [--torso-damping 100 --damping-axes roll]
 """
@@ -31,9 +31,9 @@ from __future__ import annotations
 from collections import Counter
 
 import numpy as np
-
 from _policies import policy_parser, trained_policies
-from armswing.analysis.walk_check import flat_passes, rollout_policy, rough_covers
+
+from armswing.gait import flat_passes, rollout_policy, rough_covers
 from armswing.sim import model as model_mod
 from armswing.sim import terrain as terrain_mod
 

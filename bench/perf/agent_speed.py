@@ -1,7 +1,7 @@
 """Agent speed: population control steps/s (24 members, batched mlp/lstm actors + BatchWalker)
 and SAC updates/s (mlp batch 256; lstm batch 256 × sequence 8). Prints medians of a few repeats.
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/agent_speed.py [--repeats 3] [--threads 1]
+    OMP_NUM_THREADS=1 .venv/bin/python bench/perf/agent_speed.py [--repeats 3] [--threads 1]
 """
 
 from __future__ import annotations

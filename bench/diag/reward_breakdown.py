@@ -5,7 +5,7 @@ policy's seed), and the mean ± std of every joint angle over that episode (degr
 A policy that earns the arm term r_a1 (Eq 3.7) from a held posture, not from a swing, shows a
 large ``arm_antiphase`` sum with small joint-angle stds: the split stance of DEVIATIONS D-walk-12.
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/reward_breakdown.py --config config.yaml \
+    OMP_NUM_THREADS=1 .venv/bin/python bench/diag/reward_breakdown.py --config config.yaml \
         --train-dir results/train [--modes normal,anti_normal] [--seeds 0,1,2,3,4]
 """
 
@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+from _policies import policy_parser, trained_policies
 
 import armswing  # noqa: F401  (registers the env)
-from _policies import policy_parser, trained_policies
-from armswing.analysis.evaluate import episode_steps
+from armswing.gait import episode_steps
 from armswing.sim.reward import TERM_NAMES
 
 

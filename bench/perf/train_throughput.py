@@ -1,6 +1,6 @@
 """Training throughput against the issue's targets (issue 3, "Speed"), printed in one run:
 
-1. population rollout: control steps/s of 24 batched mlp actors + ``BatchWalker`` (``trainer.rollout``)
+1. population rollout: control steps/s of 24 batched mlp actors + ``BatchWalker`` (``population.rollout``)
    against the raw physics rate (the same ``BatchWalker`` stepped with fixed zero actions). Target ≥ 0.75×.
 2. mlp SAC: gradient steps/s of ``SACLearner`` against Stable-Baselines3 SAC (net_arch [256, 256], batch 256),
    both on a filled buffer (5000 random transitions, obs 37, act 8). Each counted step is "sample one
@@ -16,7 +16,7 @@
 Medians of ``--repeats`` runs, one torch thread by default (``--threads``). Needs Stable-Baselines3
 (``envs/bench-requirements.txt``).
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/train_throughput.py [--repeats 3] [--threads 1]
+    OMP_NUM_THREADS=1 .venv/bin/python bench/perf/train_throughput.py [--repeats 3] [--threads 1]
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ TARGETS = {"rollout": 0.75, "mlp": 2.0, "lstm": 3.0}
 
 def rollout_ratio(config: dict, n: int = 24, steps: int = 200) -> tuple[float, float]:
     """(population control steps/s with 24 mlp actors, physics-only steps/s with zero actions)."""
-    from agent_speed import population_rate  # bench/ is on sys.path when this script runs
+    from agent_speed import population_rate  # bench/perf/ is on sys.path when this script runs
 
     torch.manual_seed(0)
     return population_rate(config, "mlp", n, steps)
@@ -212,7 +212,7 @@ def main() -> None:
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--config", default="config.yaml")
     args = p.parse_args()
-    from agent_speed import load_bench_config  # bench/ is on sys.path when this script runs
+    from agent_speed import load_bench_config  # bench/perf/ is on sys.path when this script runs
 
     torch.set_num_threads(args.threads)
     med = statistics.median
