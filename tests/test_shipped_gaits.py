@@ -19,8 +19,8 @@ import pytest
 
 from armswing.agent.policy import load_policy
 from armswing.analysis.evaluate import evaluate
-from armswing.analysis.walk_check import flat_passes, rollout_policy
 from armswing.config import load_config
+from armswing.gait import flat_passes, min_speed_mps, rollout_policy
 from armswing.release import machine, read_manifest, sha256
 
 REPO = Path(__file__).resolve().parents[1]
@@ -76,7 +76,7 @@ def test_shipped_gait_still_walks_20_s_on_flat_ground(shipped, mode):
     assert flat_passes(r, crit), (
         f"shipped policy {mode} seed {seed} no longer walks with this code: fell={r.fell} "
         f"({r.termination_reason or 'no termination'}) after {r.duration_s:.2f} of {crit['flat_horizon_s']} s, "
-        f"V_y {r.mean_vy_mps:.3f} m/s (bound {crit['min_speed_mps'][mode]}), |X| {r.mean_abs_x_m:.3f} m "
+        f"V_y {r.mean_vy_mps:.3f} m/s (bound {min_speed_mps(crit, mode)}), |X| {r.mean_abs_x_m:.3f} m "
         f"(bound {crit['max_mean_abs_x_m']}), alternation {r.alternation:.2f}, "
         f"corr(Rs, contra hip) {r.corr_rs_contra_hip:.2f}, corr(Rs, ipsi hip) {r.corr_rs_ipsi_hip:.2f}")
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from armswing.modes import arm_mode as arm_mode_of
 from armswing.sim import model as model_mod
 from armswing.sim import reward as reward_mod
 from armswing.sim import terrain as terrain_mod
@@ -59,8 +60,6 @@ class EnvParams:
     terrain_feature_height_m: float = 0.03
     terrain_feature_radius_m: float = 0.3
     terrain_resolution_m: float = 0.05
-    flat_ground: str = "plane"
-    terrain_contact: str = "tangent_planes"
 
     @classmethod
     def from_kwargs(cls, kwargs: dict) -> EnvParams:
@@ -78,8 +77,6 @@ class EnvParams:
         model_mod.check_choice("action_mode", self.action_mode, model_mod.ACTION_MODES)
         model_mod.check_choice("power_penalty", self.power_penalty, reward_mod.POWER_PENALTIES)
         model_mod.check_choice("setpoint_center", self.setpoint_center, SETPOINT_CENTERS)
-        model_mod.check_choice("flat_ground", self.flat_ground, model_mod.FLAT_GROUNDS)
-        model_mod.check_choice("terrain_contact", self.terrain_contact, model_mod.TERRAIN_CONTACTS)
         for name in (
             "control_dt_s",
             "physics_dt_s",
@@ -119,7 +116,7 @@ class EnvParams:
         keys = (
             "physics_dt_s action_mode torque_limit_nm setpoint_stiffness_nm_per_rad setpoint_damping_nms_per_rad "
             "torso_world_damping terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
-            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m flat_ground terrain_contact"
+            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m"
         ).split()
         return {k: getattr(self, k) for k in keys}
 
@@ -313,10 +310,8 @@ class WalkerCore:
         self._layout()
 
     def _tangent_planes(self) -> terrain_mod.TangentPlanes | None:
-        """The feet's tangent planes when the ground is a height map touched through them, else None."""
+        """The feet's tangent planes when the ground is a height map (rough terrain), else None."""
         p = self.params
-        if p.terrain_contact != "tangent_planes":
-            return None
         ground = {k: getattr(p, k) for k in model_mod.GROUND_KEYWORDS}
         heights, meta = model_mod.ground_heights(self.terrain, self.terrain_seed, **ground)
         if heights is None:
@@ -399,9 +394,7 @@ class WalkerCore:
         self._gather_single = self._gather.copy()
         prev = self._gather_single >= self._c_prev
         self._gather_single[prev] += self._c_force - self._c_prev
-        self._hip_sign = (
-            reward_mod.HIP_SIGN_NORMAL if self.arm_mode == "normal" else reward_mod.HIP_SIGN_ANTI_NORMAL
-        )
+        self._hip_sign = arm_mode_of(self.arm_mode).hip_sign
 
     # --- reset ----------------------------------------------------------------------------------
     def reset_member(self, i: int, rng: np.random.Generator) -> None:
@@ -598,7 +591,7 @@ class WalkerCore:
             "reward_arm_antiphase": 0.0,
             "reward_arm_symmetry": 0.0,
         }
-        if self.arm_mode != "fixed":
+        if arm_mode_of(self.arm_mode).shoulders_actuated:
             q = values[angle_cols]
             terms["reward_arm_antiphase"] = w["arm_antiphase_weight"] * reward_mod.arm_antiphase(
                 q[6], q[7], q[0], q[3], self._hip_sign
