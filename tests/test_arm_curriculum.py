@@ -28,7 +28,8 @@ def tiny(mode_train: dict):
 
 
 def test_trainer_scales_the_arm_weights_and_keeps_reshaped_candidates_out_of_the_hall_of_fame():
-    from armswing.agent.trainer import Trainer, make_batch_walker
+    from armswing.agent.population import make_batch_walker
+    from armswing.agent.trainer import Trainer
 
     config = tiny({"arm_reward_warmup_generations": 1, "arm_reward_ramp_generations": 1})
     trainer = Trainer(config, "normal", 0, make_batch_walker(config, "normal"))
@@ -44,7 +45,8 @@ def test_trainer_scales_the_arm_weights_and_keeps_reshaped_candidates_out_of_the
 
 
 def test_fixed_mode_ignores_the_arm_curriculum():
-    from armswing.agent.trainer import Trainer, make_batch_walker
+    from armswing.agent.population import make_batch_walker
+    from armswing.agent.trainer import Trainer
 
     config = tiny({"arm_reward_warmup_generations": 3})
     trainer = Trainer(config, "fixed", 0, make_batch_walker(config, "fixed"))

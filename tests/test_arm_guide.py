@@ -69,7 +69,8 @@ def tiny(train: dict):
 
 
 def test_trainer_guides_the_mode_and_keeps_guided_generations_out_of_the_candidates():
-    from armswing.agent.trainer import Trainer, make_batch_walker
+    from armswing.agent.population import make_batch_walker
+    from armswing.agent.trainer import Trainer
 
     config = tiny({"arm_phase_guide_gain": {"normal": 0.0, "anti_normal": 0.8},
                    "arm_phase_guide_fade_generations": 2})

@@ -21,8 +21,9 @@ import pandas as pd
 
 from armswing.agent.checkpoint import load_checkpoint
 from armswing.agent.policy import load_policy
+from armswing.agent.population import make_batch_walker
 from armswing.agent.selection import returned_policy_candidates
-from armswing.agent.trainer import Trainer, make_batch_walker
+from armswing.agent.trainer import Trainer
 from armswing.config import load_config
 from armswing.gait import flat_passes, rollout_policy
 

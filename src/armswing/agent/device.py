@@ -4,6 +4,15 @@ Env stepping (MuJoCo) and the replay buffer stay numpy on the CPU whatever the d
 networks, optimizers, log α and the torch Generators that draw their noise live on the device.
 ``to_cpu`` turns any nest of tensors into CPU tensors, for checkpoints and policy.pt, so they load
 on any machine.
+
+In training: device (``train.device``: cpu | cuda | auto): the SAC learner (networks, target critics, log α,
+optimizers, replay batches) and the batched population actor run on it; MuJoCo stepping, the
+replay buffer and observation normalisation stay numpy on the CPU, and each control step moves the
+population's observations to the device in one transfer (and the actions back in one). Networks
+are initialised on the CPU and then moved, so every device starts from the same weights.
+Checkpoints and policy.pt hold CPU tensors only; a checkpoint resumes on another device (exactly on
+the same device type; across types the learner's and rollout's torch Generators are re-seeded,
+since CPU and CUDA Generator states differ). Same-seed determinism is promised on the CPU only.
 """
 
 from __future__ import annotations

@@ -3,6 +3,7 @@ actor call per control step (the ES–SAC trainer's rollouts, §4)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,6 +11,26 @@ import torch
 
 from armswing.agent.networks import PopulationActor
 from armswing.agent.policy import normalize_obs
+
+EnvFactory = Callable[[int, int], object]  # (n environments, seed) -> a BatchWalker-like env
+
+
+def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_seed: int = 0) -> EnvFactory:
+    """Factory of ``BatchWalker``s for ``mode`` with the config's env keywords, on flat ground (training,
+    §4) unless ``terrain``/``terrain_seed`` name a rough track (a diagnostic, D-walk-24)."""
+    from armswing.sim.batch import BatchWalker
+
+    def factory(n: int, seed: int):
+        return BatchWalker(
+            n, arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
+            max_episode_steps=config["train"]["max_episode_steps"], seed=seed, analysis=False,
+            **config["env"],
+        )
+
+    return factory
+
+
+# ------------------------------------------------------------------------------------ trainer
 
 
 @dataclass

@@ -19,7 +19,8 @@ import torch
 
 from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
 from armswing.agent.policy import save_policy
-from armswing.agent.trainer import ALGORITHMS, CURVE_COLUMNS, MODES, EnvFactory, Trainer, make_batch_walker
+from armswing.agent.population import EnvFactory, make_batch_walker
+from armswing.agent.trainer import ALGORITHMS, CURVE_COLUMNS, MODES, Trainer
 from armswing.io import atomic_write
 from armswing.provenance import git_state
 

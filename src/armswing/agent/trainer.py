@@ -19,14 +19,7 @@ Observation normalisation (``running``): mean/variance over every observation co
 (warm start included), frozen for a whole generation (rollouts and updates) and refreshed at the
 start of the next; stored with the policy.
 
-Device (``train.device``: cpu | cuda | auto): the SAC learner (networks, target critics, log α,
-optimizers, replay batches) and the batched population actor run on it; MuJoCo stepping, the
-replay buffer and observation normalisation stay numpy on the CPU, and each control step moves the
-population's observations to the device in one transfer (and the actions back in one). Networks
-are initialised on the CPU and then moved, so every device starts from the same weights.
-Checkpoints and policy.pt hold CPU tensors only; a checkpoint resumes on another device (exactly on
-the same device type; across types the learner's and rollout's torch Generators are re-seeded,
-since CPU and CUDA Generator states differ). Same-seed determinism is promised on the CPU only.
+Device (``train.device``): ``armswing.agent.device``.
 
 The returned policy: ``armswing.agent.selection``; the run with restarts, provenance and the CLI:
 ``armswing.agent.run``.
@@ -34,17 +27,16 @@ The returned policy: ``armswing.agent.selection``; the run with restarts, proven
 
 from __future__ import annotations
 
-import copy
 import logging
 import time
-from collections.abc import Callable
 
 import numpy as np
 import torch
 
 from armswing import gait
 from armswing.agent import es, selection
-from armswing.agent.device import resolve_device, to_cpu
+from armswing.agent.checkpoint import restore_trainer, trainer_state
+from armswing.agent.device import resolve_device
 from armswing.agent.networks import (
     Actor,
     PopulationActor,
@@ -53,11 +45,11 @@ from armswing.agent.networks import (
     set_flat_params,
 )
 from armswing.agent.policy import Policy, normalize_obs
-from armswing.agent.population import Rollout, reset_env, rollout
+from armswing.agent.population import EnvFactory, Rollout, reset_env, rollout
 from armswing.agent.replay import ReplayBuffer
-from armswing.agent.sac import SACLearner, reseed_from_state
+from armswing.agent.sac import SACLearner
 from armswing.agent.schedules import arm_guide_factor_at, arm_reward_scale_at, episode_cap_at
-from armswing.config import arm_phase_guide_gain, checkpoint_settings
+from armswing.config import arm_phase_guide_gain
 from armswing.modes import MODE_NAMES, arm_mode
 
 MODES = MODE_NAMES
@@ -71,27 +63,6 @@ CURVE_COLUMNS = (
 STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch")
 
 log = logging.getLogger("armswing.train")
-
-EnvFactory = Callable[[int, int], object]  # (n environments, seed) -> a BatchWalker-like env
-
-
-def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_seed: int = 0) -> EnvFactory:
-    """Factory of ``BatchWalker``s for ``mode`` with the config's env keywords, on flat ground (training,
-    §4) unless ``terrain``/``terrain_seed`` name a rough track (a diagnostic, D-walk-24)."""
-    from armswing.sim.batch import BatchWalker
-
-    def factory(n: int, seed: int):
-        return BatchWalker(
-            n, arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
-            max_episode_steps=config["train"]["max_episode_steps"], seed=seed, analysis=False,
-            **config["env"],
-        )
-
-    return factory
-
-
-# ------------------------------------------------------------------------------------ trainer
-
 
 def _seed_int(seq: np.random.SeedSequence) -> int:
     return int(seq.generate_state(1, np.uint64)[0] % (2**63 - 1))
@@ -415,56 +386,9 @@ class Trainer:
 
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict:
-        """Everything the next generation depends on, with every tensor on the CPU."""
-        return to_cpu({
-            "config": self.config, "mode": self.mode, "seed": self.seed,
-            "next_generation": self.next_generation, "env_steps": self.env_steps, "wall_s": self.wall_s,
-            "curve": copy.deepcopy(self.curve), "hall_of_fame": copy.deepcopy(self.hall_of_fame),
-            "probe_archive": copy.deepcopy(self.probe_archive),
-            "warm_started": self.warm_started, "time_to_walk": copy.deepcopy(self.time_to_walk),
-            "actor": self.actor.state_dict(),
-            "learner": self.learner.state_dict() if self.learner is not None else None,
-            "es": {"scale": self.scale.copy(), "centre": self.centre.copy()},
-            "replay": self.replay.state_dict(),
-            "rng": {
-                "env": self.env_rng.bit_generator.state, "es_noise": self.es_rng.bit_generator.state,
-                "replay": self.replay_rng.bit_generator.state, "rollout_torch": self.rollout_gen.get_state(),
-                "rollout_torch_device": self.rollout_gen.device.type, "torch_global": torch.get_rng_state(),
-            },
-        })
+        """Everything the next generation depends on (``armswing.agent.checkpoint.trainer_state``)."""
+        return trainer_state(self)
 
     def load_state_dict(self, state: dict) -> None:
-        """Resume from ``state``; its config must match this run's on :func:`armswing.config.checkpoint_settings`."""
-        for key, mine, theirs in (("config", checkpoint_settings(self.config, self.mode),
-                                   checkpoint_settings(state["config"], self.mode)),
-                                  ("mode", self.mode, state["mode"]), ("seed", self.seed, state["seed"])):
-            if theirs != mine:
-                raise ValueError(f"the checkpoint was written with a different {key}; delete the checkpoint "
-                                 "folder or pass another --checkpoint-dir")
-        if state["next_generation"] > self.generations:
-            raise ValueError(f"train.generations is {self.generations} but the checkpoint has already run "
-                             f"{state['next_generation']} generations; a run can be extended, not shortened: raise "
-                             "train.generations or pass another --checkpoint-dir")
-        self.next_generation, self.env_steps, self.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
-        self.curve, self.hall_of_fame = copy.deepcopy(state["curve"]), copy.deepcopy(state["hall_of_fame"])
-        self.probe_archive = copy.deepcopy(state.get("probe_archive", []))
-        self.warm_started = state["warm_started"]
-        self.time_to_walk = copy.deepcopy(state.get("time_to_walk"))
-        self.actor.load_state_dict(state["actor"])
-        if self.learner is not None:
-            self.learner.load_state_dict(state["learner"])
-        self.scale = state["es"]["scale"].copy()
-        self.centre = state["es"]["centre"].copy()
-        self.replay.load_state_dict(state["replay"])
-        rng = state["rng"]
-        self.env_rng.bit_generator.state = rng["env"]
-        self.es_rng.bit_generator.state = rng["es_noise"]
-        self.replay_rng.bit_generator.state = rng["replay"]
-        saved_device = rng.get("rollout_torch_device", "cpu")
-        if saved_device == self.rollout_gen.device.type:
-            self.rollout_gen.set_state(rng["rollout_torch"])
-        else:  # CPU and CUDA Generator states differ: continue on a stream derived from the saved one
-            self.rollout_gen.manual_seed(reseed_from_state(rng["rollout_torch"]))
-            log.warning(f"checkpoint written on {saved_device}, resuming on {self.device}: torch noise streams "
-                        "re-seeded, so the run continues but not bit-identically to an uninterrupted one")
-        torch.set_rng_state(rng["torch_global"])
+        """Resume from ``state`` (``armswing.agent.checkpoint.restore_trainer``)."""
+        restore_trainer(self, state)
