@@ -30,8 +30,9 @@ from armswing.analysis.schema import (  # noqa: E402
     read_parquet,
 )
 from armswing.io import atomic_write
+from armswing.modes import MODE_NAMES, arm_mode
 
-MODES = ("normal", "anti_normal", "fixed")
+MODES = MODE_NAMES
 MODE_LABEL = {"normal": "normal", "anti_normal": "anti-normal", "fixed": "fixed arms"}
 MODE_COLOR = {"normal": "#1f77b4", "anti_normal": "#d62728", "fixed": "#7f7f7f"}
 REWARD_COLUMN = "pop_return_mean"
@@ -228,7 +229,7 @@ def fig4_phase_portrait(ax, portraits: pd.DataFrame, mode: str, joint: str) -> s
     ax.set_title(f"{MODE_LABEL[mode]} — {joint.replace('_', ' ')}", fontsize=8)
     ax.set(xlabel="angle (rad)", ylabel="velocity (rad/s)")
     if sel.empty:
-        _empty(ax, "locked" if (mode == "fixed" and joint.endswith("shoulder")) else "no samples")
+        _empty(ax, "locked" if joint not in arm_mode(mode).joints else "no samples")
         return "empty"
     return density_contours(ax, sel["angle_rad"].to_numpy(), sel["velocity_radps"].to_numpy(), MODE_COLOR[mode])
 
