@@ -22,7 +22,8 @@ from armswing.agent.policy import load_policy
 from armswing.analysis.evaluate import evaluate
 from armswing.config import load_config
 from armswing.gait import flat_passes, min_speed_mps, rollout_policy
-from armswing.release import machine, read_manifest, sha256
+from armswing.provenance import machine
+from armswing.release import read_manifest, sha256
 
 REPO = Path(__file__).resolve().parents[1]
 RELEASE = REPO / "paper" / "results"

@@ -20,8 +20,6 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
-import os
-import platform
 import shutil
 import sys
 import tempfile
@@ -30,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from armswing.config import load_config, runs
-from armswing.provenance import git_state
+from armswing.provenance import git_state, machine
 
 RUN_FILES = ("policy.pt", "provenance.json", "learning_curve.parquet")
 #: (folder under results/, glob) copied whenever present; the evaluation Parquets are added within the cap
@@ -46,23 +44,6 @@ def sha256(path: Path) -> str:
         for block in iter(lambda: fh.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
-
-
-def machine() -> dict[str, Any]:
-    """This machine, as the MANIFEST names it: the CPU model, its feature flags' digest (the last bits
-    of MuJoCo and torch follow them, D-agent-18), the core count and the platform."""
-    model, flags = platform.processor() or "unknown", ""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "model name":
-                model = value.strip()
-            elif key.strip() == "flags":
-                flags = " ".join(sorted(value.split()))
-    except OSError:
-        pass
-    return {"cpu": model, "cpu_flags_sha256": hashlib.sha256(flags.encode()).hexdigest()[:12] if flags else "unknown",
-            "cores": os.cpu_count(), "platform": f"{platform.system()} {platform.machine()}"}
 
 
 def _run_record(mode: str, seed: int, run_dir: Path, bench: Path | None) -> dict[str, Any]:

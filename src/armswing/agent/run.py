@@ -22,13 +22,14 @@ from armswing.agent.policy import save_policy
 from armswing.agent.population import EnvFactory, make_batch_walker
 from armswing.agent.trainer import ALGORITHMS, CURVE_COLUMNS, MODES, Trainer
 from armswing.io import atomic_write
-from armswing.provenance import git_state
+from armswing.provenance import git_state, machine
 
 log = logging.getLogger("armswing.train")
 
 
 def provenance(config: dict, command: list[str]) -> dict:
-    """git SHA, dirty flag, package versions, the resolved config and the command."""
+    """git SHA, dirty flag, package versions, the resolved config, the command and the machine (its CPU
+    decides the last bits, D-agent-18)."""
     versions = {}
     for pkg in ("armswing", "torch", "numpy", "mujoco", "gymnasium", "pandas", "pyarrow"):
         try:
@@ -39,6 +40,7 @@ def provenance(config: dict, command: list[str]) -> dict:
     return {
         "git_sha": git["sha"], "git_dirty": git["dirty"],
         "python": platform.python_version(), "packages": versions, "config": config, "command": command,
+        "machine": machine(),
     }
 
 
