@@ -420,3 +420,41 @@ def test_a_late_episode_schedule_that_is_off_adds_no_key():
     assert not set(LATE_EPISODE_KEYS) & set(off)  # 0 = off: the run is keyed as one without the schedule
     on = training_settings(late_config(4), "normal")["train"]
     assert (on["late_episode_steps"], on["late_episode_from_generation"]) == (30, 2)
+
+
+def test_the_default_agent_trains_end_to_end_on_the_real_walker(tmp_path):
+    """The default config's agent (linear actor, antithetic ES, SAC injection, walk selection, arm curriculum)
+    on the MuJoCo BatchWalker, shrunk only in budget: the run is repeatable, its curve is consistent, and the
+    returned policy is the walk selection's choice, reproduced by loading policy.pt."""
+    defaults = validate_config({})
+    assert (defaults["agent"]["network"], defaults["es"]["population_update"], defaults["es"]["update_scheme"],
+            defaults["select"]["method"]) == ("linear", "antithetic", "injection", "walk")
+    config = validate_config({
+        "agent": {"batch_size": 16, "warm_start_steps": 32, "replay_size": 5000},
+        "es": {"population_size": 5, "top_directions": 2, "train_epochs": 2},
+        "train": {"generations": 3, "max_episode_steps": 20, "checkpoint_every": 1, "walk_probe_every": 1,
+                  "walk_restarts": 0, "late_episode_steps": 0, "late_episode_from_generation": 0,
+                  "arm_reward_warmup_generations": 1, "arm_reward_ramp_generations": 1},
+        "select": {"probe_candidates": 2, "episodes": 2, "horizon_s": 0.5},
+    })
+
+    def run(name):
+        return run_training(config, "anti_normal", 0, tmp_path / name, tmp_path / f"ck_{name}", progress=False)
+
+    curve = run("a")
+    curves_equal(curve, run("b"))  # same config and seed, same run
+    for name in ("policy.pt", "learning_curve.parquet", "provenance.json"):
+        assert (tmp_path / "a" / name).is_file()
+    assert list(curve["generation"]) == [0, 1, 2]
+    assert (curve["env_steps"].diff().dropna() > 0).all()
+    assert (curve["pop_return_max"] >= curve["pop_return_mean"]).all()
+    assert curve["sac_injected"].isin([0.0, 1.0]).all()
+    assert curve["probe_walks"].notna().all()  # the walk probe ran every generation
+    prov = json.loads((tmp_path / "a" / "provenance.json").read_text())
+    chosen = prov["returned_policy"]
+    assert chosen["method"] == "walk" and chosen["reevaluation_episodes"] == 2
+    assert 0 <= chosen["generation"] <= 2
+    a, b = load_policy(tmp_path / "a" / "policy.pt"), load_policy(tmp_path / "b" / "policy.pt")
+    assert a.arm_mode == "anti_normal"
+    obs = torch.zeros(37).numpy()
+    assert (a.act(obs) == b.act(obs)).all() and a.act(obs).shape == (8,)
