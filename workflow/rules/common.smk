@@ -282,3 +282,15 @@ def ablation_run_settings(wildcards):
 def ablation_checkpoint_dir(wildcards):
     digest = settings_digest(ablation_run_settings(wildcards))
     return f"{CHECKPOINT_DIR}/ablation/{wildcards.algorithm}/seed{wildcards.seed}/{digest}"
+
+
+def release_inputs(wildcards):
+    """The release rule's inputs: every output of the default target, and walk-check's verdicts."""
+    if config["policies"] != "trained":
+        raise ValueError("release: policies=shipped would re-release the shipped set; allowed: policies=trained")
+    return {
+        "outputs": all_outputs(),
+        "policies": policies(),
+        "walk_check_table": f"{WALK_CHECK_DIR}/walk_check.csv",
+        "walk_check_summary": f"{WALK_CHECK_DIR}/summary.json",
+    }

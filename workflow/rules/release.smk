@@ -5,15 +5,6 @@
 # `snakemake --cores 2 --config policies=shipped` then rebuilds the report from those policies.
 
 
-def release_inputs(wildcards):
-    if config["policies"] != "trained":
-        raise ValueError("release: policies=shipped would re-release the shipped set; allowed: policies=trained")
-    return {
-        "outputs": all_outputs(),
-        "walk_check": [f"{WALK_CHECK_DIR}/walk_check.csv", f"{WALK_CHECK_DIR}/summary.json"],
-    }
-
-
 rule release:
     input:
         unpack(release_inputs),
@@ -21,7 +12,9 @@ rule release:
         manifest=f"{RELEASE_DIR}/MANIFEST",
     params:
         config_file=resolved_config,
-        out_dir=RELEASE_DIR,
+        out_dir=lambda wildcards, output: parent_dir(output.manifest),
+        results_dir=lambda wildcards, input: parent_dir(input.walk_check_summary, levels=2),
+        train_dir=lambda wildcards, input: parent_dir(input.policies[0], levels=3),
     log:
         "logs/release/release.log",
     threads: 1
@@ -29,5 +22,5 @@ rule release:
         runtime=15,
         mem_mb=2000,
     shell:
-        "armswing release --config {params.config_file} --results-dir {RESULTS} --train-dir {TRAIN_DIR}"
+        "armswing release --config {params.config_file} --results-dir {params.results_dir} --train-dir {params.train_dir}"
         " --out-dir {params.out_dir} --benchmarks-dir benchmarks > {log} 2>&1"
