@@ -52,6 +52,14 @@ def _run_record(mode: str, seed: int, run_dir: Path, bench: Path | None) -> dict
     wall_s = prov.get("wall_s_all_attempts")
     if wall_s is None and attempts:
         wall_s = sum(a["wall_s"] for a in attempts)
+    if wall_s is None and (run_dir / "learning_curve.parquet").is_file():  # one attempt: the curve's clock
+        import pyarrow.parquet as pq
+
+        try:
+            wall = pq.read_table(run_dir / "learning_curve.parquet", columns=["wall_s"]).column("wall_s").to_pylist()
+            wall_s = max(wall) if wall else None
+        except (OSError, KeyError, ValueError):
+            wall_s = None
     record = {"run": f"{mode}/seed{seed}", "git_sha": prov.get("git_sha"), "git_dirty": prov.get("git_dirty"),
               "attempts": max(len(attempts), 1),
               "returned_attempt": (prov.get("returned_policy") or {}).get("attempt", 0),
