@@ -42,7 +42,11 @@ def fake_results(root: Path, runs: dict[str, list[int]], eval_bytes: int = 100) 
 
 def test_release_copies_the_set_and_writes_a_manifest_of_every_file(tmp_path):
     results, cfg = fake_results(tmp_path / "results", {"normal": [4], "fixed": [2]})
-    manifest = release(cfg, results, results / "train", tmp_path / "paper" / "results", max_mb=1)
+    bench = tmp_path / "benchmarks" / "train" / "normal"
+    bench.mkdir(parents=True)
+    (bench / "seed4.tsv").write_text("s\th:m:s\tmax_rss\n600.0\t0:10:00\t1.0\n")
+    manifest = release(cfg, results, results / "train", tmp_path / "paper" / "results", max_mb=1,
+                       benchmarks=tmp_path / "benchmarks")
     out = manifest.parent
     header, files = read_manifest(manifest)
     assert set(files) == {p.relative_to(out).as_posix() for p in out.rglob("*") if p.name != "MANIFEST" and p.is_file()}
@@ -54,6 +58,7 @@ def test_release_copies_the_set_and_writes_a_manifest_of_every_file(tmp_path):
     assert header["training_git_sha"] == "f00d"
     assert header["config_hash"] == sha256(cfg)[:12]
     assert header["runs"][0]["trainer_wall_min"] == 10.0 and header["runs"][0]["attempts"] == 2
+    assert header["runs"][0]["elapsed_min"] == 10.0 and "elapsed_min" not in header["runs"][1]
     assert header["evaluation_parquets"].startswith("shipped (4 files")
 
 

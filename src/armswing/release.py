@@ -29,6 +29,7 @@ from typing import Any
 
 from armswing.config import load_config, runs
 from armswing.provenance import git_state, machine
+from armswing.report.build import read_benchmarks
 
 RUN_FILES = ("policy.pt", "provenance.json", "learning_curve.parquet")
 #: (folder under results/, glob) copied whenever present; the evaluation Parquets are added within the cap
@@ -46,7 +47,7 @@ def sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
-def _run_record(mode: str, seed: int, run_dir: Path, bench: Path | None) -> dict[str, Any]:
+def _run_record(mode: str, seed: int, run_dir: Path, elapsed_s: str | None) -> dict[str, Any]:
     prov = json.loads((run_dir / "provenance.json").read_text())
     attempts = prov.get("attempts") or []
     wall_s = prov.get("wall_s_all_attempts")
@@ -65,10 +66,8 @@ def _run_record(mode: str, seed: int, run_dir: Path, bench: Path | None) -> dict
               "returned_attempt": (prov.get("returned_policy") or {}).get("attempt", 0),
               "trainer_wall_min": None if wall_s is None else round(wall_s / 60, 1),
               "machine": prov.get("machine")}
-    if bench is not None and bench.is_file():  # Snakemake's benchmark of the train job: elapsed seconds
-        lines = bench.read_text().splitlines()
-        if len(lines) >= 2:
-            record["elapsed_min"] = round(float(lines[-1].split("\t")[0]) / 60, 1)
+    if elapsed_s:  # Snakemake's benchmark of the train job
+        record["elapsed_min"] = round(float(elapsed_s) / 60, 1)
     return record
 
 
@@ -89,13 +88,13 @@ def build_set(config_path: Path, results: Path, train_dir: Path, out: Path, max_
     if missing:
         raise ValueError("--results-dir/--train-dir: a release needs a finished pipeline; missing " + ", ".join(missing))
     _copy(config_path, out / "config.yaml")
+    elapsed = {row["job"]: row["s"] for row in read_benchmarks(benchmarks)}
     records = []
     for mode, seed in pairs:
         run_dir = train_dir / mode / f"seed{seed}"
         for name in RUN_FILES:
             _copy(run_dir / name, out / "train" / mode / f"seed{seed}" / name)
-        bench = benchmarks / "train" / mode / f"seed{seed}.tsv" if benchmarks else None
-        records.append(_run_record(mode, seed, run_dir, bench))
+        records.append(_run_record(mode, seed, run_dir, elapsed.get(f"train/{mode}/seed{seed}")))
     for folder, pattern in ALWAYS:
         for src in sorted((results / folder).glob(pattern)):
             if src.is_file():

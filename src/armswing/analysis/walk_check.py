@@ -148,7 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     film_seed: dict[str, int] = {}
     missing: list[str] = []
     robustness: dict[str, dict[str, int]] = {}
-    for mode, seed in runs(config):
+    pairs = runs(config)
+    for mode, seed in pairs:
         path = args.train_dir / mode / f"seed{seed}" / "policy.pt"
         if not path.is_file() and args.skip_missing:
             missing.append(str(path))
@@ -178,10 +179,10 @@ def main(argv: list[str] | None = None) -> int:
               f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
               f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
               f"flat_pass={walks} walks from {sum(others)} of {len(others)} other start states", flush=True)
-    configured = {mode: sum(m == mode for m, _ in runs(config)) for mode in config["modes"]}
+    configured = {mode: sum(m == mode for m, _ in pairs) for mode in config["modes"]}
     summary = summarise(rows, config["modes"], crit, n_seeds=configured, missing=missing)
-    summary["time_to_walk"] = time_to_walk(args.train_dir, runs(config))
-    summary["training_attempts"] = training_attempts(args.train_dir, runs(config))
+    summary["time_to_walk"] = time_to_walk(args.train_dir, pairs)
+    summary["training_attempts"] = training_attempts(args.train_dir, pairs)
     summary["filmstrip_seeds"] = film_seed
     summary["robustness"] = {"reset_seeds": robustness_reset_seeds(crit), "flat_walks_from": robustness}
     for mode, by_seed in summary["time_to_walk"].items():
