@@ -112,3 +112,29 @@ def test_skipping_the_analysis_leaves_the_dynamics_bit_identical():
         assert np.isnan(out_lean[4]["free_moment_nm"]).all() and np.isnan(out_lean[4]["angular_momentum_z"]).all()
     assert all(np.array_equal(d.qpos, e.qpos) and np.array_equal(d.qvel, e.qvel)
                for d, e in zip(full.datas, lean.datas, strict=True))
+
+
+def test_push_adds_its_impulse_to_the_momentum_once():
+    """A lateral push of J N·s over one control step changes the robot's total x momentum by ≈ J
+    (the feet's friction takes little in 25 ms), and is cleared after that step."""
+    import mujoco
+
+    def x_momentum(env):
+        m, d = env.model, env.datas[0]
+        mujoco.mj_subtreeVel(m, d)
+        return float(m.body_subtreemass[1] * d.subtree_linvel[1, 0])
+
+    a = BatchWalker(1, "normal", seed=0, analysis=False)
+    b = BatchWalker(1, "normal", seed=0, analysis=False)
+    a.reset(), b.reset()
+    zero = np.zeros((1, a.act_dim))
+    b.push([0], np.array([[20.0, 0.0, 0.0]]))
+    a.step(zero), b.step(zero)
+    gain = x_momentum(b) - x_momentum(a)
+    assert 14.0 < gain < 20.5
+    assert not b.core.push_force.any()
+    before = x_momentum(b) - x_momentum(a)
+    a.step(zero), b.step(zero)
+    assert abs((x_momentum(b) - x_momentum(a)) - before) < 0.5 * abs(before)
+    with pytest.raises(ValueError, match="impulse_ns"):
+        b.push([0], np.array([[np.nan, 0.0, 0.0]]))

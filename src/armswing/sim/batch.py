@@ -131,6 +131,12 @@ class BatchWalker:
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
 
+    def push(self, ids: Sequence[int] | np.ndarray, impulse_ns: np.ndarray) -> None:
+        """A torso push on members ``ids`` during their next step: (len(ids), 3) impulses in N·s, world
+        frame (x lateral, y forward, z up), applied as a constant force over one control step at the
+        torso's centre of mass (``WalkerCore.push``)."""
+        self.core.push(self._ids(ids), impulse_ns)
+
     def scale_arm_reward(self, scale: float) -> None:
         """From the next step on, weight the arm terms by ``scale`` × Table 2's w_a1, w_a2 (the env's
         ``arm_antiphase_weight``, ``arm_symmetry_weight``): the arm-reward curriculum (D-walk-12)."""

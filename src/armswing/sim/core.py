@@ -306,6 +306,7 @@ class WalkerCore:
         self._y_ring = np.zeros((self.n, max(window, 1)))
         self.step_count = np.zeros(self.n, dtype=np.int64)
         self.prev_torque = np.zeros((self.n, self.act_dim))
+        self.push_force = np.zeros((self.n, 3))  # world force on the torso's centre of mass, next step only
         self.z0 = self.index.initial_torso_height_m
         self._layout()
 
@@ -411,6 +412,7 @@ class WalkerCore:
             self.tangent_planes.place(d)
         self.step_count[i] = 0
         self.prev_torque[i] = 0.0
+        self.push_force[i] = 0.0
         self._y_ring[i, 0] = d.qpos[1]
 
     # --- actions --------------------------------------------------------------------------------
@@ -441,13 +443,29 @@ class WalkerCore:
         return self._ctrl_offset + actions * self._ctrl_scale
 
     # --- stepping -------------------------------------------------------------------------------
+    def push(self, ids: np.ndarray, impulse_ns: np.ndarray) -> None:
+        """Push members ``ids`` during their next control step: a constant world-frame force
+        ``impulse_ns / control_dt_s`` (N) at the torso's centre of mass, (len(ids), 3) impulses in N·s
+        (x lateral, y forward, z up). The force is cleared after that step (or at a reset)."""
+        imp = np.asarray(impulse_ns, dtype=np.float64).reshape(len(ids), 3)
+        if not np.isfinite(imp).all():
+            raise ValueError("impulse_ns must be finite (N·s, one (x, y, z) row per member)")
+        self.push_force[ids] = imp / self.params.control_dt_s
+
     def physics_step(self, ids: np.ndarray, ctrl: np.ndarray) -> None:
-        """Apply ``ctrl[k]`` to member ``ids[k]`` and advance it one control step."""
+        """Apply ``ctrl[k]`` (and any pending push) to member ``ids[k]`` and advance it one control step."""
         nstep = self.params.frame_skip
+        torso = self.index.torso_body_id
+        pushed = self.push_force[ids].any(axis=1)
         for k, i in enumerate(ids):
             d = self.datas[i]
             d.ctrl[:] = ctrl[k]
+            if pushed[k]:
+                d.xfrc_applied[torso, :3] = self.push_force[i]
             self._advance(d, nstep)
+            if pushed[k]:
+                d.xfrc_applied[torso, :3] = 0.0
+                self.push_force[i] = 0.0
 
     def read_state(self, ids: np.ndarray) -> np.ndarray:
         """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque."""
