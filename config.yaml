@@ -82,6 +82,7 @@ es:
   population_update: antithetic          # §4: weighted_mixing; not in paper: antithetic (D-walk-8)
   step_size: 0.33                        # not in paper (D-walk-8)
   top_directions: 16                     # not in paper (D-walk-9)
+  sac_member_deterministic: false        # not in paper (D-walk-26)
 
 train:
   generations: 850                       # §4: 750; not in paper: 850 (D-walk-21)
@@ -93,6 +94,11 @@ train:
   max_env_steps: 0                       # not in paper (D-walk-5)
   walk_probe_every: 10                   # not in paper (D-walk-4)
   walk_restarts: 1                       # not in paper (D-walk-23)
+  push_max_impulse_ns: 0.0               # not in paper: 0 = no training pushes (D-walk-25)
+  push_interval_s: 2.0                   # not in paper (D-walk-25)
+  common_random_numbers: false           # not in paper (D-walk-25)
+  max_tilt_rad: null                     # not in paper: null = env.max_tilt_rad (D-walk-25)
+  reset_noise_scale: null                # not in paper: null = env.reset_noise_scale (D-walk-25)
   arm_reward_warmup_generations: 200     # not in paper (D-walk-12)
   arm_reward_ramp_generations: 50        # not in paper (D-walk-12)
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.75}  # not in paper (D-walk-22)

@@ -121,6 +121,22 @@ def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
     return float(gain)
 
 
+#: ``train`` keys that replace the ``env`` value of the same name in the training env only (null = the
+#: env's): a training-time termination or start-state choice, never the evaluation's (D-walk-25)
+TRAINING_ENV_OVERRIDES = ("max_tilt_rad", "reset_noise_scale")
+
+
+def training_env_kwargs(config: dict[str, Any]) -> dict[str, Any]:
+    """The env keywords of the population's training env: config ``env`` with each non-null
+    :data:`TRAINING_ENV_OVERRIDES` key of ``train`` in place of the env's."""
+    env = dict(config["env"])
+    for key in TRAINING_ENV_OVERRIDES:
+        value = config["train"].get(key)
+        if value is not None:
+            env[key] = value
+    return env
+
+
 def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys

@@ -86,6 +86,7 @@ es:
   step_size: 0.5                         # antithetic only (unused here)
   top_directions: 0                      # antithetic only (unused here)
 
+  sac_member_deterministic: false        # paper: the SAC actor explores with sampled actions (§3.2)
 train:
   generations: 750                       # paper: §4, 750 generations per condition
   max_episode_steps: 2400                # paper: 60 s episodes / 0.025 s (MATLAB example Tf = 60 s; §4 "episode length = horizon / sample time")
@@ -98,6 +99,11 @@ train:
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
   walk_restarts: 0                       # paper: each of the five seeds is trained once
+  push_max_impulse_ns: 0.0               # paper: one unperturbed flat episode per member (§4)
+  push_interval_s: 2.0                   # not in paper: unused without pushes (D-walk-25)
+  common_random_numbers: false           # paper: silent; each member its own start state (D-walk-25)
+  max_tilt_rad: null                     # paper: training and evaluation terminate alike (D-walk-25)
+  reset_noise_scale: null                # paper: one reset noise (D-walk-25)
   max_env_steps: 0                       # not in paper: no env-step budget (D-walk-5)
   walk_probe_every: 10                   # not in paper: the time-to-walk probe (D-walk-4); it changes no generation
   device: auto                           # paper: trained on a GPU (RTX 5090); cuda when visible, else cpu

@@ -110,7 +110,8 @@ def trainer_state(trainer: Trainer) -> dict:
         "replay": trainer.replay.state_dict(),
         "rng": {
             "env": trainer.env_rng.bit_generator.state, "es_noise": trainer.es_rng.bit_generator.state,
-            "replay": trainer.replay_rng.bit_generator.state, "rollout_torch": trainer.rollout_gen.get_state(),
+            "replay": trainer.replay_rng.bit_generator.state, "perturb": trainer.perturb_rng.bit_generator.state,
+            "rollout_torch": trainer.rollout_gen.get_state(),
             "rollout_torch_device": trainer.rollout_gen.device.type, "torch_global": torch.get_rng_state(),
         },
     })
@@ -143,6 +144,7 @@ def restore_trainer(trainer: Trainer, state: dict) -> None:
     trainer.env_rng.bit_generator.state = rng["env"]
     trainer.es_rng.bit_generator.state = rng["es_noise"]
     trainer.replay_rng.bit_generator.state = rng["replay"]
+    trainer.perturb_rng.bit_generator.state = rng["perturb"]
     saved_device = rng.get("rollout_torch_device", "cpu")
     if saved_device == trainer.rollout_gen.device.type:
         trainer.rollout_gen.set_state(rng["rollout_torch"])

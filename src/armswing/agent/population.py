@@ -16,15 +16,19 @@ EnvFactory = Callable[[int, int], object]  # (n environments, seed) -> a BatchWa
 
 
 def make_batch_walker(config: dict, mode: str, terrain: str = "flat", terrain_seed: int = 0) -> EnvFactory:
-    """Factory of ``BatchWalker``s for ``mode`` with the config's env keywords, on flat ground (training,
-    §4) unless ``terrain``/``terrain_seed`` name a rough track (a diagnostic: paper/notebook/walk.md#d-walk-24)."""
+    """Factory of the population's ``BatchWalker``s for ``mode`` with the training env keywords
+    (``armswing.config.training_env_kwargs``), on flat ground (training, §4) unless
+    ``terrain``/``terrain_seed`` name a rough track (a diagnostic: paper/notebook/walk.md#d-walk-24)."""
+    from armswing.config import training_env_kwargs
     from armswing.sim.batch import BatchWalker
+
+    env_kwargs = training_env_kwargs(config)
 
     def factory(n: int, seed: int):
         return BatchWalker(
             n, arm_mode=mode, terrain=terrain, terrain_seed=terrain_seed,
             max_episode_steps=config["train"]["max_episode_steps"], seed=seed, analysis=False,
-            **config["env"],
+            **env_kwargs,
         )
 
     return factory
@@ -55,9 +59,14 @@ class Rollout:
                 self.terminated[:n, j])
 
 
-def reset_env(env, seed: int) -> np.ndarray:
-    """Re-seed every member's reset noise (``BatchWalker.seed``), then reset all; obs (n, obs_dim)."""
-    env.seed(int(seed))
+def reset_env(env, seed: int, shared_slots: int = 0) -> np.ndarray:
+    """Re-seed every member's reset noise (``BatchWalker.seed``), then reset all; obs (n, obs_dim).
+    ``shared_slots`` = K > 0: row r starts from slot r mod K's draw, the same for every member
+    (common random numbers, ``armswing.agent.perturb``)."""
+    if shared_slots:
+        env.seed(int(seed), shared=shared_slots)
+    else:
+        env.seed(int(seed))
     return np.asarray(env.reset(), np.float32)
 
 
@@ -72,6 +81,8 @@ def rollout(
     stochastic: np.ndarray | None = None,
     generator: torch.Generator | None = None,
     random_rng: np.random.Generator | None = None,
+    pushes=None,
+    shared_slots: int = 0,
 ) -> Rollout:
     """Run every environment of ``env`` for one episode in lockstep.
 
@@ -81,8 +92,10 @@ def rollout(
     ``actor.device``), the others act
     tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
     Environments that finished keep being stepped (lockstep) but their data is ignored.
+    ``pushes`` (an ``armswing.agent.perturb.PushPlan``) pushes its rows before their step ``t``;
+    ``shared_slots``: as :func:`reset_env`.
     """
-    obs = reset_env(env, reset_seed)
+    obs = reset_env(env, reset_seed, shared_slots)
     n, obs_dim = obs.shape
     bufs = {
         "obs": np.zeros((max_steps, n, obs_dim), np.float32),
@@ -107,6 +120,9 @@ def rollout(
                 noise = torch.randn(mean.shape, generator=generator, device=device)
                 mean = torch.where(stochastic_t[:, None], mean + log_std.exp() * noise, mean)
             actions = torch.tanh(mean).cpu().numpy()
+        if pushes is not None:
+            for rows, impulse in pushes.at(t):
+                env.push(rows, impulse)
         next_obs, reward, terminated, truncated, _ = env.step(actions)
         bufs["obs"][t] = obs
         bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with the arm-phase guide: what acted

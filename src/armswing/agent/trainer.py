@@ -34,7 +34,7 @@ import numpy as np
 import torch
 
 from armswing import gait
-from armswing.agent import es, selection
+from armswing.agent import es, perturb, selection
 from armswing.agent.checkpoint import restore_trainer, trainer_state
 from armswing.agent.device import resolve_device
 from armswing.agent.networks import (
@@ -60,7 +60,7 @@ CURVE_COLUMNS = (
     "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
     "probe_vy_mps", "probe_distance_m", "probe_walks", "sac_injected",
 )
-STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch")
+STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch", "perturb")
 
 log = logging.getLogger("armswing.train")
 
@@ -97,6 +97,7 @@ class Trainer:
         self.env_rng = np.random.default_rng(streams["env"])
         self.es_rng = np.random.default_rng(streams["es_noise"])
         self.replay_rng = np.random.default_rng(streams["replay"])
+        self.perturb_rng = np.random.default_rng(streams["perturb"])  # pushes (armswing.agent.perturb)
         self.rollout_gen = torch.Generator(device=self.device).manual_seed(_seed_int(streams["rollout_torch"]))
         learner_gen = torch.Generator(device=self.device).manual_seed(_seed_int(streams["learner_torch"]))
 
@@ -206,11 +207,17 @@ class Trainer:
         return es.sigma_at(generation, self.generations, e["sigma_init"], e["sigma_final"], e["sigma_schedule"])
 
     def evaluate(self, params: np.ndarray, stochastic: np.ndarray, obs_mean, obs_var) -> tuple[Rollout, np.ndarray]:
-        """Roll out every member (rows of ``params``) ``evaluations_per_individual`` times; fitness (N,)."""
-        rep = self.evals
+        """Roll out every member (rows of ``params``) ``evaluations_per_individual`` times, under this
+        generation's pushes and (``train.common_random_numbers``) shared start states; fitness (N,)."""
+        rep, t = self.evals, self.train_cfg
         pop = PopulationActor(self.actor, torch.from_numpy(np.repeat(params, rep, axis=0)))
-        roll = rollout(self.env, int(self.env_rng.integers(2**31)), self.episode_steps, self.act_dim, pop,
-                       obs_mean, obs_var, np.repeat(stochastic, rep), self.rollout_gen)
+        reset_seed = int(self.env_rng.integers(2**31))
+        pushes = perturb.draw_push_plan(self.perturb_rng, len(params), rep, self.episode_steps,
+                                        self.config["env"]["control_dt_s"], t["push_interval_s"],
+                                        t["push_max_impulse_ns"])
+        roll = rollout(self.env, reset_seed, self.episode_steps, self.act_dim, pop, obs_mean, obs_var,
+                       np.repeat(stochastic, rep), self.rollout_gen, pushes=pushes,
+                       shared_slots=rep if t["common_random_numbers"] else 0)
         return roll, roll.returns.reshape(-1, rep).mean(1)
 
     # ------------------------------------------------------------------ one generation
@@ -314,7 +321,7 @@ class Trainer:
                 members = es.sample_population(centre, sigma, noise_scale, n - 1, self.es_rng)
             params = np.concatenate([centre[None], members])
             if self.algorithm == "es_sac":
-                stochastic[0] = True
+                stochastic[0] = not self.es_cfg["sac_member_deterministic"]
                 if self.injection:  # member 0: the SAC actor, refined from the last θ_c
                     params[0] = get_flat_params(self.actor).numpy()
 

@@ -188,6 +188,10 @@ properties:
         type: integer
         minimum: 0
         default: 16
+      sac_member_deterministic:
+        description: "es_sac: the SAC actor's member acts with its mean action, as every ES member does, so that injection compares like with like (not in paper, D-walk-26); false = it samples its actions (the paper's exploration)"
+        type: boolean
+        default: false
 
   train:
     description: training budget and bookkeeping
@@ -222,6 +226,30 @@ properties:
         type: integer
         minimum: 0
         default: 1
+      push_max_impulse_ns:
+        description: "fitness under perturbation (not in paper, DEVIATIONS D-walk-25): the largest torso push (N·s, uniform horizontal direction and magnitude in [0, this]) in each train.push_interval_s window of every training episode after the first, drawn afresh every generation and shared by every member (armswing.agent.perturb). 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
+      push_interval_s:
+        description: "one training push per window of this length, at a uniform time inside it (not in paper, D-walk-25)"
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+      common_random_numbers:
+        description: "every member's k-th training episode starts from the same reset-noise draw (not in paper, D-walk-25); false = a draw of its own per member"
+        type: boolean
+        default: false
+      max_tilt_rad:
+        description: "the training env's tilt limit in place of env.max_tilt_rad, a pitch margin (not in paper, D-walk-25); null = the env's (evaluation keeps env.max_tilt_rad)"
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      reset_noise_scale:
+        description: "the training env's reset noise in place of env.reset_noise_scale (not in paper, D-walk-25); null = the env's"
+        type: [number, "null"]
+        minimum: 0
+        default: null
       arm_reward_warmup_generations:
         description: "arm-reward curriculum (not in paper, DEVIATIONS D-walk-12): generations at the start of training with the arm terms w_a1, w_a2 switched off (0 = the paper's reward from the start); no effect in fixed mode"
         type: integer

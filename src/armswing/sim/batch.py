@@ -74,8 +74,13 @@ class BatchWalker:
         self.truncated = np.zeros(self.n, dtype=bool)
         self.episode_steps = np.zeros(self.n, dtype=np.int64)
 
-    def seed(self, seed: int | None) -> None:
-        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)``."""
+    def seed(self, seed: int | None, shared: int = 0) -> None:
+        """Re-seed every member's reset-noise generator from ``SeedSequence(seed).spawn(n)``; with
+        ``shared`` = K > 0, from ``spawn(K)``, member i taking child i mod K (K groups of equal draws)."""
+        if shared:
+            children = np.random.SeedSequence(seed).spawn(int(shared))
+            self.rngs = [np.random.Generator(np.random.PCG64(children[i % int(shared)])) for i in range(self.n)]
+            return
         self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in np.random.SeedSequence(seed).spawn(self.n)]
 
     def _ids(self, ids: Sequence[int] | np.ndarray | None) -> np.ndarray:

@@ -389,6 +389,10 @@ class WalkerCore:
             d0.ctrl,
         )
         self._frame_skip = self.params.frame_skip
+        # every member's MjData and views of the arrays the batched step reads and writes
+        self._member_views = [
+            (d, d.ctrl, d.qpos, d.qvel, d.actuator_force, d.sensordata) for d in self.datas
+        ]
         self._single_cols = tuple(
             _as_slice(c) for c in (self._col_angle, self._col_velocity, self._col_touch)
         )
@@ -455,15 +459,24 @@ class WalkerCore:
     def physics_step(self, ids: np.ndarray, ctrl: np.ndarray) -> None:
         """Apply ``ctrl[k]`` (and any pending push) to member ``ids[k]`` and advance it one control step."""
         nstep = self.params.frame_skip
+        members = ids.tolist()
+        pushed = self.push_force[ids].any(axis=1).tolist() if self.push_force.any() else None
+        if self.tangent_planes is None and pushed is None:  # the hot path: flat ground, no push
+            model, step, views = self.model, mujoco.mj_step, self._member_views
+            for k, i in enumerate(members):
+                d, ctrl_view = views[i][0], views[i][1]
+                ctrl_view[:] = ctrl[k]
+                step(model, d, nstep=nstep)
+            return
         torso = self.index.torso_body_id
-        pushed = self.push_force[ids].any(axis=1)
-        for k, i in enumerate(ids):
+        for k, i in enumerate(members):
             d = self.datas[i]
             d.ctrl[:] = ctrl[k]
-            if pushed[k]:
+            push = pushed is not None and pushed[k]
+            if push:
                 d.xfrc_applied[torso, :3] = self.push_force[i]
             self._advance(d, nstep)
-            if pushed[k]:
+            if push:
                 d.xfrc_applied[torso, :3] = 0.0
                 self.push_force[i] = 0.0
 
@@ -471,13 +484,14 @@ class WalkerCore:
         """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque."""
         rows = np.empty((len(ids), self._width))
         a, b, c, e = self._c_qvel, self._c_force, self._c_sensor, self._c_prev
-        for k, i in enumerate(ids):
-            d = self.datas[i]
+        views = self._member_views
+        for k, i in enumerate(ids.tolist()):
+            _, _, qpos, qvel, force, sensordata = views[i]
             row = rows[k]
-            row[:a] = d.qpos
-            row[a:b] = d.qvel
-            row[b:c] = d.actuator_force
-            row[c:e] = d.sensordata
+            row[:a] = qpos
+            row[a:b] = qvel
+            row[b:c] = force
+            row[c:e] = sensordata
         rows[:, e:] = self.prev_torque[ids]
         return rows
 
