@@ -110,6 +110,9 @@ select:                                  # the returned policy, §4: "highest-pe
   probe_candidates: 8                    # not in paper (D-walk-20)
   episodes: 16                           # not in paper (D-walk-20)
   horizon_s: 20.0                        # not in paper (D-walk-20)
+  batched: false                         # not in paper: one robot at a time (D-walk-26)
+  push_max_impulse_ns: 0.0               # not in paper: no pushes in the choice (D-walk-25)
+  push_interval_s: 2.0                   # not in paper (D-walk-25)
 
 evaluate:
   horizon_s: 20.0                        # not in paper (D-analysis-1)

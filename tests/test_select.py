@@ -145,3 +145,38 @@ def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walk
     assert [c["survived_fraction"] for c in info["candidates"]] == pytest.approx([2 / 3, 2 / 3, 1.0, 0.0])
     assert info["candidates"][0]["distance_mean_m"] == pytest.approx((30 + 18 + 10) / 3)
     assert info["candidates"][-1]["source"] == "final_centre"
+
+
+def _real_trainer(select):
+    from armswing.agent.population import make_batch_walker
+    from test_train import tiny_config
+
+    config = tiny_config(network="linear")
+    config["select"].update(method="walk", episodes=2, horizon_s=1.0, **select)
+    config = validate_config(config)
+    return Trainer(config, "normal", 0, make_batch_walker(config, "normal"))
+
+
+def test_batched_walk_rollouts_match_one_robot_at_a_time():
+    """select.batched: every candidate × reset in one BatchWalker gives walk-check's rollouts (equal up
+    to the batched actor's float rounding over 1 s), and pushes change them."""
+    from armswing.agent.selection import _batched_walk_rollouts, _walk_rollouts
+
+    trainer = _real_trainer({"batched": True})
+    centre = trainer.es_centre()
+    cands = [candidate(centre + 0.05 * k, 1.0, k, 0, None, None) for k in (1, 2)]
+    resets = [1001, 1002]
+    batched = _batched_walk_rollouts(trainer, cands, resets)
+    for cand, rolls in zip(cands, batched, strict=True):
+        for one, many in zip(_walk_rollouts(trainer, cand, resets), rolls, strict=True):
+            assert (one.seed, one.steps, one.fell) == (many.seed, many.steps, many.fell)
+            assert many.distance_m == pytest.approx(one.distance_m, abs=1e-4)
+    pushed = _real_trainer({"batched": True, "push_max_impulse_ns": 40.0, "push_interval_s": 0.05})
+    kicked = _batched_walk_rollouts(pushed, cands, resets)
+    assert any(abs(a.mean_abs_x_m - b.mean_abs_x_m) > 1e-3
+               for ra, rb in zip(batched, kicked, strict=True) for a, b in zip(ra, rb, strict=True))
+
+
+def test_selection_pushes_need_the_batched_path():
+    with pytest.raises(ConfigError, match=r"select\.push_max_impulse_ns.*select\.batched"):
+        validate_config({"select": {"push_max_impulse_ns": 5.0}})

@@ -63,6 +63,9 @@ def validate_config(config: dict[str, Any]) -> dict[str, Any]:
     errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError("; ".join(_describe(e) for e in errors))
+    if config["select"]["push_max_impulse_ns"] > 0 and not config["select"]["batched"]:
+        raise ConfigError("select.push_max_impulse_ns > 0 needs select.batched: true (pushes act on the "
+                          "batched rollouts only); allowed: push_max_impulse_ns 0, or batched true")
     return config
 
 

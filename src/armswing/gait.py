@@ -158,30 +158,83 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
         if stop_at_y_m is not None and pos[1] - y0 >= stop_at_y_m:
             break
     env.close()
-    q = np.array(q)
+    label = terrain if terrain == "flat" else f"rough{terrain_seed}"
+    result = summarize(mode, seed, label, joints, dt, np.array(xs), np.array(ys), np.array(q), np.array(cr),
+                       np.array(cl), fell, reason, y0, contact_debounce_s)
+    return result, (np.array(states) if record_states else None)
+
+
+def summarize(mode: str, seed: int, terrain: str, joints: list[str], dt: float, xs: np.ndarray, ys: np.ndarray,
+              q: np.ndarray, cr: np.ndarray, cl: np.ndarray, fell: bool, reason: str, y0: float,
+              contact_debounce_s: float = 0.0) -> Rollout:
+    """The :class:`Rollout` of one episode's per-step torso x, y (m), joint angles q (T, joints) and
+    right/left contact flags (the one summary of :func:`rollout_policy` and :func:`rollout_batch`)."""
+    steps = len(ys)
     duration = steps * dt
-    distance = (ys[-1] - y0) if ys else 0.0
+    distance = (ys[-1] - y0) if steps else 0.0
     k = debounce_samples(contact_debounce_s, dt)
-    strikes = len(heel_strikes(np.array(cr), k)) + len(heel_strikes(np.array(cl), k))
+    strikes = len(heel_strikes(cr, k)) + len(heel_strikes(cl, k))
     col = {name: i for i, name in enumerate(joints)}
     corr_contra = corr_ipsi = float("nan")
     shoulder_range = 0.0
-    if "right_shoulder" in col:
+    if "right_shoulder" in col and steps:
         rs = q[:, col["right_shoulder"]]
         # Eq 3.7 sign convention: a hip's forward swing is −θ_hip (hip flexion is negative, §2 range −90…30°).
         corr_contra = _corr(rs, -q[:, col["left_hip"]])
         corr_ipsi = _corr(rs, -q[:, col["right_hip"]])
         shoulder_range = float(np.ptp(q[:, [col["right_shoulder"], col["left_shoulder"]]], axis=0).max())
-    result = Rollout(
-        mode=mode, seed=seed, terrain=terrain if terrain == "flat" else f"rough{terrain_seed}",
+    return Rollout(
+        mode=mode, seed=seed, terrain=terrain,
         steps=steps, duration_s=duration, fell=fell, termination_reason=reason, distance_m=float(distance),
         mean_vy_mps=float(distance / duration) if duration > 0 else 0.0,
-        mean_abs_x_m=float(np.mean(np.abs(xs))) if xs else float("nan"),
+        mean_abs_x_m=float(np.mean(np.abs(xs))) if steps else float("nan"),
         step_frequency_hz=float(strikes / duration) if duration > 0 else 0.0,
-        alternation=alternation_fraction(np.array(cr), np.array(cl), debounce_steps=k),
+        alternation=alternation_fraction(cr, cl, debounce_steps=k),
         corr_rs_contra_hip=corr_contra, corr_rs_ipsi_hip=corr_ipsi, shoulder_range_rad=shoulder_range,
     )
-    return result, (np.array(states) if record_states else None)
+
+
+def rollout_batch(act, mode: str, reset_seeds: list[int], env_kwargs: dict, horizon_s: float,
+                  pushes=None, contact_debounce_s: float = 0.0) -> list[Rollout]:
+    """Deterministic flat-ground rollouts of ``len(reset_seeds)`` robots in lockstep (one
+    ``BatchWalker``): robot k starts from ``reset_seeds[k]``'s draw, the state ``WalkerEnv.reset(seed=…)``
+    gives, and acts ``act(obs)[k]`` (``act``: (n, obs_dim) → (n, act_dim) in [−1, 1]). ``pushes`` (an
+    ``armswing.agent.perturb.PushPlan``-like object with ``at(t)``) pushes its rows before step t.
+    Returns one :class:`Rollout` per robot, summarised as :func:`rollout_policy`'s."""
+    from armswing.sim.batch import BatchWalker
+
+    dt = float(env_kwargs.get("control_dt_s", 0.025))
+    max_steps = int(round(horizon_s / dt))
+    n = len(reset_seeds)
+    env = BatchWalker(n, mode, "flat", 0, max_episode_steps=max_steps, analysis=False, **env_kwargs)
+    env.seed_each(reset_seeds)
+    obs = env.reset()
+    y0 = float(env.core.index.initial_qpos[1])
+    pos = np.zeros((max_steps, n, 3))
+    q = np.zeros((max_steps, n, env.act_dim))
+    contact = np.zeros((max_steps, n, 2), bool)
+    length = np.full(n, max_steps)
+    fell = np.zeros(n, bool)
+    reason = np.full(n, "", dtype=object)
+    alive = np.ones(n, bool)
+    for t in range(max_steps):
+        if pushes is not None:
+            for rows, impulse in pushes.at(t):
+                env.push(rows, impulse)
+        obs, _, terminated, truncated, info = env.step(np.asarray(act(obs), dtype=np.float64))
+        pos[t], q[t], contact[t] = info["torso_pos_m"], info["joint_angle_rad"], info["foot_contact"]
+        done = alive & (terminated | truncated)
+        length[done] = t + 1
+        ended = done & terminated
+        fell[ended] = info["fell"][ended] | (info["termination_reason"][ended] != "track_end")
+        reason[ended] = info["termination_reason"][ended]
+        alive &= ~done
+        if not alive.any():
+            break
+    joints = list(env.joint_names)
+    return [summarize(mode, int(reset_seeds[k]), "flat", joints, dt, pos[: length[k], k, 0], pos[: length[k], k, 1],
+                      q[: length[k], k], contact[: length[k], k, 0], contact[: length[k], k, 1], bool(fell[k]),
+                      str(reason[k]), y0, contact_debounce_s) for k in range(n)]
 
 
 def flat_passes(r: Rollout, crit: dict) -> bool:

@@ -113,6 +113,9 @@ select:
   probe_candidates: 8                    # not in paper: unused by training_return (D-walk-20)
   episodes: 16                           # not in paper: unused by training_return (D-walk-20)
   horizon_s: 20.0                        # not in paper: unused by training_return (D-walk-20)
+  batched: false                         # not in paper: unused by training_return (D-walk-26)
+  push_max_impulse_ns: 0.0               # not in paper: unused by training_return (D-walk-25)
+  push_interval_s: 2.0                   # not in paper: unused by training_return (D-walk-25)
 
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)

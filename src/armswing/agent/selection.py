@@ -19,8 +19,9 @@ import numpy as np
 import torch
 
 from armswing import gait
+from armswing.agent import perturb
 from armswing.agent.networks import Actor, PopulationActor, set_flat_params
-from armswing.agent.policy import OBS_EPS
+from armswing.agent.policy import OBS_EPS, normalize_obs
 from armswing.agent.population import rollout
 
 if TYPE_CHECKING:
@@ -128,6 +129,49 @@ def select_returned_policy(trainer: Trainer) -> tuple[Actor, dict]:
     trainer.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
     return actor, info
 
+def _walk_rollouts(trainer: Trainer, cand: dict, resets: list[int]) -> list[gait.Rollout]:
+    """One candidate's walk-check rollouts from ``resets``, one robot at a time (``select.batched`` off)."""
+    sel = trainer.config["select"]
+    policy = trainer.candidate_policy(cand["params"], cand["obs_mean"], cand["obs_var"])
+    return [gait.rollout_policy(policy, trainer.mode, r, "flat", 0, trainer.config["env"], sel["horizon_s"],
+                                contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])[0]
+            for r in resets]
+
+
+def _batched_walk_rollouts(trainer: Trainer, cands: list[dict], resets: list[int]) -> list[list[gait.Rollout]]:
+    """Every candidate × reset in one lockstep batch (``gait.rollout_batch``), under pushes drawn once
+    and shared by every candidate (``select.push_max_impulse_ns``, D-walk-25): row c·E + e is candidate
+    c from reset e."""
+    sel, env = trainer.config["select"], trainer.config["env"]
+    n_eps = len(resets)
+    params = np.repeat(np.stack([c["params"] for c in cands]), n_eps, axis=0)
+    dim = trainer.obs_dim
+
+    def stat(key, fill):
+        return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
+                                   for c in cands]), n_eps, axis=0)
+
+    norm = trainer.agent_cfg["obs_normalization"] != "none"
+    mean, var = (stat("obs_mean", 0.0), stat("obs_var", 1.0 - OBS_EPS)) if norm else (None, None)
+    with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
+        template = trainer._new_actor()
+    pop = PopulationActor(template, torch.from_numpy(params), device="cpu")
+    state = [pop.initial_state()]
+
+    @torch.no_grad()
+    def act(obs):
+        x = torch.from_numpy(normalize_obs(np.asarray(obs, np.float32), mean, var))
+        mu, _, state[0] = pop(x, state[0])
+        return torch.tanh(mu).numpy()
+
+    steps = int(round(sel["horizon_s"] / env["control_dt_s"]))
+    pushes = perturb.draw_push_plan(trainer.perturb_rng, len(cands), n_eps, steps, env["control_dt_s"],
+                                    sel["push_interval_s"], sel["push_max_impulse_ns"])
+    rolls = gait.rollout_batch(act, trainer.mode, [r for _ in cands for r in resets], env, sel["horizon_s"],
+                               pushes=pushes, contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])
+    return [rolls[c * n_eps:(c + 1) * n_eps] for c in range(len(cands))]
+
+
 def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
     """``select.method: walk``: every candidate rolled out from the same ``select.episodes``
     reset-noise draws (seeds ≥ WALK_SELECT_MIN_RESET_SEED, never walk-check's or the evaluation's),
@@ -138,11 +182,9 @@ def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
     crit = {**trainer.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
     resets = [int(r) for r in trainer.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
     walked, survived, distance = [], [], []
-    for c in cands:
-        policy = trainer.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
-        rolls = [gait.rollout_policy(policy, trainer.mode, r, "flat", 0, trainer.config["env"], sel["horizon_s"],
-                                contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])[0]
-                 for r in resets]
+    per_candidate = (_batched_walk_rollouts(trainer, cands, resets) if sel["batched"]
+                     else [_walk_rollouts(trainer, c, resets) for c in cands])
+    for rolls in per_candidate:
         walked.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
         survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
         distance.append(float(np.mean([r.distance_m for r in rolls])))

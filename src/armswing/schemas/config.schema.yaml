@@ -305,6 +305,20 @@ properties:
         description: "walk only: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
         $ref: "#/$defs/pos_number"
         default: 20.0
+      batched:
+        description: "walk only: every candidate × episode in one lockstep BatchWalker (gait.rollout_batch; not in paper, D-walk-26) instead of one robot at a time; needed for select.push_max_impulse_ns"
+        type: boolean
+        default: false
+      push_max_impulse_ns:
+        description: "walk only, batched: torso pushes during the choice's rollouts, one per select.push_interval_s window after the first, the same for every candidate (armswing.agent.perturb, D-walk-25); 0 = none"
+        type: number
+        minimum: 0
+        default: 0.0
+      push_interval_s:
+        description: "walk only: one push per window of this length (D-walk-25)"
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
 
   evaluate:
     description: evaluation rollouts of the returned policies

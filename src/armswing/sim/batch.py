@@ -83,6 +83,13 @@ class BatchWalker:
             return
         self.rngs = [np.random.Generator(np.random.PCG64(c)) for c in np.random.SeedSequence(seed).spawn(self.n)]
 
+    def seed_each(self, seeds: Sequence[int]) -> None:
+        """Member i's reset noise from ``seeds[i]`` alone, as ``WalkerEnv.reset(seed=seeds[i])`` draws it
+        (Gymnasium's ``np_random``: ``Generator(PCG64(SeedSequence(seed)))``)."""
+        if len(seeds) != self.n:
+            raise ValueError(f"seeds must hold one seed per member ({self.n}), got {len(seeds)}")
+        self.rngs = [np.random.Generator(np.random.PCG64(np.random.SeedSequence(int(s)))) for s in seeds]
+
     def _ids(self, ids: Sequence[int] | np.ndarray | None) -> np.ndarray:
         if ids is None:
             return np.arange(self.n)
