@@ -159,3 +159,27 @@ def test_robustness_start_states_are_never_walk_checks_or_a_selections():
     assert seeds[0] == 100 and seeds[-1] == 999  # above the policy seeds, below select.method walk's ≥ 1000
     with pytest.raises(ConfigError, match=r"walk_check\.robustness_start_states.*900"):
         validate_config({"walk_check": {"robustness_start_states": 901}})
+
+
+def test_a_batch_of_one_is_the_one_robot_rollout_bit_for_bit():
+    """gait.rollout_batch (the batched choice's rollout) with one robot equals gait.rollout_policy for
+    the same start state; with two robots each equals it up to the batched actor's float rounding."""
+    from pathlib import Path
+
+    from armswing import gait
+    from armswing.agent.policy import load_policy
+
+    path = Path(__file__).resolve().parents[1] / "paper/results/train/normal/seed4/policy.pt"
+    if not path.is_file():
+        pytest.skip("no shipped normal policy")
+    policy = load_policy(path)
+    env = validate_config({})["env"]
+    single = [gait.rollout_policy(policy, "normal", s, "flat", 0, env, 3.0, contact_debounce_s=0.05)[0]
+              for s in (100, 101)]
+    policy.reset()
+    assert gait.rollout_batch(policy.act, "normal", [100], env, 3.0, contact_debounce_s=0.05) == single[:1]
+    policy.reset()
+    pair = gait.rollout_batch(policy.act, "normal", [100, 101], env, 3.0, contact_debounce_s=0.05)
+    for one, many in zip(single, pair, strict=True):
+        assert (one.seed, one.steps, one.fell) == (many.seed, many.steps, many.fell)
+        assert many.distance_m == pytest.approx(one.distance_m, abs=1e-3)
