@@ -3,11 +3,16 @@ testing mode names.
 
 A mode says which joints the policy drives, the hip sign s of Eq 3.7's arm–leg term and the arm–leg
 phase that the mode asks for, which walk-check's flat criterion checks (``armswing.gait.flat_passes``).
+:func:`arm_leg_phase_correlation` is the one measure of that phase: walk-check, the returned-policy
+selection (``select.min_arm_phase_corr``) and the report's per-seed table all call it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 #: every actuated joint in action order (DEVELOPING.md); fixed arms drive the first six
 JOINTS: tuple[str, ...] = (
@@ -61,3 +66,40 @@ def arm_mode(name: str) -> ArmMode:
     if not isinstance(name, str) or name not in ARM_MODES:
         raise ValueError(f"arm_mode must be one of {list(MODE_NAMES)}, got {name!r}")
     return ARM_MODES[name]
+
+
+def _corr(a: np.ndarray, b: np.ndarray) -> float:
+    """Pearson correlation; NaN for fewer than 3 samples or a constant series."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if a.size < 3 or np.std(a) < 1e-9 or np.std(b) < 1e-9:
+        return float("nan")
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def arm_leg_phase_correlation(joint_angle_rad: np.ndarray, joint_names: Sequence[str],
+                              phase: str) -> tuple[float, float]:
+    """(right, left) Pearson correlation of each shoulder's angle with the forward swing of the hip
+    that ``phase`` pairs it with, over the rows of ``joint_angle_rad`` (samples × joints, columns named
+    by ``joint_names``).
+
+    Forward-positive signals (D-sim-2): the shoulder's flexion θs as it is, the hip's −θh (hip flexion
+    is negative). "contralateral" pairs each arm with the opposite leg, corr(θRs, −θLh) and
+    corr(θLs, −θRh); "ipsilateral" with the same-side leg, corr(θRs, −θRh) and corr(θLs, −θLh).
+    Without shoulder columns, or for phase "none", both are NaN.
+    """
+    if phase not in ARM_PHASES:
+        raise ValueError(f"phase must be one of {list(ARM_PHASES)}, got {phase!r}")
+    col = {name: i for i, name in enumerate(joint_names)}
+    if phase == "none" or "right_shoulder" not in col:
+        return float("nan"), float("nan")
+    q = np.asarray(joint_angle_rad, float)
+    partner = {"contralateral": ("left_hip", "right_hip"), "ipsilateral": ("right_hip", "left_hip")}[phase]
+    return tuple(_corr(q[:, col[f"{side}_shoulder"]], -q[:, col[hip]])  # type: ignore[return-value]
+                 for side, hip in zip(("right", "left"), partner, strict=True))
+
+
+def mode_phase_correlation(joint_angle_rad: np.ndarray, joint_names: Sequence[str], mode: str) -> float:
+    """The weaker side's :func:`arm_leg_phase_correlation` in ``mode``'s own phase (the mode's
+    ``arm_phase``): the number that says whether the arms do the mode; NaN for fixed arms."""
+    right, left = arm_leg_phase_correlation(joint_angle_rad, joint_names, arm_mode(mode).arm_phase)
+    return float(min(right, left)) if np.isfinite(right) and np.isfinite(left) else float("nan")
