@@ -36,6 +36,7 @@ env:                                     # armswing/Walker-v0's keywords (src/ar
   track_length_m: 50.0                   # §4, Figure 5: 50 m
   reset_noise_scale: 0.01                # not in paper (D-sim-7)
   torso_world_damping: 0.0               # not in paper (D-sim-11)
+  shoulder_damping_nms_per_rad: 6.0      # not in paper (D-walk-25)
   terrain_rms_height_m: 0.02             # not in paper (D-sim-12)
   terrain_correlation_length_m: 1.0      # not in paper (D-sim-12)
   terrain_feature_density_per_m2: 0.2    # not in paper (D-sim-12)
@@ -104,6 +105,7 @@ select:                                  # the returned policy, §4: "highest-pe
   probe_candidates: 8                    # not in paper (D-walk-20)
   episodes: 16                           # not in paper (D-walk-20)
   horizon_s: 20.0                        # not in paper (D-walk-20)
+  min_arm_phase_corr: 0.0                # not in paper (D-walk-25)
 
 evaluate:
   horizon_s: 20.0                        # not in paper (D-analysis-1)

@@ -162,3 +162,24 @@ def test_paper_yaml_sets_every_key_whose_default_is_not_the_papers():
             if "not in paper" in comment or re.search(r"D-[a-z]+-\d+", comment)]
     assert {"env.setpoint_center", "agent.actor_output_init_scale", "metrics.contact_debounce_s"} <= set(ours)
     assert [key for key in ours if key not in paper] == []
+
+
+def test_a_dynamics_lever_at_its_old_value_keys_no_run_and_leaves_fixed_mode_alone():
+    """env.shoulder_damping_nms_per_rad (D-walk-25) at 6.0, the model's constant, is not in a run's
+    training or checkpoint settings, so the runs trained before the key existed still match."""
+    import copy
+
+    from armswing.config import checkpoint_settings, load_config, training_settings
+    from armswing.sim.model import SHOULDER_DAMPING_NMS_PER_RAD
+
+    config = load_config(REPO / "config.yaml")
+    assert config["env"]["shoulder_damping_nms_per_rad"] == SHOULDER_DAMPING_NMS_PER_RAD == 6.0
+    before = copy.deepcopy(config)
+    del before["env"]["shoulder_damping_nms_per_rad"]  # a config of before the key
+    for mode in ("normal", "anti_normal", "fixed"):
+        assert training_settings(config, mode) == training_settings(before, mode)
+        assert "shoulder_damping_nms_per_rad" not in checkpoint_settings(config, mode)["env"]
+    changed = copy.deepcopy(config)
+    changed["env"]["shoulder_damping_nms_per_rad"] = 1.0
+    assert checkpoint_settings(changed, "anti_normal")["env"]["shoulder_damping_nms_per_rad"] == 1.0
+    assert checkpoint_settings(changed, "fixed") == checkpoint_settings(config, "fixed")  # no shoulders

@@ -132,3 +132,17 @@ def test_builder_rejects_bad_choices(kwargs, name):
         M.build_mjcf(**kwargs)
 
 
+
+
+def test_shoulder_damping_key_leaves_the_default_model_byte_identical_and_sets_both_shoulders():
+    assert M.build_mjcf("normal", "flat", shoulder_damping_nms_per_rad=6.0) == M.build_mjcf("normal", "flat")
+    assert M.build_mjcf("normal", "flat", shoulder_damping_nms_per_rad=6) == M.build_mjcf("normal", "flat")
+    m = M.load_model("anti_normal", "flat", shoulder_damping_nms_per_rad=1.5)
+    for side in ("right", "left"):
+        dof = m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{side}_shoulder")]
+        assert m.dof_damping[dof] == 1.5
+    hip = m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "right_hip")]
+    assert m.dof_damping[hip] == M.LEG_DAMPING_NMS_PER_RAD  # the legs keep theirs
+    assert M.build_mjcf("fixed", "flat", shoulder_damping_nms_per_rad=1.5) == M.build_mjcf("fixed", "flat")
+    with pytest.raises(ValueError, match="shoulder_damping_nms_per_rad must be >= 0"):
+        M.build_mjcf("normal", "flat", shoulder_damping_nms_per_rad=-1.0)

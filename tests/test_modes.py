@@ -52,3 +52,31 @@ def test_walk_status_uses_the_flat_criterion_speed_bound_of_each_mode():
     slow = gm.assign(V_y=[1.2, 1.4, 0.5, 0.6])  # fixed below its 0.8 m/s
     status = walk_status(slow, crit)
     assert not status["walked"] and status["reason"].startswith("fixed: median steady-state forward speed 0.55")
+
+
+def test_arm_leg_phase_correlation_by_hand():
+    import numpy as np
+
+    from armswing.modes import arm_leg_phase_correlation, mode_phase_correlation
+
+    t = np.linspace(0.0, 2.0 * np.pi, 41)[:-1]
+    # right leg forward (θRh < 0, hip flexion negative) while the right arm is forward (θRs > 0): ipsilateral
+    rh, lh = -0.4 * np.sin(t), 0.4 * np.sin(t)
+    rs, ls = 0.5 * np.sin(t), -0.5 * np.sin(t)
+    q = np.zeros((t.size, 8))
+    q[:, 0], q[:, 3], q[:, 6], q[:, 7] = rh, lh, rs, ls
+    assert np.allclose(arm_leg_phase_correlation(q, JOINTS, "ipsilateral"), (1.0, 1.0))
+    assert np.allclose(arm_leg_phase_correlation(q, JOINTS, "contralateral"), (-1.0, -1.0))
+    assert mode_phase_correlation(q, JOINTS, "anti_normal") == pytest.approx(1.0)
+    assert mode_phase_correlation(q, JOINTS, "normal") == pytest.approx(-1.0)
+    # a quarter-period lag of the left arm: corr cos(90°) = 0 on that side; the weaker side decides
+    q[:, 7] = -0.5 * np.cos(t)
+    right, left = arm_leg_phase_correlation(q, JOINTS, "ipsilateral")
+    assert right == pytest.approx(1.0) and left == pytest.approx(0.0, abs=1e-12)
+    assert mode_phase_correlation(q, JOINTS, "anti_normal") == pytest.approx(0.0, abs=1e-12)
+    # a held arm (constant angle) has no phase; fixed arms have no shoulder columns
+    q[:, 6] = 0.9
+    assert np.isnan(arm_leg_phase_correlation(q, JOINTS, "ipsilateral")[0])
+    assert np.isnan(mode_phase_correlation(q[:, :6], LEG_JOINTS, "fixed"))
+    with pytest.raises(ValueError, match="phase must be one of"):
+        arm_leg_phase_correlation(q, JOINTS, "both")

@@ -104,7 +104,7 @@ def _rollout(duration_s, vy, fell=False, contra=0.5):
     return Rollout(mode="normal", seed=0, terrain="flat", steps=int(round(duration_s / 0.025)),
                    duration_s=duration_s, fell=fell, termination_reason="fell_tilt" if fell else "",
                    distance_m=vy * duration_s, mean_vy_mps=vy, mean_abs_x_m=0.1, step_frequency_hz=2.0,
-                   alternation=1.0, corr_rs_contra_hip=contra, corr_rs_ipsi_hip=-contra, shoulder_range_rad=1.0)
+                   alternation=1.0, arm_phase_corr_right=contra, arm_phase_corr_left=contra, shoulder_range_rad=1.0)
 
 
 def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walked(monkeypatch):

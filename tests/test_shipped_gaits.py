@@ -82,7 +82,7 @@ def test_shipped_gait_still_walks_20_s_on_flat_ground(shipped, mode):
         f"({r.termination_reason or 'no termination'}) after {r.duration_s:.2f} of {crit['flat_horizon_s']} s, "
         f"V_y {r.mean_vy_mps:.3f} m/s (bound {min_speed_mps(crit, mode)}), |X| {r.mean_abs_x_m:.3f} m "
         f"(bound {crit['max_mean_abs_x_m']}), alternation {r.alternation:.2f}, "
-        f"corr(Rs, contra hip) {r.corr_rs_contra_hip:.2f}, corr(Rs, ipsi hip) {r.corr_rs_ipsi_hip:.2f}")
+        f"arm-leg phase corr R {r.arm_phase_corr_right:.2f}, L {r.arm_phase_corr_left:.2f}")
 
 
 @pytest.mark.parametrize("mode", MODES)

@@ -41,7 +41,7 @@ def test_heel_strikes_and_alternation_by_hand():
 def walker(**kw):
     base = dict(mode="normal", seed=0, terrain="flat", steps=800, duration_s=20.0, fell=False,
                 termination_reason="", distance_m=24.0, mean_vy_mps=1.2, mean_abs_x_m=0.1,
-                step_frequency_hz=1.8, alternation=1.0, corr_rs_contra_hip=0.7, corr_rs_ipsi_hip=-0.6,
+                step_frequency_hz=1.8, alternation=1.0, arm_phase_corr_right=0.7, arm_phase_corr_left=0.6,
                 shoulder_range_rad=0.5)
     return Rollout(**{**base, **kw})
 
@@ -51,12 +51,23 @@ def test_flat_criterion_each_clause():
     assert flat_passes(good, CRIT)
     assert not flat_passes(replace(good, fell=True), CRIT)
     assert not flat_passes(replace(good, mean_vy_mps=0.99), CRIT)  # normal needs 1.0 m/s
-    assert flat_passes(replace(good, mode="fixed", mean_vy_mps=0.85, corr_rs_contra_hip=float("nan")), CRIT)
+    assert flat_passes(replace(good, mode="fixed", mean_vy_mps=0.85, arm_phase_corr_right=float("nan"),
+                               arm_phase_corr_left=float("nan")), CRIT)
     assert not flat_passes(replace(good, mean_abs_x_m=0.6), CRIT)
     assert not flat_passes(replace(good, alternation=0.5), CRIT)
-    assert not flat_passes(replace(good, corr_rs_contra_hip=-0.2), CRIT)  # arms in the wrong phase
-    anti = replace(good, mode="anti_normal", corr_rs_contra_hip=-0.7, corr_rs_ipsi_hip=0.6)
-    assert flat_passes(anti, CRIT) and not flat_passes(replace(anti, corr_rs_ipsi_hip=-0.1), CRIT)
+    assert not flat_passes(replace(good, arm_phase_corr_right=-0.2), CRIT)  # an arm in the wrong phase
+    assert not flat_passes(replace(good, arm_phase_corr_left=-0.2), CRIT)  # either side (the weaker decides)
+    assert not flat_passes(replace(good, arm_phase_corr_left=float("nan")), CRIT)  # an arm that never moves
+    anti = replace(good, mode="anti_normal", arm_phase_corr_right=0.6, arm_phase_corr_left=0.3)
+    assert flat_passes(anti, CRIT) and not flat_passes(replace(anti, arm_phase_corr_left=-0.1), CRIT)
+
+
+def test_min_arm_phase_corr_requires_both_sides_at_the_bound():
+    good = walker(arm_phase_corr_right=0.7, arm_phase_corr_left=0.45)
+    assert good.arm_phase_corr == 0.45
+    assert flat_passes(good, CRIT) and flat_passes(good, CRIT, 0.45) and not flat_passes(good, CRIT, 0.5)
+    fixed = walker(mode="fixed", mean_vy_mps=0.85, arm_phase_corr_right=float("nan"), arm_phase_corr_left=float("nan"))
+    assert flat_passes(fixed, CRIT, 0.5)  # fixed arms have no arm clause
 
 
 def test_summary_counts_seeds_and_rough_pairs():

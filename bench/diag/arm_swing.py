@@ -19,7 +19,8 @@ Part 3 (``--override``): the policy drives the legs; each shoulder's set-point i
 of ±A rad about 0 (hanging) locked to one hip's forward swing: θ0 = A·clip((−θh − m_h)/â_h, −1, 1) of
 the last step, m_h and â_h = √2·std the hip's mean and amplitude over the policy's own rollout's
 window; the same-side hip (ipsilateral, in phase) or the opposite hip (contralateral, counter-phase);
-``held``: θ0 = 0. Each condition reports the same quantities, both modes' r_a1, and whether the
+``held``: θ0 = 0. The same swings are also added to the policy's own shoulder set-point (its arm
+posture; ``none`` = the policy alone); set-points reach the shoulder's whole range (−30…90°). Each condition reports the same quantities, both modes' r_a1, and whether the
 robot still walks (no fall in ``--horizon-s``).
 
     OMP_NUM_THREADS=1 .venv/bin/python bench/diag/arm_swing.py --config config.yaml \
@@ -46,7 +47,7 @@ FOOT_LEVER_M = float(np.mean(np.hypot(*(np.array([p[:2] for p in model_mod.FOOT_
 
 
 def rollout(policy, mode: str, seed: int, config: dict, horizon_s: float, override: str | None = None,
-            amplitude_rad: float = 0.5, hip_stats: dict | None = None) -> dict:
+            amplitude_rad: float = 0.5, hip_stats: dict | None = None, base: str = "zero") -> dict:
     """One flat rollout; returns per-step arrays (steady-state window only) and the episode facts."""
     env_cfg = config["env"]
     dt = float(env_cfg["control_dt_s"])
@@ -54,6 +55,10 @@ def rollout(policy, mode: str, seed: int, config: dict, horizon_s: float, overri
     env = gym.make("armswing/Walker-v0", arm_mode=mode, terrain="flat", terrain_seed=0, max_episode_steps=steps,
                    **env_cfg)
     core = env.unwrapped.core
+    if override is not None:  # the override's set-points reach the shoulder's whole range (MuJoCo clamps to it)
+        core._ctrl_scale = core._ctrl_scale.copy()
+        core._ctrl_scale[6:8] *= 2.0
+        core._ctrl_scale_list = [float(v) for v in core._ctrl_scale]  # the scalar step path's copy
     joints = list(env.unwrapped.joint_names)
     obs, _ = env.reset(seed=seed)
     policy.reset()
@@ -61,13 +66,17 @@ def rollout(policy, mode: str, seed: int, config: dict, horizon_s: float, overri
     fell, n = False, 0
     for _ in range(steps):
         a = np.asarray(policy.act(obs), dtype=np.float64).copy()
+        if override is not None:  # the policy's own shoulder set-points, through the doubled scale
+            own = core._ctrl_offset[6:8] + core._ctrl_scale[6:8] / 2.0 * np.clip(a[6:8], -1.0, 1.0)
+            a[6:8] = (own - core._ctrl_offset[6:8]) / core._ctrl_scale[6:8]
         if override is not None and override != "none" and n > 0:
             q = rec["q"][-1]
             partner = {"held": None, "ipsilateral": (0, 3), "contralateral": (3, 0)}[override]
             for i, h in zip((6, 7), partner or (None, None), strict=True):
                 swing = 0.0 if h is None else amplitude_rad * float(
                     np.clip((-q[h] - hip_stats[h][0]) / hip_stats[h][1], -1.0, 1.0))
-                a[i] = (swing - core._ctrl_offset[i]) / core._ctrl_scale[i]
+                centre = 0.0 if base == "zero" else own[i - 6]
+                a[i] = (centre + swing - core._ctrl_offset[i]) / core._ctrl_scale[i]
         obs, _, terminated, truncated, info = env.step(a)
         n += 1
         for k in TERM_NAMES:
@@ -107,7 +116,8 @@ def summarise(r: dict, mode: str, env_cfg: dict) -> dict:
     qd = r["qd"][w]
     b_set = float(env_cfg["setpoint_damping_nms_per_rad"])
     out["setpoint_damping_W"] = float(-(b_set * qd[:, sh] ** 2).sum(1).mean()) if sh else 0.0
-    out["passive_damping_W"] = float((model_mod.SHOULDER_DAMPING_NMS_PER_RAD * qd[:, sh] ** 2).sum(1).mean()) if sh else 0.0
+    b_p = float(env_cfg["shoulder_damping_nms_per_rad"])
+    out["passive_damping_W"] = float((b_p * qd[:, sh] ** 2).sum(1).mean()) if sh else 0.0
     out["tfree_rms_Nm"] = float(np.sqrt(np.mean(r["tfree"][w] ** 2)))
     limit = model_mod.FRICTION * np.maximum(r["fz"][w], 1.0) * FOOT_LEVER_M
     out["tfree_friction_p95"] = float(np.percentile(np.abs(r["tfree"][w]) / limit, 95))
@@ -127,6 +137,11 @@ def summarise(r: dict, mode: str, env_cfg: dict) -> dict:
         s = arm_mode(mode).hip_sign
         out["a1_posture"] = float(env_cfg["arm_antiphase_weight"] * arm_antiphase(m[6], m[7], m[0], m[3], s))
         out["a2_posture"] = float(env_cfg["arm_symmetry_weight"] * (m[6] + m[7]) ** 2)
+        # what a ±0.5 rad shoulder swing exactly in the mode's phase with these hips would add to w_a1·r_a1:
+        # mean of A sin · â sin = A·â/2 per arm, â = √2·std of the paired hip
+        amp = np.sqrt(2) * q[:, [0, 3]].std(0)
+        out["a1_ideal_swing"] = float(env_cfg["arm_antiphase_weight"] * 0.5 * amp.sum() / 2)
+        out["hip_amp_R"], out["hip_amp_L"] = (float(x) for x in amp)
     return out
 
 
@@ -145,20 +160,28 @@ def _line(label: str, r: dict, s: dict) -> str:
                      f"corr contra R {s['corr_contra_R']:+.2f} L {s['corr_contra_L']:+.2f}, "
                      f"ipsi R {s['corr_ipsi_R']:+.2f} L {s['corr_ipsi_L']:+.2f}; w_a1·r_a1 as normal "
                      f"{s['a1_as_normal']:+.4f}, as anti_normal {s['a1_as_anti_normal']:+.4f}; of this mode's w_a1·r_a1 "
-                     f"the mean posture gives {s['a1_posture']:+.4f}, of w_a2·r_a2 {s['a2_posture']:+.4f}")
+                     f"the mean posture gives {s['a1_posture']:+.4f}, of w_a2·r_a2 {s['a2_posture']:+.4f}; hip amplitudes "
+                     f"R {s['hip_amp_R']:.3f} L {s['hip_amp_L']:.3f} rad: an ideal ±0.5 rad swing in phase adds "
+                     f"{s['a1_ideal_swing']:+.4f}/step")
     return "\n".join(lines)
 
 
 def analytic(stride_hz: float, env_cfg: dict, amplitude_rad: float = 0.5) -> str:
-    """Mean damping power of θ = A sin ωt per shoulder, and its weighted size per step."""
+    """Mean damping power B·A²ω²/2 of θ = A sin ωt per shoulder, and its weighted size per step: the
+    passive damping is outside P (the actuator must supply it, a cost); the set-point damping is inside P
+    as −Bθ̇² (negative power × negative w_p = a reward), which the set-point spring's power repays."""
     omega = 2 * math.pi * stride_hz
-    out = []
-    for name, b in (("passive B_p", model_mod.SHOULDER_DAMPING_NMS_PER_RAD),
-                    ("set-point B", float(env_cfg["setpoint_damping_nms_per_rad"]))):
-        p = b * omega ** 2 * amplitude_rad ** 2 / 2
-        out.append(f"{name} = {b:g}: {p:.2f} W per shoulder, both {2 * p:.2f} W, "
-                   f"w_p·P = {env_cfg['power_penalty_weight'] * 2 * p:+.4f}/step")
-    return f"analytic, A = {amplitude_rad} rad at {stride_hz:.2f} Hz (ω {omega:.2f} rad/s): " + "; ".join(out)
+    w_p = float(env_cfg["power_penalty_weight"])
+    b_p = float(env_cfg["shoulder_damping_nms_per_rad"])
+    passive = b_p * omega ** 2 * amplitude_rad ** 2 / 2
+    low = 1.0 * omega ** 2 * amplitude_rad ** 2 / 2  # the lever's low end (env.shoulder_damping_nms_per_rad 1)
+    b_set = float(env_cfg["setpoint_damping_nms_per_rad"])
+    setpoint = b_set * omega ** 2 * amplitude_rad ** 2 / 2
+    return (f"analytic, A = {amplitude_rad} rad at {stride_hz:.2f} Hz (ω {omega:.2f} rad/s): passive B_p = "
+            f"{b_p:g}: {passive:.2f} W per shoulder, both {2 * passive:.2f} W, "
+            f"w_p·P = {w_p * 2 * passive:+.4f}/step if the actuator pays it (B_p = 1: {w_p * 2 * low:+.4f}); set-point B = {b_set:g}: {setpoint:.2f} W "
+            f"per shoulder, both {2 * setpoint:.2f} W, inside signed P as −Bθ̇²: w_p·P = {-w_p * 2 * setpoint:+.4f}/step "
+            f"(rewarded), repaid by the spring's power")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -182,9 +205,11 @@ def main(argv: list[str] | None = None) -> int:
         if args.override:
             qw = r["q"][r["w"]]
             hip_stats = {h: (float(np.mean(-qw[:, h])), float(np.sqrt(2) * np.std(qw[:, h]))) for h in (0, 3)}
-            for cond in ("held", "ipsilateral", "contralateral"):
-                ro = rollout(policy, mode, seed, config, args.horizon_s, cond, args.amplitude_rad, hip_stats)
-                print(_line(f"  {mode} seed {seed} legs, shoulder set-points {cond}", ro,
+            for base, cond in (("zero", "held"), ("zero", "ipsilateral"), ("zero", "contralateral"),
+                               ("policy", "none"), ("policy", "ipsilateral"), ("policy", "contralateral")):
+                ro = rollout(policy, mode, seed, config, args.horizon_s, cond, args.amplitude_rad, hip_stats, base)
+                label = {"zero": "about 0", "policy": "about the policy's set-point"}[base]
+                print(_line(f"  {mode} seed {seed} legs, shoulder set-points {cond} {label}", ro,
                             summarise(ro, mode, config["env"])))
     return 0
 

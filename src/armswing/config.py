@@ -108,6 +108,11 @@ ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_
 ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generations")
 
 
+#: ``env`` keys of dynamics levers added after runs were trained, with the value that leaves the model as it
+#: was (D-walk-25): at that value, and in fixed mode (no shoulders), a run is neither keyed by them nor
+#: retrained, so the checkpoints and the shipped runs of before the lever still match
+ENV_LEVER_DEFAULTS = {"shoulder_damping_nms_per_rad": 6.0}
+
 #: ``train`` keys of the late-episode schedule (D-walk-21); off (``late_episode_steps`` 0) = neither key
 LATE_EPISODE_KEYS = ("late_episode_steps", "late_episode_from_generation")
 
@@ -125,8 +130,12 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
     (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run; with
-    ``train.late_episode_steps`` 0 (off) the :data:`LATE_EPISODE_KEYS` are left out."""
+    ``train.late_episode_steps`` 0 (off) the :data:`LATE_EPISODE_KEYS` are left out; the
+    :data:`ENV_LEVER_DEFAULTS` keys are left out at their default value (and in fixed mode)."""
     out = {key: config[key] for key in TRAINING_SECTIONS}
+    fixed = mode is not None and not arm_mode(mode).shoulders_actuated
+    out["env"] = {k: v for k, v in config["env"].items()
+                  if not (k in ENV_LEVER_DEFAULTS and (fixed or v == ENV_LEVER_DEFAULTS[k]))}
     if mode is not None and not arm_mode(mode).shoulders_actuated:
         out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
     elif mode is not None and any(k in config["train"] for k in ARM_PHASE_GUIDE_KEYS):

@@ -14,7 +14,7 @@ from typing import Protocol
 
 import numpy as np
 
-from armswing.modes import arm_mode
+from armswing.modes import arm_leg_phase_correlation, arm_mode
 
 
 class PolicyLike(Protocol):
@@ -90,9 +90,19 @@ class Rollout:
     mean_abs_x_m: float
     step_frequency_hz: float
     alternation: float
-    corr_rs_contra_hip: float
-    corr_rs_ipsi_hip: float
+    arm_phase_corr_right: float
+    """corr of the right shoulder with its hip in the mode's phase (``modes.arm_leg_phase_correlation``); NaN for fixed arms"""
+    arm_phase_corr_left: float
+    """the same for the left shoulder"""
     shoulder_range_rad: float
+    """the larger of the two shoulders' range of motion (max − min angle, rad); 0 for fixed arms"""
+
+    @property
+    def arm_phase_corr(self) -> float:
+        """The weaker side's arm–leg phase correlation in the mode's phase (NaN for fixed arms)."""
+        if np.isnan(self.arm_phase_corr_right) or np.isnan(self.arm_phase_corr_left):
+            return float("nan")
+        return float(min(self.arm_phase_corr_right, self.arm_phase_corr_left))
 
 
 def alternation_fraction(right: np.ndarray, left: np.ndarray, same_step: int = 1, debounce_steps: int = 0) -> float:
@@ -113,12 +123,6 @@ def alternation_fraction(right: np.ndarray, left: np.ndarray, same_step: int = 1
         return 0.0
     feet = [f for _, f in merged]
     return float(np.mean([a != b and "both" not in (a, b) for a, b in zip(feet[:-1], feet[1:], strict=False)]))
-
-
-def _corr(a: np.ndarray, b: np.ndarray) -> float:
-    if len(a) < 3 or np.std(a) < 1e-9 or np.std(b) < 1e-9:
-        return float("nan")
-    return float(np.corrcoef(a, b)[0, 1])
 
 
 def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int, env_kwargs: dict,
@@ -164,13 +168,10 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
     k = debounce_samples(contact_debounce_s, dt)
     strikes = len(heel_strikes(np.array(cr), k)) + len(heel_strikes(np.array(cl), k))
     col = {name: i for i, name in enumerate(joints)}
-    corr_contra = corr_ipsi = float("nan")
+    phase_right, phase_left = arm_leg_phase_correlation(q.reshape(len(q), len(joints)), joints,
+                                                        arm_mode(mode).arm_phase)
     shoulder_range = 0.0
-    if "right_shoulder" in col:
-        rs = q[:, col["right_shoulder"]]
-        # Eq 3.7 sign convention: a hip's forward swing is −θ_hip (hip flexion is negative, §2 range −90…30°).
-        corr_contra = _corr(rs, -q[:, col["left_hip"]])
-        corr_ipsi = _corr(rs, -q[:, col["right_hip"]])
+    if "right_shoulder" in col and len(q):
         shoulder_range = float(np.ptp(q[:, [col["right_shoulder"], col["left_shoulder"]]], axis=0).max())
     result = Rollout(
         mode=mode, seed=seed, terrain=terrain if terrain == "flat" else f"rough{terrain_seed}",
@@ -179,20 +180,20 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
         mean_abs_x_m=float(np.mean(np.abs(xs))) if xs else float("nan"),
         step_frequency_hz=float(strikes / duration) if duration > 0 else 0.0,
         alternation=alternation_fraction(np.array(cr), np.array(cl), debounce_steps=k),
-        corr_rs_contra_hip=corr_contra, corr_rs_ipsi_hip=corr_ipsi, shoulder_range_rad=shoulder_range,
+        arm_phase_corr_right=phase_right, arm_phase_corr_left=phase_left, shoulder_range_rad=shoulder_range,
     )
     return result, (np.array(states) if record_states else None)
 
 
-def flat_passes(r: Rollout, crit: dict) -> bool:
+def flat_passes(r: Rollout, crit: dict, min_arm_phase_corr: float = 0.0) -> bool:
     """Issue 4's flat criterion for one policy: no fall, speed, lateral bound, an alternating gait and
-    arms that move as the mode asks (``crit`` = config ``walk_check``)."""
-    phase = arm_mode(r.mode).arm_phase
+    arms that move as the mode asks: both shoulders' phase correlation (:attr:`Rollout.arm_phase_corr`,
+    the weaker side) > 0 and ≥ ``min_arm_phase_corr`` (``select.min_arm_phase_corr``; 0 = walk-check's
+    criterion alone); fixed arms have no arm clause (``crit`` = config ``walk_check``)."""
     arms_ok = True
-    if phase == "contralateral":
-        arms_ok = r.corr_rs_contra_hip > 0
-    elif phase == "ipsilateral":
-        arms_ok = r.corr_rs_ipsi_hip > 0
+    if arm_mode(r.mode).arm_phase != "none":
+        corr = r.arm_phase_corr
+        arms_ok = bool(np.isfinite(corr) and corr > 0 and corr >= min_arm_phase_corr)
     return (not r.fell and r.duration_s >= crit["flat_horizon_s"] - 1e-6
             and r.mean_vy_mps >= min_speed_mps(crit, r.mode) and r.mean_abs_x_m <= crit["max_mean_abs_x_m"]
             and r.alternation >= crit["min_alternation"] and arms_ok)

@@ -39,6 +39,7 @@ env:
   track_length_m: 50.0                   # §4 / Figure 5: 50 m track
   reset_noise_scale: 0.01                # not in paper: uniform noise on initial joint angles (rad) and velocities
   torso_world_damping: 0.0               # not in paper: MATLAB's torso-to-world assist damping; 0 = off
+  shoulder_damping_nms_per_rad: 6.0      # not in paper: MATLAB example's shoulder damping (D-walk-25)
   terrain_rms_height_m: 0.02             # not in paper: rough terrain RMS height (Figure 5 shows cm-scale relief)
   terrain_correlation_length_m: 1.0      # not in paper
   terrain_feature_density_per_m2: 0.2    # not in paper: rounded humps/depressions per m²
@@ -107,6 +108,7 @@ select:
   probe_candidates: 8                    # not in paper: unused by training_return (D-walk-20)
   episodes: 16                           # not in paper: unused by training_return (D-walk-20)
   horizon_s: 20.0                        # not in paper: unused by training_return (D-walk-20)
+  min_arm_phase_corr: 0.0                # not in paper: unused by training_return (D-walk-25)
 
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)

@@ -8,7 +8,7 @@ probe distance. ``select.method: training_return`` re-evaluates the hall of fame
 deterministically, ⌊N/4⌋ episodes of the training horizon each, and saves the best mean return as
 policy.pt. ``walk`` rolls every candidate (hall of fame, probe archive, final θ_c) out as walk-check does, from ``select.episodes`` reset-noise draws shared by every candidate:
 the most episodes that meet walk-check's flat criterion (no fall, speed, |X|, alternation, the arm
-phase the mode asks for) wins, then the most survived, then the longest mean distance (D-walk-20).
+phase the mode asks for, with both shoulders' phase correlation ≥ ``select.min_arm_phase_corr``, D-walk-25) wins, then the most survived, then the longest mean distance (D-walk-20).
 """
 
 from __future__ import annotations
@@ -143,7 +143,7 @@ def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
         rolls = [gait.rollout_policy(policy, trainer.mode, r, "flat", 0, trainer.config["env"], sel["horizon_s"],
                                 contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])[0]
                  for r in resets]
-        walked.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
+        walked.append(float(np.mean([gait.flat_passes(r, crit, sel["min_arm_phase_corr"]) for r in rolls])))
         survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
         distance.append(float(np.mean([r.distance_m for r in rolls])))
     best = select_best(distance, survived, walked)

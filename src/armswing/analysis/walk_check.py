@@ -46,6 +46,7 @@ from armswing.gait import (  # noqa: F401  (walk_check.* names)
     rollout_policy,
     rough_covers,
 )
+from armswing.modes import arm_mode
 
 #: issue 4's criteria live in config.yaml's ``walk_check:`` section (schema defaults)
 ROBUSTNESS_FIRST_RESET_SEED = 100
@@ -177,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
             rows.append(rr)
         print(f"{mode:<12} seed {seed}: flat fell={r.fell} V_y={r.mean_vy_mps:.2f} m/s |X|={r.mean_abs_x_m:.2f} m "
               f"steps/s={r.step_frequency_hz:.2f} alternation={r.alternation:.2f} "
-              f"corr(Rs,contra hip)={r.corr_rs_contra_hip:.2f} corr(Rs,ipsi hip)={r.corr_rs_ipsi_hip:.2f} "
+              f"arm-leg phase corr ({arm_mode(mode).arm_phase}) R={r.arm_phase_corr_right:.2f} L={r.arm_phase_corr_left:.2f} "
               f"flat_pass={walks} walks from {sum(others)} of {len(others)} other start states", flush=True)
     configured = {mode: sum(m == mode for m, _ in pairs) for mode in config["modes"]}
     summary = summarise(rows, config["modes"], crit, n_seeds=configured, missing=missing)

@@ -117,6 +117,10 @@ properties:
       track_length_m: {$ref: "#/$defs/pos_number", default: 50.0}
       reset_noise_scale: {$ref: "#/$defs/nonneg_number", default: 0.01}
       torso_world_damping: {$ref: "#/$defs/nonneg_number", default: 0.0}
+      shoulder_damping_nms_per_rad:
+        description: "the shoulders' passive joint damping in N·m·s/rad (not in paper: MATLAB's example 6, D-sim-1, D-walk-25); 6 is the model's constant and leaves the model byte-identical; no effect with fixed arms"
+        $ref: "#/$defs/nonneg_number"
+        default: 6.0
       terrain_rms_height_m: {$ref: "#/$defs/nonneg_number", default: 0.02}
       terrain_correlation_length_m: {$ref: "#/$defs/pos_number", default: 1.0}
       terrain_feature_density_per_m2: {$ref: "#/$defs/nonneg_number", default: 0.2}
@@ -277,6 +281,12 @@ properties:
         description: "walk only: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
         $ref: "#/$defs/pos_number"
         default: 20.0
+      min_arm_phase_corr:
+        description: "walk only (not in paper, D-walk-25): a selection rollout counts as walking only when both shoulders' arm–leg phase correlation in the mode's phase (armswing.modes.arm_leg_phase_correlation) is at least this, besides walk-check's > 0; 0 = off (walk-check's criterion alone); no effect in fixed mode"
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
 
   evaluate:
     description: evaluation rollouts of the returned policies

@@ -54,6 +54,7 @@ class EnvParams:
     track_length_m: float = 50.0
     reset_noise_scale: float = 0.01
     torso_world_damping: float = 0.0
+    shoulder_damping_nms_per_rad: float = model_mod.SHOULDER_DAMPING_NMS_PER_RAD
     terrain_rms_height_m: float = 0.02
     terrain_correlation_length_m: float = 1.0
     terrain_feature_density_per_m2: float = 0.2
@@ -100,6 +101,7 @@ class EnvParams:
         for name in (
             "reset_noise_scale",
             "torso_world_damping",
+            "shoulder_damping_nms_per_rad",
             "setpoint_stiffness_nm_per_rad",
             "setpoint_damping_nms_per_rad",
         ):
@@ -115,7 +117,7 @@ class EnvParams:
         """Keyword arguments of ``model.build_mjcf`` taken from these parameters."""
         keys = (
             "physics_dt_s action_mode torque_limit_nm setpoint_stiffness_nm_per_rad setpoint_damping_nms_per_rad "
-            "torso_world_damping terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
+            "torso_world_damping shoulder_damping_nms_per_rad terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
             "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m"
         ).split()
         return {k: getattr(self, k) for k in keys}

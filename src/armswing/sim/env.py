@@ -81,6 +81,8 @@ class WalkerEnv(gym.Env):
     reset_noise_scale: half-width of the uniform reset noise (rad, rad/s, m/s).
     torso_world_damping: damping of the torso's z and rotational DoFs to the world (MATLAB's assist;
         N·s/m, N·m·s/rad); 0 = off.
+    shoulder_damping_nms_per_rad: the shoulders' passive joint damping (N·m·s/rad; MATLAB's example:
+        6, D-sim-1); no effect with fixed arms.
     terrain_rms_height_m, terrain_correlation_length_m, terrain_feature_density_per_m2,
         terrain_feature_height_m, terrain_feature_radius_m, terrain_resolution_m: rough-terrain
         statistics (``terrain.make_heightmap``).
@@ -130,6 +132,7 @@ class WalkerEnv(gym.Env):
         track_length_m: float = _P.track_length_m,
         reset_noise_scale: float = _P.reset_noise_scale,
         torso_world_damping: float = _P.torso_world_damping,
+        shoulder_damping_nms_per_rad: float = _P.shoulder_damping_nms_per_rad,
         terrain_rms_height_m: float = _P.terrain_rms_height_m,
         terrain_correlation_length_m: float = _P.terrain_correlation_length_m,
         terrain_feature_density_per_m2: float = _P.terrain_feature_density_per_m2,

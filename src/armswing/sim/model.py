@@ -165,11 +165,11 @@ def _leg(side: str, sx: float) -> str:
       </body>"""
 
 
-def _arm(side: str, sx: float, actuated: bool) -> str:
+def _arm(side: str, sx: float, actuated: bool, damping: float = SHOULDER_DAMPING_NMS_PER_RAD) -> str:
     lo, hi = (math.radians(d) for d in JOINT_RANGE_DEG["shoulder"])
     joint = (
         f'<joint name="{side}_shoulder" type="hinge" axis="1 0 0" range="{_f(lo, hi)}" '
-        f'damping="{SHOULDER_DAMPING_NMS_PER_RAD}" armature="{ARMATURE_KG_M2}"/>'
+        f'damping="{float(damping)}" armature="{ARMATURE_KG_M2}"/>'
         if actuated
         else "<!-- fixed arms: no shoulder joint, the arm is welded to the trunk hanging down (0 deg) -->"
     )
@@ -332,6 +332,7 @@ def build_mjcf(
     setpoint_stiffness_nm_per_rad: float = 150.0,
     setpoint_damping_nms_per_rad: float = 10.0,
     torso_world_damping: float = 0.0,
+    shoulder_damping_nms_per_rad: float = SHOULDER_DAMPING_NMS_PER_RAD,
     terrain_rms_height_m: float = 0.02,
     terrain_correlation_length_m: float = 1.0,
     terrain_feature_density_per_m2: float = 0.2,
@@ -347,7 +348,8 @@ def build_mjcf(
     the joint range, force = K(θ0 − θ) − Bθ̇ clipped at ±torque_limit_nm (MATLAB's stiffness
     controller, evaluated by MuJoCo at every physics step). ``torso_world_damping`` (N·s/m and
     N·m·s/rad) is stored as custom numeric data and applied by ``load_model`` to the torso's z and
-    rotational DoFs. ``terrain_seed`` is ignored for flat terrain (a plane).
+    rotational DoFs. ``shoulder_damping_nms_per_rad`` is the shoulders' passive joint damping
+    (MATLAB's example: 6; ignored for fixed arms). ``terrain_seed`` is ignored for flat terrain (a plane).
     On rough terrain the feet touch tangent planes that the caller must place (``terrain.TangentPlanes``),
     as ``WalkerCore`` does (D-walk-15).
     """
@@ -360,6 +362,8 @@ def build_mjcf(
         raise ValueError(f"torque_limit_nm must be > 0, got {torque_limit_nm!r}")
     if torso_world_damping < 0:
         raise ValueError(f"torso_world_damping must be >= 0, got {torso_world_damping!r}")
+    if shoulder_damping_nms_per_rad < 0:
+        raise ValueError(f"shoulder_damping_nms_per_rad must be >= 0, got {shoulder_damping_nms_per_rad!r}")
     heights, meta = ground_heights(
         terrain,
         terrain_seed,
@@ -431,8 +435,8 @@ def build_mjcf(
       <geom name="head" class="body" type="sphere" pos="0 0 0.12" size="0.11" mass="{MASS_KG["head"]}"/>
 {_leg("right", 1.0)}
 {_leg("left", -1.0)}
-{_arm("right", 1.0, actuated_arms)}
-{_arm("left", -1.0, actuated_arms)}
+{_arm("right", 1.0, actuated_arms, shoulder_damping_nms_per_rad)}
+{_arm("left", -1.0, actuated_arms, shoulder_damping_nms_per_rad)}
     </body>
   </worldbody>
   <actuator>
