@@ -5,6 +5,17 @@
 
 source: "Human-like arm swing strategies in ES-SAC humanoid gait: Stability and performance on flat vs rough terrain"
 
+table1:
+  table: "Table 1 — value ranges of the reward terms before multiplication by their weights (min–max across seeds after convergence)"
+  rows:
+    reward_duration:      {row: "Duration reward r_d",            low: 0.025, high: 0.025}
+    reward_forward:       {row: "Forward velocity reward r_f (m/s)", low: -0.5, high: 2.5}
+    reward_lateral:       {row: "Lateral penalty r_l (m²)",        low: 0, high: 0.025}
+    reward_vertical:      {row: "Vertical penalty r_v (m²/s²)",    low: 0, high: 0.05}
+    reward_power:         {row: "Power penalty r_p (W)",           low: -1000, high: 4000}
+    reward_arm_antiphase: {row: "Arm–leg antiphase r_a1 (rad²)",   low: -0.5, high: 1.5}
+    reward_arm_symmetry:  {row: "Arm swing symmetry r_a2 (rad²)",  low: 0, high: 0.8}
+
 table6:
   table: "Table 6 — average reward and Q0, median [IQR], n = 5 (training, flat)"
   rows:

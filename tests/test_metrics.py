@@ -147,3 +147,57 @@ def test_schema_rejects_missing_and_mistyped_columns():
 def test_cost_of_transport_formula():
     assert metrics.cost_of_transport(981.0, 10.0, 10.0, g=9.81) == pytest.approx(1.0)
     assert np.isnan(metrics.cost_of_transport(1.0, 10.0, 0.0))
+
+
+def _swing_frame(mode="anti_normal"):
+    """4 s of a gait: hips ±0.4 rad, right shoulder 0.2 + 0.5 sin (in phase with the right hip's forward
+    swing, −θRh), left shoulder −0.5 sin a quarter period late; reward terms chosen by hand."""
+    df, meta = constant_frame(horizon_s=4.0)
+    t = df["t_s"].to_numpy()
+    ph = 2.0 * np.pi * t  # 1 Hz
+    df["q_right_hip_rad"], df["q_left_hip_rad"] = -0.4 * np.sin(ph), 0.4 * np.sin(ph)
+    df["q_right_shoulder_rad"] = 0.2 + 0.5 * np.sin(ph)
+    df["q_left_shoulder_rad"] = -0.5 * np.sin(ph - np.pi / 2)
+    n = len(df)
+    df["reward_forward"] = np.linspace(0.0, 4.0, n)         # w_f = 2: r_f = v_y from 0 to 2 m/s
+    df["reward_power"] = -0.0005 * np.linspace(-100.0, 300.0, n)  # w_p = −0.0005: P from −100 to 300 W
+    df["reward_duration"] = np.full(n, 0.025)
+    meta = {**meta, "mode": mode}
+    return df, meta
+
+
+def test_arm_swing_metrics_by_hand():
+    df, meta = _swing_frame()
+    out = metrics.arm_swing_metrics(df, meta, skip_s=2.0)  # window 2.0–4.0 s: two whole periods
+    assert out["arm_phase"] == "ipsilateral"
+    assert out["shoulder_rom_right_rad"] == pytest.approx(1.0, abs=1e-3)  # 0.2 ± 0.5: max − min = 1.0
+    assert out["shoulder_rom_left_rad"] == pytest.approx(1.0, abs=1e-3)
+    assert out["arm_phase_corr_right"] == pytest.approx(1.0)  # an offset changes no correlation
+    assert out["arm_phase_corr_left"] == pytest.approx(0.0, abs=0.03)  # a quarter period: cos 90° = 0
+    normal = metrics.arm_swing_metrics(df, {**meta, "mode": "normal"}, 2.0)
+    assert normal["arm_phase_corr_right"] == pytest.approx(-1.0)  # the same motion is counter to normal's phase
+    fixed_df = df.drop(columns=[c for c in df if "shoulder" in c])
+    fixed = metrics.arm_swing_metrics(fixed_df, {**meta, "mode": "fixed", "joints": list(JOINTS[:6])}, 2.0)
+    assert fixed["arm_phase"] == "none" and np.isnan(fixed["shoulder_rom_right_rad"])
+
+
+def test_reward_ranges_are_unweighted_pooled_percentiles():
+    from armswing.config import load_config
+
+    env = load_config("config.yaml")["env"]
+    a, _ = _swing_frame()
+    r = metrics.unweighted_terms(a, env)
+    assert r["reward_forward"].iloc[-1] == pytest.approx(2.0) and r["reward_power"].iloc[0] == pytest.approx(-100.0)
+    assert (r["reward_duration"] == 0.025).all()
+    # two rollouts pooled: forward 0…2 and 10 m/s constant (101 + 101 steps)
+    one = pd.DataFrame({t: np.linspace(0.0, 2.0, 101) * float(env[k]) if t == "reward_forward" else np.zeros(101)
+                        for t, k in metrics.REWARD_WEIGHT_KEYS.items()})
+    two = one.assign(reward_forward=np.full(101, 10.0 * float(env["forward_reward_weight"])))
+    ranges = metrics.reward_ranges({"normal": [metrics.unweighted_terms(one, env), metrics.unweighted_terms(two, env)],
+                                    "fixed": [metrics.unweighted_terms(one, env)]}, env)
+    fwd = ranges[(ranges["mode"] == "normal") & (ranges["term"] == "reward_forward")].iloc[0]
+    # 202 pooled values: 0, 0.02, …, 2 and 101 × 10; numpy's linear quantile at 0.01 → index 2.01: 0.0402
+    assert fwd["p01"] == pytest.approx(0.0402) and fwd["p99"] == 10.0 and fwd["max"] == 10.0
+    assert fwd["n_steps"] == 202 and fwd["n_rollouts"] == 2 and fwd["weight"] == 2.0
+    assert set(ranges[ranges["mode"] == "fixed"]["term"]) == set(metrics.REWARD_TERMS) - {
+        "reward_arm_antiphase", "reward_arm_symmetry"}  # fixed arms have no arm terms

@@ -12,7 +12,7 @@ from armswing.figures import paper_figures
 from armswing.report import build
 
 CONFIG = "config.yaml"
-TABLE_IDS = ("claims-table", "table6-table", "table6-tests", "table7-table", "table8-table", "energy-table",
+TABLE_IDS = ("claims-table", "table1-table", "arm-phase-table", "table6-table", "table6-tests", "table7-table", "table8-table", "energy-table",
              "collins-table", "tests-table", "beyond-table", "versions-table", "benchmarks-table")
 
 
@@ -117,3 +117,28 @@ def test_report_opens_in_headless_chromium_without_errors(report, tmp_path):
                    if "CONSOLE" in line or "Uncaught" in line or "Failed to load resource" in line
                    or "net::ERR" in line]
     assert page_errors == []
+
+
+def test_table1_outside_by_by_hand():
+    assert build.outside_by(0.0, 1.0, -0.5, 1.5) == (0.0, 0.0)
+    assert build.outside_by(-0.7, 1.0, -0.5, 1.5) == pytest.approx((0.2, 0.0))
+    assert build.outside_by(0.0, 0.15, 0.0, 0.05) == pytest.approx((0.0, 0.1))
+    numbers = {"table1": {"normal": {"reward_vertical": {"p01": 0.0, "p99": 0.15}},
+                          "anti_normal": {"reward_vertical": {"p01": -0.01, "p99": 0.02}}}}
+    reported = {"table1": {"rows": {"reward_vertical": {"row": "Vertical", "low": 0, "high": 0.05},
+                                    "reward_arm_symmetry": {"row": "Symmetry", "low": 0, "high": 0.8}}}}
+    rows = build.table1_rows(numbers, reported)
+    assert rows[0]["paper"] == "0 to 0.05" and [c["outside"] for c in rows[0]["cells"]] == [
+        "above by 0.1", "below by 0.01", "–"]
+    assert rows[1]["cells"][2]["outside"] == "no arm terms"
+
+
+def test_report_shows_table1_and_the_arm_phase_per_seed(report):
+    text = report.read_text()
+    table = text[text.index('id="table1-table"'):]
+    table = table[:table.index("</table>")]
+    assert "-1000 to 4000" in table and "Arm–leg antiphase" in table
+    phase = text[text.index('id="arm-phase-table"'):]
+    phase = phase[:phase.index("</table>")]
+    assert phase.count("<tr>") == 1 + 6  # a header and 3 modes × 2 seeds
+    assert "arm_leg_phase_correlation" in text

@@ -172,3 +172,29 @@ def test_one_mode_one_seed_never_crashes(tmp_path):
     assert set(res["claims"]["verdict"]) == {"inconclusive"}
     kw = res["tests"][(res["tests"]["test"] == "kruskal") & (res["tests"]["scope"] == "flat")]
     assert kw["p"].isna().all() and kw["note"].str.contains("fewer than 2 groups").all()
+
+
+def test_arm_phase_table_and_numbers_by_hand():
+    arm = pd.DataFrame({
+        "mode": ["normal", "normal", "anti_normal", "anti_normal", "fixed", "normal"],
+        "seed": [0, 1, 0, 1, 0, 0], "terrain": ["flat"] * 5 + ["rough0"],
+        "arm_phase": ["contralateral", "contralateral", "ipsilateral", "ipsilateral", "none", "contralateral"],
+        "shoulder_rom_right_rad": [1.0, 0.6, 0.5, 0.1, np.nan, 9.0],
+        "shoulder_rom_left_rad": [0.8, 0.6, 0.3, 0.1, np.nan, 9.0],
+        "arm_phase_corr_right": [0.9, 0.7, 0.6, -0.2, np.nan, 0.0],
+        "arm_phase_corr_left": [0.6, 0.4, 0.5, 0.3, np.nan, 0.0],
+        "window_s": [18.0] * 6})
+    gm = pd.DataFrame({"mode": ["normal", "normal", "anti_normal", "anti_normal", "fixed"], "seed": [0, 1, 0, 1, 0],
+                       "terrain": ["flat"] * 5, "fell": [False, False, False, True, False]})
+    t = stats.arm_phase_table(arm, gm)
+    assert list(t["mode"]) == ["anti_normal", "anti_normal", "fixed", "normal", "normal"]  # the rough row is left out
+    row = t[(t["mode"] == "normal") & (t["seed"] == 0)].iloc[0]
+    assert row["shoulder_rom_rad"] == pytest.approx(0.9) and row["arm_phase_corr"] == 0.6 and row["meets_phase_target"]
+    assert not t[(t["mode"] == "normal") & (t["seed"] == 1)].iloc[0]["meets_phase_target"]  # left side 0.4 < 0.5
+    n = stats.arm_phase_numbers(t)
+    # median ROM: normal (0.9, 0.6) → 0.75, anti-normal (0.4, 0.1) → 0.25; ratio 1/3 < 0.6
+    assert n["median_rom_rad"] == pytest.approx({"normal": 0.75, "anti_normal": 0.25})
+    assert n["rom_ratio_anti_normal_to_normal"] == pytest.approx(1 / 3) and n["rom_ratio_met"] is False
+    # anti-normal's only walking seed (0) meets 0.5 on both sides; normal's seed 1 does not
+    assert n["phase_target_met"] == {"anti_normal": True, "normal": False}
+    assert "fixed" not in n["median_rom_rad"]

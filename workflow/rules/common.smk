@@ -227,13 +227,15 @@ def learning_curves():
 
 METRICS_OUTPUTS = {
     name: f"{METRICS_DIR}/{name}.parquet"
-    for name in ["gait_metrics", "gait_cycle", "phase_portraits", "learning_curves"]
+    for name in ["gait_metrics", "gait_cycle", "phase_portraits", "learning_curves", "arm_swing", "reward_ranges"]
 }
 STATS_OUTPUTS = {
     "table6": f"{STATS_DIR}/table6.csv",
     "table7": f"{STATS_DIR}/table7.csv",
     "table8": f"{STATS_DIR}/table8.csv",
     "tests": f"{STATS_DIR}/tests.csv",
+    "table1": f"{STATS_DIR}/table1.csv",
+    "arm_phase": f"{STATS_DIR}/arm_phase.csv",
     "numbers": f"{STATS_DIR}/numbers.json",
 }
 #: Figures 3 and 4 of the paper and the beyond-the-paper flat-vs-rough comparison

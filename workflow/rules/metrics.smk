@@ -10,7 +10,7 @@ rule metrics:
         **METRICS_OUTPUTS,
     params:
         config_file=resolved_config,
-        sections=sections("metrics"),
+        sections=sections("metrics", "env"),
         out_dir=lambda wildcards, output: parent_dir(output.gait_metrics),
     log:
         "logs/metrics/metrics.log",

@@ -3,7 +3,11 @@
 ``armswing metrics --config FILE --eval FILE... --curves FILE... --out-dir DIR`` writes
 ``gait_metrics.parquet`` (one row per rollout), ``gait_cycle.parquet`` (right-foot strides resampled
 to 0–100 %), ``phase_portraits.parquet`` (stride-aligned joint angle/velocity samples, Figure 4) and
-``learning_curves.parquet`` (every run's learning curve with mode and seed columns).
+``learning_curves.parquet`` (every run's learning curve with mode and seed columns),
+``arm_swing.parquet`` (per rollout: each shoulder's range of motion and its arm–leg phase correlation in
+the mode's phase, ``modes.arm_leg_phase_correlation``) and ``reward_ranges.parquet`` (per mode and
+reward term: the unweighted term's 1st–99th percentile over the flat evaluations' steady-state
+windows, pooled over seeds: Table 1's ranges).
 
 The metric definitions are the paper's (§3.4 end, §4, Tables 7–8, Figure 3 caption), computed over
 the steady-state window ``t_s >= metrics.steady_state_skip_s``:
@@ -28,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from armswing.analysis.schema import (
+    ARM_SWING,
     CYCLE_QUANTITIES,
     GAIT_CYCLE,
     GAIT_METRIC_COLUMNS,
@@ -35,6 +40,9 @@ from armswing.analysis.schema import (
     LEARNING_CURVE,
     LEARNING_CURVES,
     PHASE_PORTRAITS,
+    REWARD_RANGES,
+    REWARD_TERMS,
+    REWARD_WEIGHT_KEYS,
     Schema,
     read_metadata,
     read_parquet,
@@ -42,6 +50,7 @@ from armswing.analysis.schema import (
     write_parquet,
 )
 from armswing.gait import debounce_contact, debounce_samples, heel_strikes  # noqa: F401  (metrics.* names)
+from armswing.modes import arm_leg_phase_correlation, arm_mode
 
 GRAVITY_MPS2 = 9.81
 
@@ -120,6 +129,60 @@ def rollout_metrics(df: pd.DataFrame, meta: dict[str, Any], skip_s: float) -> di
     out["free_moment_rms"] = float(np.sqrt(np.mean(fm**2)))
     out["angmom_z_range"] = float(np.ptp(win["angmom_z"].to_numpy()))
     return out
+
+
+def arm_swing_metrics(df: pd.DataFrame, meta: dict[str, Any], skip_s: float) -> dict[str, Any]:
+    """Each shoulder's range of motion (max − min angle, rad) and arm–leg phase correlation in the
+    mode's phase over the steady-state window; NaN for fixed arms or an empty window."""
+    mode = str(meta["mode"])
+    joints = list(meta["joints"])
+    win = df.loc[window_mask(df["t_s"].to_numpy(), skip_s)]
+    out = {"arm_phase": arm_mode(mode).arm_phase, "window_s": float(win["t_s"].iloc[-1] - win["t_s"].iloc[0])
+           if len(win) >= 2 else 0.0}
+    nan = float("nan")
+    out.update(shoulder_rom_right_rad=nan, shoulder_rom_left_rad=nan, arm_phase_corr_right=nan, arm_phase_corr_left=nan)
+    if "right_shoulder" not in joints or len(win) < 2:
+        return out
+    q = win[[f"q_{j}_rad" for j in joints]].to_numpy()
+    out["shoulder_rom_right_rad"] = float(np.ptp(win["q_right_shoulder_rad"].to_numpy()))
+    out["shoulder_rom_left_rad"] = float(np.ptp(win["q_left_shoulder_rad"].to_numpy()))
+    out["arm_phase_corr_right"], out["arm_phase_corr_left"] = arm_leg_phase_correlation(q, joints, out["arm_phase"])
+    return out
+
+
+def unweighted_terms(df: pd.DataFrame, env: dict[str, Any]) -> pd.DataFrame:
+    """The evaluation's weighted reward terms divided by their Table 2 weights (config ``env``): Table 1's
+    terms "before multiplication by their gains" (r_p in W, r_a2 ≥ 0, …); a term with weight 0 is NaN."""
+    out = {}
+    for term in REWARD_TERMS:
+        w = float(env[REWARD_WEIGHT_KEYS[term]])
+        out[term] = df[term].to_numpy(dtype=float) / w if w else np.full(len(df), np.nan)
+    return pd.DataFrame(out, index=df.index)
+
+
+def reward_ranges(windows: dict[str, list[pd.DataFrame]], env: dict[str, Any],
+                  quantiles: tuple[float, float] = (0.01, 0.99)) -> pd.DataFrame:
+    """Per mode and term: the ``quantiles`` (1st, 99th percentile), min and max of the unweighted term
+    pooled over the given steady-state windows (``windows[mode]``: one frame of unweighted terms per
+    rollout). Fixed mode's arm terms are exactly 0 by construction and are left out."""
+    rows = []
+    for mode, frames in windows.items():
+        frames = [f for f in frames if len(f)]
+        if not frames:
+            continue
+        pooled = pd.concat(frames, ignore_index=True)
+        for term in REWARD_TERMS:
+            if not arm_mode(mode).shoulders_actuated and term in ("reward_arm_antiphase", "reward_arm_symmetry"):
+                continue
+            x = pooled[term].to_numpy(dtype=float)
+            x = x[np.isfinite(x)]
+            if not x.size:
+                continue
+            lo, hi = np.quantile(x, quantiles)
+            rows.append({"mode": mode, "term": term, "weight": float(env[REWARD_WEIGHT_KEYS[term]]),
+                         "p01": float(lo), "p99": float(hi), "min": float(x.min()), "max": float(x.max()),
+                         "n_steps": int(x.size), "n_rollouts": len(frames)})
+    return pd.DataFrame(rows, columns=REWARD_RANGES.names)
 
 
 def window_strikes(df: pd.DataFrame, contact_column: str, skip_s: float, debounce_steps: int = 0) -> np.ndarray:
@@ -227,7 +290,8 @@ def compute_all(eval_paths: list[str | Path], curve_paths: list[str | Path],
     """Every metrics table from evaluation and learning-curve files (no writing)."""
     mcfg = config["metrics"]
     skip_s, n_points = float(mcfg["steady_state_skip_s"]), int(mcfg["gait_cycle_points"])
-    rows, cycles, portraits = [], [], []
+    rows, cycles, portraits, arms = [], [], [], []
+    windows: dict[str, list[pd.DataFrame]] = {}
     for path in eval_paths:
         df, meta = read_parquet(path)
         meta = {**meta, "contact_debounce_steps": debounce_samples(mcfg["contact_debounce_s"], meta["control_dt_s"])}
@@ -240,6 +304,10 @@ def compute_all(eval_paths: list[str | Path], curve_paths: list[str | Path],
         pp = phase_portrait_samples(df, meta, skip_s)
         if len(pp):
             portraits.append(pp.assign(**keys))
+        arms.append({**keys, **arm_swing_metrics(df, meta, skip_s)})
+        if keys["terrain"] == "flat":  # Table 1: the flat gaits the paper trained and observed
+            win = df.loc[window_mask(df["t_s"].to_numpy(), skip_s)]
+            windows.setdefault(keys["mode"], []).append(unweighted_terms(win, config["env"]))
     key_cols = ["mode", "seed", "terrain"]
     gm = pd.DataFrame(rows, columns=GAIT_METRICS.names)
     gc = pd.concat(cycles, ignore_index=True) if cycles else pd.DataFrame(columns=GAIT_CYCLE.names)
@@ -253,11 +321,13 @@ def compute_all(eval_paths: list[str | Path], curve_paths: list[str | Path],
         "gait_cycle": _typed(gc[GAIT_CYCLE.names], GAIT_CYCLE, key_cols),
         "phase_portraits": _typed(pp[PHASE_PORTRAITS.names], PHASE_PORTRAITS, key_cols),
         "learning_curves": _typed(lc[LEARNING_CURVES.names], LEARNING_CURVES, ["mode", "seed"]),
+        "arm_swing": _typed(pd.DataFrame(arms, columns=ARM_SWING.names), ARM_SWING, key_cols),
+        "reward_ranges": _typed(reward_ranges(windows, config["env"]), REWARD_RANGES, ["mode", "term"]),
     }
 
 
 _SCHEMAS = {"gait_metrics": GAIT_METRICS, "gait_cycle": GAIT_CYCLE, "phase_portraits": PHASE_PORTRAITS,
-            "learning_curves": LEARNING_CURVES}
+            "learning_curves": LEARNING_CURVES, "arm_swing": ARM_SWING, "reward_ranges": REWARD_RANGES}
 
 
 def _typed(df: pd.DataFrame, schema: Schema, sort_by: list[str]) -> pd.DataFrame:

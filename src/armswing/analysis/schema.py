@@ -158,6 +158,43 @@ PHASE_PORTRAITS = Schema(
         Column("velocity_radps", "float64", "rad/s", "joint angular velocity"),
     ]),
 )
+#: per rollout: how the shoulders move and whether they follow the mode's arm–leg phase (issue 25)
+ARM_SWING = Schema(
+    "arm_swing",
+    tuple(_ROLLOUT_KEYS + [
+        Column("arm_phase", "string", "-", "the phase the mode asks for (armswing.modes.ARM_PHASES)"),
+        Column("shoulder_rom_right_rad", "float64", "rad", "right shoulder range of motion (max - min) in the window"),
+        Column("shoulder_rom_left_rad", "float64", "rad", "left shoulder range of motion in the window"),
+        Column("arm_phase_corr_right", "float64", "-",
+               "corr of the right shoulder with its hip in the mode's phase (modes.arm_leg_phase_correlation)"),
+        Column("arm_phase_corr_left", "float64", "-", "the same for the left shoulder"),
+        Column("window_s", "float64", "s", "steady-state window length"),
+    ]),
+)
+#: per mode and reward term: the unweighted term's range over the steady-state windows of the flat
+#: evaluations, pooled over seeds (Table 1's "value ranges ... before multiplication by their gains")
+REWARD_RANGES = Schema(
+    "reward_ranges",
+    (
+        Column("mode", "string", "-", "arm mode"),
+        Column("term", "string", "-", "reward term (schema.REWARD_TERMS)"),
+        Column("weight", "float64", "-", "its Table 2 weight in the evaluation's env config"),
+        Column("p01", "float64", "term", "1st percentile of the unweighted term per control step"),
+        Column("p99", "float64", "term", "99th percentile"),
+        Column("min", "float64", "term", "smallest value"),
+        Column("max", "float64", "term", "largest value"),
+        Column("n_steps", "int64", "steps", "control steps pooled"),
+        Column("n_rollouts", "int64", "-", "rollouts pooled"),
+    ),
+)
+#: Table 2's weight key (config ``env``) of each reward term
+REWARD_WEIGHT_KEYS: dict[str, str] = {
+    "reward_duration": "duration_reward_weight", "reward_forward": "forward_reward_weight",
+    "reward_lateral": "lateral_penalty_weight", "reward_vertical": "vertical_penalty_weight",
+    "reward_power": "power_penalty_weight", "reward_arm_antiphase": "arm_antiphase_weight",
+    "reward_arm_symmetry": "arm_symmetry_weight",
+}
+
 #: the trainer's learning_curve.parquet columns (DEVELOPING.md / issue 5)
 CURVE_COLUMNS: list[tuple[str, str, str, str]] = [
     ("generation", "int64", "-", "ES generation"),

@@ -1,8 +1,10 @@
 """Tables 6–8, Kruskal–Wallis with η²_H, pairwise Mann–Whitney U, bootstrap CIs, and the claims.
 
 ``armswing stats --config FILE --metrics-dir DIR --out-dir DIR`` reads ``gait_metrics.parquet`` and
-``learning_curves.parquet`` and writes ``table6.csv``, ``table7.csv``, ``table8.csv``, ``tests.csv``,
-``claims.csv`` and ``numbers.json`` (every number the report quotes).
+``learning_curves.parquet`` (and ``arm_swing.parquet``, ``reward_ranges.parquet`` when present) and writes
+``table6.csv``, ``table7.csv``, ``table8.csv``, ``tests.csv``, ``claims.csv``, ``table1.csv`` (Table 1's
+term ranges), ``arm_phase.csv`` (per seed: shoulder range of motion and arm–leg phase correlation) and
+``numbers.json`` (every number the report quotes).
 
 Aggregation (paper §3.5 and §4):
 
@@ -30,7 +32,15 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from armswing.analysis.schema import ARM_MODES, GAIT_METRICS, LEARNING_CURVES, read_metadata, read_parquet
+from armswing.analysis.schema import (
+    ARM_MODES,
+    ARM_SWING,
+    GAIT_METRICS,
+    LEARNING_CURVES,
+    REWARD_RANGES,
+    read_metadata,
+    read_parquet,
+)
 from armswing.gait import min_speed_mps
 from armswing.io import atomic_write
 
@@ -48,6 +58,11 @@ FINAL_WINDOW_FRACTION = 0.10   # Table 6: last 10 % of generations (D-analysis-6
 REWARD_COLUMN = "pop_return_mean"  # Figure 3(a) / Table 6 "average reward" (D-analysis-6)
 PLATEAU_FRACTION = 0.90        # plateau = first generation reaching 90 % of the final rise (D-analysis-7)
 PAIRWISE_CORRECTIONS = ("holm", "bonferroni", "none")
+#: issue 25's arm-mode targets: each walking seed's weaker shoulder follows its hip in the mode's phase at
+#: a correlation of at least this (modes.arm_leg_phase_correlation) ...
+ARM_PHASE_TARGET_CORR = 0.5
+#: ... and anti-normal's median shoulder range of motion is at least this fraction of normal's
+ARM_ROM_RATIO_TARGET = 0.6
 
 
 # ---------------------------------------------------------------------------- pure statistics
@@ -471,14 +486,60 @@ def _nest(table: pd.DataFrame) -> dict[str, dict[str, Any]]:
     return out
 
 
-def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any]) -> dict[str, Any]:
-    """Every table and the numbers.json content."""
+def table1(ranges: pd.DataFrame) -> pd.DataFrame:
+    """Table 1 reproduced: per mode and reward term, the unweighted term's 1st–99th percentile over the
+    flat evaluations' steady-state windows, pooled over seeds (``metrics.reward_ranges``)."""
+    return ranges[REWARD_RANGES.names].reset_index(drop=True)
+
+
+def arm_phase_table(arm: pd.DataFrame, gm: pd.DataFrame) -> pd.DataFrame:
+    """Per flat rollout (one per seed): each shoulder's range of motion, their mean
+    (``shoulder_rom_rad``), the phase correlations in the mode's phase, the weaker side's
+    (``arm_phase_corr``), whether the rollout walked (no fall) and whether it meets
+    :data:`ARM_PHASE_TARGET_CORR` on both sides (NaN-free; fixed arms: not applicable, empty)."""
+    cols = ["mode", "seed", "arm_phase", "walked", "shoulder_rom_right_rad", "shoulder_rom_left_rad",
+            "shoulder_rom_rad", "arm_phase_corr_right", "arm_phase_corr_left", "arm_phase_corr", "meets_phase_target"]
+    flat = arm[arm["terrain"] == "flat"]
+    if flat.empty:
+        return pd.DataFrame(columns=cols)
+    fell = gm[gm["terrain"] == "flat"].set_index(["mode", "seed"])["fell"]
+    out = flat[["mode", "seed", "arm_phase", "shoulder_rom_right_rad", "shoulder_rom_left_rad",
+                "arm_phase_corr_right", "arm_phase_corr_left"]].copy()
+    out["walked"] = [not bool(fell.get((m, s), True)) for m, s in zip(out["mode"], out["seed"], strict=True)]
+    out["shoulder_rom_rad"] = out[["shoulder_rom_right_rad", "shoulder_rom_left_rad"]].mean(axis=1, skipna=False)
+    out["arm_phase_corr"] = out[["arm_phase_corr_right", "arm_phase_corr_left"]].min(axis=1, skipna=False)
+    out["meets_phase_target"] = out["arm_phase_corr"] >= ARM_PHASE_TARGET_CORR  # NaN compares False
+    return out[cols].sort_values(["mode", "seed"], kind="stable").reset_index(drop=True)
+
+
+def arm_phase_numbers(table: pd.DataFrame) -> dict[str, Any]:
+    """numbers.json's ``arm_phase``: the per-seed rows, each mode's median shoulder range of motion,
+    anti-normal's over normal's, and whether every walking seed of a swinging mode meets the phase target."""
+    swinging = table[table["arm_phase"] != "none"]
+    median_rom = {m: float(g["shoulder_rom_rad"].median()) for m, g in swinging.groupby("mode")}
+    ratio = (median_rom["anti_normal"] / median_rom["normal"]
+             if median_rom.get("normal") and "anti_normal" in median_rom else None)
+    met = {m: bool(g["walked"].any() and g.loc[g["walked"], "meets_phase_target"].all())
+           for m, g in swinging.groupby("mode")}
+    return {"target_corr": ARM_PHASE_TARGET_CORR, "target_rom_ratio": ARM_ROM_RATIO_TARGET,
+            "rows": _records(table), "median_rom_rad": median_rom, "rom_ratio_anti_normal_to_normal": ratio,
+            "rom_ratio_met": None if ratio is None else bool(ratio >= ARM_ROM_RATIO_TARGET),
+            "phase_target_met": met}
+
+
+def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any],
+                  arm: pd.DataFrame | None = None, ranges: pd.DataFrame | None = None) -> dict[str, Any]:
+    """Every table and the numbers.json content; ``arm`` and ``ranges`` are the metrics' ``arm_swing``
+    and ``reward_ranges`` tables (empty when absent)."""
+    arm = pd.DataFrame(columns=ARM_SWING.names) if arm is None else arm
+    ranges = pd.DataFrame(columns=REWARD_RANGES.names) if ranges is None else ranges
     opt = StatsOptions.from_config(config)
     runs = run_summaries(curves)
     t6, t7, t8 = table6(runs, opt), table7(gm, opt), table8(gm, opt)
     tests = between_mode_tests(gm, runs, opt)
     claims = evaluate_claims(gm, runs, opt.alpha)
     collins = collins_comparison(gm)
+    t1, phase = table1(ranges), arm_phase_table(arm, gm)
     numbers = {
         "options": opt.__dict__, "final_window_fraction": FINAL_WINDOW_FRACTION, "reward_column": REWARD_COLUMN,
         "walk": walk_status(gm, config["walk_check"]), "runs": _records(runs),
@@ -487,9 +548,12 @@ def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any]
         "claim_counts": {v: int((claims["verdict"] == v).sum())
                          for v in ("reproduced", "not reproduced", "inconclusive")},
         "curve_medians": _curve_medians(curves),
+        "table1": {m: {r["term"]: {k: r[k] for k in ("weight", "p01", "p99", "min", "max", "n_steps", "n_rollouts")}
+                       for r in _records(g)} for m, g in t1.groupby("mode")},
+        "arm_phase": arm_phase_numbers(phase),
     }
     return {"table6": t6, "table7": t7, "table8": t8, "tests": tests, "claims": claims, "collins": collins,
-            "runs": runs, "numbers": _jsonable(numbers)}
+            "runs": runs, "table1": t1, "arm_phase": phase, "numbers": _jsonable(numbers)}
 
 
 def _curve_medians(curves: pd.DataFrame) -> dict[str, Any]:
@@ -506,7 +570,7 @@ def write_stats(result: dict[str, Any], out_dir: str | Path, provenance: dict[st
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    for name in ("table6", "table7", "table8", "tests", "claims", "collins", "runs"):
+    for name in ("table6", "table7", "table8", "tests", "claims", "collins", "runs", "table1", "arm_phase"):
         written.append(atomic_write(out_dir / f"{name}.csv",
                                     lambda tmp, name=name: result[name].to_csv(tmp, index=False)))
     text = json.dumps({**result["numbers"], "provenance": _jsonable(provenance)}, indent=1,
@@ -522,6 +586,17 @@ def load_metrics(metrics_dir: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, d
     return gm, curves, {**meta, "curves": read_metadata(curves_path)}
 
 
+def load_arm_tables(metrics_dir: str | Path) -> tuple[pd.DataFrame | None, pd.DataFrame | None]:
+    """The metrics' ``arm_swing`` and ``reward_ranges`` tables, each None when the file is absent
+    (a metrics folder written before they existed)."""
+    metrics_dir = Path(metrics_dir)
+    out = []
+    for name, schema in (("arm_swing", ARM_SWING), ("reward_ranges", REWARD_RANGES)):
+        path = metrics_dir / f"{name}.parquet"
+        out.append(read_parquet(path, schema)[0] if path.is_file() else None)
+    return out[0], out[1]
+
+
 def main(argv: list[str] | None = None) -> int:
     from armswing.config import load_config
 
@@ -533,7 +608,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     config = load_config(args.config)
     gm, curves, meta = load_metrics(args.metrics_dir)
-    result = compute_stats(gm, curves, config)
+    result = compute_stats(gm, curves, config, *load_arm_tables(args.metrics_dir))
     for p in write_stats(result, args.out_dir, {"metrics_metadata": meta}):
         print(f"armswing stats: wrote {p}", file=sys.stderr)
     return 0

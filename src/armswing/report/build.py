@@ -257,6 +257,60 @@ def collins_rows(numbers: dict) -> list[dict[str, str]]:
             for c in numbers.get("collins", [])]
 
 
+def outside_by(ours_low: float, ours_high: float, paper_low: float, paper_high: float) -> tuple[float, float]:
+    """How far our range [ours_low, ours_high] reaches outside the paper's [paper_low, paper_high]:
+    (below, above), each ≥ 0; (0, 0) when ours lies inside."""
+    return max(0.0, float(paper_low) - float(ours_low)), max(0.0, float(ours_high) - float(paper_high))
+
+
+def table1_rows(numbers: dict, reported: dict) -> list[dict[str, Any]]:
+    """Table 1 reproduced: per reward term (the paper's order) and mode, our unweighted term's
+    1st–99th percentile (stats' ``table1``) beside the paper's range, and how far ours lies outside it."""
+    rows = []
+    for term, paper in (_get(reported, "table1", "rows", default={}) or {}).items():
+        cells = []
+        for mode in MODES:
+            ours = _get(numbers, "table1", mode, term)
+            if ours is None:
+                cells.append({"ours": "–", "outside": "no arm terms" if mode == "fixed" and "arm" in term else "–"})
+                continue
+            below, above = outside_by(ours["p01"], ours["p99"], paper["low"], paper["high"])
+            parts = ([f"below by {fmt(below, 3)}"] if below > 0 else []) + ([f"above by {fmt(above, 3)}"] if above > 0 else [])
+            cells.append({"ours": f"{fmt(ours['p01'], 3)} to {fmt(ours['p99'], 3)}",
+                          "outside": "; ".join(parts) or "inside"})
+        rows.append({"term": paper.get("row", term), "paper": f"{fmt_paper(paper['low'])} to {fmt_paper(paper['high'])}",
+                     "cells": cells})
+    return rows
+
+
+def arm_phase_rows(numbers: dict) -> list[dict[str, Any]]:
+    """Per mode and seed (flat evaluation): each shoulder's range of motion and its arm–leg phase
+    correlation in the mode's phase (``modes.arm_leg_phase_correlation``, the definition walk-check prints)."""
+    phase = numbers.get("arm_phase") or {}
+    rows = []
+    for r in sorted(phase.get("rows", []), key=lambda r: (MODES.index(r["mode"]), r["seed"])):
+        swinging = r["arm_phase"] != "none"
+        rows.append({"mode": MODE_LABEL[r["mode"]], "seed": r["seed"], "phase": r["arm_phase"],
+                     "walked": "yes" if r["walked"] else "no (fell)",
+                     "rom": (f"{fmt(r['shoulder_rom_right_rad'], 3)} / {fmt(r['shoulder_rom_left_rad'], 3)}"
+                             if swinging else "– (locked)"),
+                     "corr": (f"{fmt(r['arm_phase_corr_right'], 2)} / {fmt(r['arm_phase_corr_left'], 2)}"
+                              if swinging else "–"),
+                     "meets": ("yes" if r["meets_phase_target"] else "no") if swinging else "–"})
+    return rows
+
+
+def arm_phase_summary(numbers: dict) -> dict[str, str]:
+    """The targets and each swinging mode's median shoulder range of motion, as the report quotes them."""
+    phase = numbers.get("arm_phase") or {}
+    ratio = phase.get("rom_ratio_anti_normal_to_normal")
+    return {"target_corr": fmt(phase.get("target_corr"), 2), "target_rom_ratio": fmt(phase.get("target_rom_ratio"), 2),
+            "median_rom": ", ".join(f"{MODE_LABEL[m]} {fmt(v, 3)} rad"
+                                    for m, v in sorted((phase.get("median_rom_rad") or {}).items(),
+                                                       key=lambda kv: MODES.index(kv[0]))) or "–",
+            "ratio": "–" if ratio is None else fmt(ratio, 3)}
+
+
 def embed_png(path: Path) -> str | None:
     return f"data:image/png;base64,{base64.b64encode(path.read_bytes()).decode()}" if path.is_file() else None
 
@@ -384,6 +438,8 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "table6": table6_rows(numbers, reported), "table6_tests": table6_tests(numbers, reported),
         "table7": table7_rows(numbers, reported), "table8": table8_rows(numbers, reported),
         "energy": energy_rows(numbers, reported), "beyond": beyond_rows(numbers), "tests": test_rows(numbers),
+        "table1": table1_rows(numbers, reported), "arm_phase": arm_phase_rows(numbers),
+        "arm_phase_summary": arm_phase_summary(numbers),
         "collins": collins_rows(numbers), "collins_caveat": _get(reported, "collins_2009", "caveat", default=""),
         "metric_headers": [METRIC_LABEL[m] for m in TABLE_METRICS], "figures": figures,
         "config_yaml": yaml.safe_dump(config, sort_keys=False), "git": git_info(),
