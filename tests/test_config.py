@@ -183,3 +183,16 @@ def test_a_dynamics_lever_at_its_old_value_keys_no_run_and_leaves_fixed_mode_alo
     changed["env"]["shoulder_damping_nms_per_rad"] = 1.0
     assert checkpoint_settings(changed, "anti_normal")["env"]["shoulder_damping_nms_per_rad"] == 1.0
     assert checkpoint_settings(changed, "fixed") == checkpoint_settings(config, "fixed")  # no shoulders
+
+
+def test_levers_at_their_old_value_are_left_out_of_every_rerun_trigger():
+    """The workflow's `sections()` triggers drop select.min_arm_phase_corr 0 and env.shoulder_damping 6."""
+    from armswing.config import LEVER_DEFAULTS, load_config, without_default_levers
+
+    config = load_config(REPO / "config.yaml")
+    for (section, key), value in LEVER_DEFAULTS.items():
+        assert config[section][key] == value  # the default is the old behaviour
+        assert key not in without_default_levers({section: config[section]})[section]
+        on = {section: {**config[section], key: value + 0.5}}
+        assert without_default_levers(on)[section][key] == value + 0.5
+    assert without_default_levers({"stats": config["stats"]}) == {"stats": config["stats"]}

@@ -145,3 +145,34 @@ def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walk
     assert [c["survived_fraction"] for c in info["candidates"]] == pytest.approx([2 / 3, 2 / 3, 1.0, 0.0])
     assert info["candidates"][0]["distance_mean_m"] == pytest.approx((30 + 18 + 10) / 3)
     assert info["candidates"][-1]["source"] == "final_centre"
+
+
+def test_min_arm_phase_corr_counts_only_episodes_in_the_modes_phase(monkeypatch):
+    """select.min_arm_phase_corr (D-walk-25): the same rollouts, but walking now needs the weaker
+    shoulder's phase correlation ≥ 0.5: the candidate whose arms follow their hips wins."""
+    import armswing.gait as wc
+
+    config = tiny({"method": "walk", "episodes": 2, "horizon_s": 20.0, "min_arm_phase_corr": 0.5})
+    trainer = Trainer(config, "normal", 0, stub_factory)
+    centre = trainer.es_centre()
+    trainer.hall_of_fame = [candidate(centre + 1, 1.0, 1, 0, None, None)]
+    trainer.probe_archive = []
+    script = [  # hall of fame: fast, arms barely in phase (0.2); final θ_c: slower, arms in phase (0.7)
+        _rollout(20.0, 1.6, contra=0.2), _rollout(20.0, 1.6, contra=0.2),
+        _rollout(20.0, 1.1, contra=0.7), _rollout(20.0, 1.1, contra=0.7),
+    ]
+    calls = []
+
+    def fake(policy, mode, reset_seed, terrain, terrain_seed, env_kwargs, horizon_s, **kw):
+        calls.append(reset_seed)
+        return script[len(calls) - 1], None
+
+    monkeypatch.setattr(wc, "rollout_policy", fake)
+    _, info = trainer.select_returned_policy()
+    assert [c["walk_fraction"] for c in info["candidates"]] == [0.0, 1.0]
+    assert info["chosen"] == "final_centre"
+    # off (the default): both walk, and the longer distance wins
+    config["select"]["min_arm_phase_corr"] = 0.0
+    calls.clear()
+    _, info = trainer.select_returned_policy()
+    assert [c["walk_fraction"] for c in info["candidates"]] == [1.0, 1.0] and info["chosen"] == "hall_of_fame"

@@ -108,10 +108,22 @@ ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_
 ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generations")
 
 
-#: ``env`` keys of dynamics levers added after runs were trained, with the value that leaves the model as it
-#: was (D-walk-25): at that value, and in fixed mode (no shoulders), a run is neither keyed by them nor
-#: retrained, so the checkpoints and the shipped runs of before the lever still match
-ENV_LEVER_DEFAULTS = {"shoulder_damping_nms_per_rad": 6.0}
+#: levers added after runs were trained, (section, key) with the value that leaves everything as it was
+#: (D-walk-25): at that value no rule's rerun trigger and no checkpoint holds the key, so the results,
+#: checkpoints and shipped runs of before the lever still match
+LEVER_DEFAULTS = {("env", "shoulder_damping_nms_per_rad"): 6.0, ("select", "min_arm_phase_corr"): 0.0}
+#: ``env`` levers that act on the shoulders only: fixed-mode runs (no shoulders) are never keyed by them
+SHOULDER_ONLY_ENV_KEYS = ("shoulder_damping_nms_per_rad",)
+
+
+def without_default_levers(sections: dict[str, Any]) -> dict[str, Any]:
+    """``sections`` (a mapping of config sections) without the :data:`LEVER_DEFAULTS` keys that hold
+    their old value: what rerun triggers and checkpoint keys are built from."""
+    out = dict(sections)
+    for (section, key), value in LEVER_DEFAULTS.items():
+        if isinstance(out.get(section), dict) and key in out[section] and out[section][key] == value:
+            out[section] = {k: v for k, v in out[section].items() if k != key}
+    return out
 
 #: ``train`` keys of the late-episode schedule (D-walk-21); off (``late_episode_steps`` 0) = neither key
 LATE_EPISODE_KEYS = ("late_episode_steps", "late_episode_from_generation")
@@ -131,11 +143,11 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
     (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run; with
     ``train.late_episode_steps`` 0 (off) the :data:`LATE_EPISODE_KEYS` are left out; the
-    :data:`ENV_LEVER_DEFAULTS` keys are left out at their default value (and in fixed mode)."""
-    out = {key: config[key] for key in TRAINING_SECTIONS}
-    fixed = mode is not None and not arm_mode(mode).shoulders_actuated
-    out["env"] = {k: v for k, v in config["env"].items()
-                  if not (k in ENV_LEVER_DEFAULTS and (fixed or v == ENV_LEVER_DEFAULTS[k]))}
+    :data:`LEVER_DEFAULTS` keys are left out at their old value, and :data:`SHOULDER_ONLY_ENV_KEYS` in
+    fixed mode."""
+    out = without_default_levers({key: config[key] for key in TRAINING_SECTIONS})
+    if mode is not None and not arm_mode(mode).shoulders_actuated:
+        out["env"] = {k: v for k, v in out["env"].items() if k not in SHOULDER_ONLY_ENV_KEYS}
     if mode is not None and not arm_mode(mode).shoulders_actuated:
         out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
     elif mode is not None and any(k in config["train"] for k in ARM_PHASE_GUIDE_KEYS):

@@ -25,6 +25,7 @@ from armswing.config import (
     checkpoint_settings,
     runs,
     training_settings,
+    without_default_levers,
     with_run_overrides,
 )
 from snakemake.utils import min_version, validate
@@ -153,8 +154,9 @@ def canonical(value):
 
 
 def sections(*keys):
-    """The named config sections in canonical form: a rule's config rerun trigger (`params:`)."""
-    return canonical({key: config[key] for key in keys})
+    """The named config sections in canonical form: a rule's config rerun trigger (`params:`). A lever
+    at its old value (armswing.config.LEVER_DEFAULTS) is left out, so adding it reruns nothing."""
+    return canonical(without_default_levers({key: config[key] for key in keys}))
 
 
 def selection_settings():
