@@ -36,6 +36,7 @@ env:                                     # armswing/Walker-v0's keywords (src/ar
   track_length_m: 50.0                   # §4, Figure 5: 50 m
   reset_noise_scale: 0.01                # not in paper (D-sim-7)
   torso_world_damping: 0.0               # not in paper (D-sim-11)
+  shoulder_damping_nms_per_rad: 6.0      # not in paper (D-walk-27)
   terrain_rms_height_m: 0.02             # not in paper (D-sim-12)
   terrain_correlation_length_m: 1.0      # not in paper (D-sim-12)
   terrain_feature_density_per_m2: 0.2    # not in paper (D-sim-12)
@@ -113,6 +114,7 @@ select:                                  # the returned policy, §4: "highest-pe
   batched: false                         # not in paper: one robot at a time (D-walk-26)
   push_max_impulse_ns: 0.0               # not in paper: no pushes in the choice (D-walk-25)
   push_interval_s: 2.0                   # not in paper (D-walk-25)
+  min_arm_phase_corr: 0.0                # not in paper (D-walk-27)
 
 evaluate:
   horizon_s: 20.0                        # not in paper (D-analysis-1)

@@ -104,7 +104,7 @@ def _rollout(duration_s, vy, fell=False, contra=0.5):
     return Rollout(mode="normal", seed=0, terrain="flat", steps=int(round(duration_s / 0.025)),
                    duration_s=duration_s, fell=fell, termination_reason="fell_tilt" if fell else "",
                    distance_m=vy * duration_s, mean_vy_mps=vy, mean_abs_x_m=0.1, step_frequency_hz=2.0,
-                   alternation=1.0, corr_rs_contra_hip=contra, corr_rs_ipsi_hip=-contra, shoulder_range_rad=1.0)
+                   alternation=1.0, arm_phase_corr_right=contra, arm_phase_corr_left=contra, shoulder_range_rad=1.0)
 
 
 def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walked(monkeypatch):
@@ -180,3 +180,33 @@ def test_batched_walk_rollouts_match_one_robot_at_a_time():
 def test_selection_pushes_need_the_batched_path():
     with pytest.raises(ConfigError, match=r"select\.push_max_impulse_ns.*select\.batched"):
         validate_config({"select": {"push_max_impulse_ns": 5.0}})
+
+def test_min_arm_phase_corr_counts_only_episodes_in_the_modes_phase(monkeypatch):
+    """select.min_arm_phase_corr (D-walk-27): the same rollouts, but walking now needs the weaker
+    shoulder's phase correlation ≥ 0.5: the candidate whose arms follow their hips wins."""
+    import armswing.gait as wc
+
+    config = tiny({"method": "walk", "episodes": 2, "horizon_s": 20.0, "min_arm_phase_corr": 0.5})
+    trainer = Trainer(config, "normal", 0, stub_factory)
+    centre = trainer.es_centre()
+    trainer.hall_of_fame = [candidate(centre + 1, 1.0, 1, 0, None, None)]
+    trainer.probe_archive = []
+    script = [  # hall of fame: fast, arms barely in phase (0.2); final θ_c: slower, arms in phase (0.7)
+        _rollout(20.0, 1.6, contra=0.2), _rollout(20.0, 1.6, contra=0.2),
+        _rollout(20.0, 1.1, contra=0.7), _rollout(20.0, 1.1, contra=0.7),
+    ]
+    calls = []
+
+    def fake(policy, mode, reset_seed, terrain, terrain_seed, env_kwargs, horizon_s, **kw):
+        calls.append(reset_seed)
+        return script[len(calls) - 1], None
+
+    monkeypatch.setattr(wc, "rollout_policy", fake)
+    _, info = trainer.select_returned_policy()
+    assert [c["walk_fraction"] for c in info["candidates"]] == [0.0, 1.0]
+    assert info["chosen"] == "final_centre"
+    # off (the default): both walk, and the longer distance wins
+    config["select"]["min_arm_phase_corr"] = 0.0
+    calls.clear()
+    _, info = trainer.select_returned_policy()
+    assert [c["walk_fraction"] for c in info["candidates"]] == [1.0, 1.0] and info["chosen"] == "hall_of_fame"

@@ -25,6 +25,7 @@ from armswing.config import (
     checkpoint_settings,
     runs,
     training_settings,
+    without_default_levers,
     with_run_overrides,
 )
 from snakemake.utils import min_version, validate
@@ -153,8 +154,9 @@ def canonical(value):
 
 
 def sections(*keys):
-    """The named config sections in canonical form: a rule's config rerun trigger (`params:`)."""
-    return canonical({key: config[key] for key in keys})
+    """The named config sections in canonical form: a rule's config rerun trigger (`params:`). A lever
+    at its old value (armswing.config.LEVER_DEFAULTS) is left out, so adding it reruns nothing."""
+    return canonical(without_default_levers({key: config[key] for key in keys}))
 
 
 def selection_settings():
@@ -227,13 +229,15 @@ def learning_curves():
 
 METRICS_OUTPUTS = {
     name: f"{METRICS_DIR}/{name}.parquet"
-    for name in ["gait_metrics", "gait_cycle", "phase_portraits", "learning_curves"]
+    for name in ["gait_metrics", "gait_cycle", "phase_portraits", "learning_curves", "arm_swing", "reward_ranges"]
 }
 STATS_OUTPUTS = {
     "table6": f"{STATS_DIR}/table6.csv",
     "table7": f"{STATS_DIR}/table7.csv",
     "table8": f"{STATS_DIR}/table8.csv",
     "tests": f"{STATS_DIR}/tests.csv",
+    "table1": f"{STATS_DIR}/table1.csv",
+    "arm_phase": f"{STATS_DIR}/arm_phase.csv",
     "numbers": f"{STATS_DIR}/numbers.json",
 }
 #: Figures 3 and 4 of the paper and the beyond-the-paper flat-vs-rough comparison
