@@ -1,0 +1,86 @@
+"""Physics cost per control step on a walking trajectory, and the population's share of it (issue 26).
+
+A shipped policy drives ``--robots`` walkers in one ``BatchWalker`` (reset seeds 0 … n−1) for
+``--steps`` control steps on flat ground, once per physics step in ``--physics-dt`` (ms; the control
+step stays ``env.control_dt_s``). For each it prints µs of ``mujoco.mj_step`` per robot-control-step
+(the raw physics, timed inside the same run), µs of the whole batched step + actor per
+robot-control-step, their ratio (issue 26's target: ≥ 0.9) and what happened to the robots (falls,
+median forward distance), so that a cheaper physics setting is checked for walking, not only speed.
+Medians of ``--repeats`` runs; use one thread on a quiet machine:
+
+    OMP_NUM_THREADS=1 .venv/bin/python bench/perf/physics_cost.py \
+        --policy paper/results/train/normal/seed4/policy.pt --physics-dt 5,8.333333333
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import mujoco
+import numpy as np
+
+from armswing.agent.policy import load_policy
+from armswing.config import load_config
+from armswing.sim.batch import BatchWalker
+
+
+def measure(policy, config: dict, physics_dt_s: float, robots: int, steps: int) -> dict:
+    """One timed run: µs per robot-control-step inside mj_step and in total, falls, median distance."""
+    env_kwargs = {**config["env"], "physics_dt_s": physics_dt_s}
+    mode = policy.arm_mode
+    env = BatchWalker(robots, mode, "flat", 0, max_episode_steps=steps, analysis=False, **env_kwargs)
+    env.seed_each(list(range(robots)))
+    obs = env.reset()
+    policy.reset()
+    clock = {"s": 0.0}
+    mj_step = mujoco.mj_step
+
+    def timed(m, d, nstep=1):
+        start = time.perf_counter()
+        mj_step(m, d, nstep=nstep)
+        clock["s"] += time.perf_counter() - start
+
+    mujoco.mj_step = timed
+    robot_steps = 0
+    try:
+        start = time.perf_counter()
+        for _ in range(steps):
+            running = int((~(env.terminated | env.truncated)).sum())
+            obs, _, terminated, truncated, _ = env.step(policy.act(obs))
+            robot_steps += running
+            if (terminated | truncated).all():
+                break
+        wall = time.perf_counter() - start
+    finally:
+        mujoco.mj_step = mj_step
+    y = np.array([d.qpos[1] for d in env.datas])
+    return {"physics_us": 1e6 * clock["s"] / robot_steps, "total_us": 1e6 * wall / robot_steps,
+            "fell": int(env.terminated.sum()), "median_y_m": float(np.median(y))}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--policy", required=True)
+    parser.add_argument("--config", default="config.yaml")
+    parser.add_argument("--physics-dt", default="5,8.333333333", help="comma-separated physics steps in ms")
+    parser.add_argument("--robots", type=int, default=65)
+    parser.add_argument("--steps", type=int, default=400)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    config, policy = load_config(args.config), load_policy(args.policy)
+    base = None
+    for dt_ms in (float(v) for v in args.physics_dt.split(",")):
+        runs = [measure(policy, config, dt_ms / 1000.0, args.robots, args.steps) for _ in range(args.repeats)]
+        phys = statistics.median(r["physics_us"] for r in runs)
+        total = statistics.median(r["total_us"] for r in runs)
+        base = base or phys
+        substeps = round(config["env"]["control_dt_s"] / (dt_ms / 1000.0))
+        print(f"physics dt {dt_ms:.3f} ms ({substeps} substeps): mj_step {phys:.1f} µs, whole step {total:.1f} µs "
+              f"per robot-control-step; ratio {phys / total:.2f} (target ≥ 0.9); physics {base / phys:.2f}× "
+              f"the first; fell {runs[0]['fell']}/{args.robots}, median y {runs[0]['median_y_m']:.2f} m")
+
+
+if __name__ == "__main__":
+    main()
