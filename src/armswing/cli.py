@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-#: subcommand -> (module, one-line help)
+#: subcommand -> (module[:function, default main], one-line help)
 STAGES: dict[str, tuple[str, str]] = {
     "train": ("armswing.agent.run", "train one ES-SAC run (mode x seed) -> policy.pt, learning_curve.parquet"),
     "evaluate": ("armswing.analysis.evaluate", "roll out a returned policy on flat or rough terrain -> Parquet"),
@@ -20,6 +20,8 @@ STAGES: dict[str, tuple[str, str]] = {
     "walk-check": ("armswing.analysis.walk_check", "does each returned policy walk? (measured rollouts)"),
     "ablation": ("armswing.analysis.ablation", "ES-SAC vs plain SAC and plain ES at one env-step budget (figure, table)"),
     "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),
+    "stability": ("armswing.analysis.stability", "one policy's stability: relief ladder, 60 s flat, step or push tolerance -> Parquet"),
+    "stability-gather": ("armswing.analysis.stability:gather_main", "concatenate the per-policy stability files, one per measure"),
     "release": ("armswing.release", "copy a finished results/ into the released result set paper/results/ + MANIFEST"),
     "validate-config": ("armswing.config", "validate a config file against the schema"),
 }
@@ -40,8 +42,9 @@ def main(argv: list[str] | None = None) -> int:
     if stage not in STAGES:
         print(f"armswing: unknown stage {stage!r}; allowed: {', '.join(STAGES)}", file=sys.stderr)
         return 2
-    module = importlib.import_module(STAGES[stage][0])
-    return int(module.main(rest) or 0)
+    module_name, _, function = STAGES[stage][0].partition(":")
+    module = importlib.import_module(module_name)
+    return int(getattr(module, function or "main")(rest) or 0)
 
 
 if __name__ == "__main__":

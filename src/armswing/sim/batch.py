@@ -137,6 +137,11 @@ class BatchWalker:
         torso's centre of mass (``WalkerCore.push``)."""
         self.core.push(self._ids(ids), impulse_ns)
 
+    def place_step(self, ids: Sequence[int] | np.ndarray, step_y_m, step_height_m) -> None:
+        """``terrain="step"``: the edge of members ``ids`` at ``step_y_m`` with height ``step_height_m``
+        (m; > 0 up, < 0 down; scalars or one per member), until their next reset (``WalkerCore.place_step``)."""
+        self.core.place_step(self._ids(ids), step_y_m, step_height_m)
+
     def scale_arm_reward(self, scale: float) -> None:
         """From the next step on, weight the arm terms by ``scale`` × Table 2's w_a1, w_a2 (the env's
         ``arm_antiphase_weight``, ``arm_symmetry_weight``): the arm-reward curriculum (D-walk-12)."""

@@ -442,6 +442,23 @@ class WalkerCore:
         """(n, act_dim) actions in [−1, 1] → MuJoCo ctrl (set-point rad or torque N·m)."""
         return self._ctrl_offset + actions * self._ctrl_scale
 
+    def place_step(self, ids: np.ndarray, step_y_m: np.ndarray, step_height_m: np.ndarray) -> None:
+        """``step`` terrain only: put member ``ids[k]``'s edge at y = ``step_y_m[k]`` with height
+        ``step_height_m[k]`` (m; > 0 up, < 0 down). A reset puts it back at the model's default (5 m, 0)."""
+        if self.terrain != "step":
+            raise ValueError(f"place_step needs terrain 'step', got terrain {self.terrain!r}")
+        ys = np.broadcast_to(np.asarray(step_y_m, dtype=np.float64), (len(ids),))
+        hs = np.broadcast_to(np.asarray(step_height_m, dtype=np.float64), (len(ids),))
+        if not (np.isfinite(ys).all() and np.isfinite(hs).all()):
+            raise ValueError("step_y_m and step_height_m must be finite (m)")
+        mocap = [int(self.model.body_mocapid[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)])
+                 for name in model_mod.STEP_BODIES]
+        for k, i in enumerate(ids):
+            d = self.datas[int(i)]
+            for m, pos in zip(mocap, model_mod.step_box_positions(float(ys[k]), float(hs[k])), strict=True):
+                d.mocap_pos[m] = pos
+            mujoco.mj_kinematics(self.model, d)
+
     # --- stepping -------------------------------------------------------------------------------
     def push(self, ids: np.ndarray, impulse_ns: np.ndarray) -> None:
         """Push members ``ids`` during their next control step: a constant world-frame force

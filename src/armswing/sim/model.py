@@ -35,10 +35,17 @@ from armswing.modes import arm_mode as get_arm_mode
 from armswing.sim import terrain as terrain_mod
 
 ARM_MODES = MODE_NAMES
-TERRAINS = ("flat", "rough")
+TERRAINS = ("flat", "rough", "step")
 """Flat terrain is a MuJoCo plane (D-walk-14). On rough terrain the feet touch the height map through one
 mocap plane per foot sphere that the env keeps on the terrain's tangent plane below the sphere (exactly the
-plane's contact where the map is flat; D-walk-15); the body's segments touch the height field itself."""
+plane's contact where the map is flat; D-walk-15); the body's segments touch the height field itself.
+``step`` (the stability evaluation's step-down/up, D-analysis-13; never trained on) is level ground at
+z = 0 before a straight edge across the track and at z = h after it: two mocap boxes, placed per
+simulation with ``WalkerCore.place_step`` (until then the edge is at ``STEP_DEFAULT_Y_M`` with h = 0)."""
+STEP_BODIES = ("step_before", "step_after")
+STEP_DEFAULT_Y_M = 5.0
+STEP_BOX_HALF_SIZE_M = (5.0, 40.0, 0.5)
+"""Half sizes (x, y, z) of each step box: 10 m across, 80 m along, 1 m thick; its top face is the ground."""
 ACTION_MODES = ("torque", "setpoint")
 
 # LEG_JOINTS, SHOULDER_JOINTS, JOINTS (every actuated joint in action order) come from armswing.modes
@@ -271,6 +278,26 @@ def _ground(
     return asset, world
 
 
+def _step_ground() -> str:
+    """Worldbody xml of the ``step`` ground: two mocap boxes whose top faces meet at the edge (class ground,
+    so feet and body touch them as they touch the plane). ``step_box_positions`` places them."""
+    size = _f(*STEP_BOX_HALF_SIZE_M)
+    bodies = []
+    for name, pos in zip(STEP_BODIES, step_box_positions(STEP_DEFAULT_Y_M, 0.0), strict=True):
+        bodies.append(
+            f'    <body name="{name}" mocap="true" pos="{_f(*pos)}">'
+            f'<geom name="{name}" type="box" size="{size}" class="ground" material="grid"/></body>'
+        )
+    return "\n".join(bodies)
+
+
+def step_box_positions(step_y_m: float, step_height_m: float) -> tuple[tuple[float, float, float], ...]:
+    """Centres of the two step boxes: the first's top face at z = 0 ends at y = ``step_y_m``, the second's
+    top face at z = ``step_height_m`` (> 0 a step up, < 0 a step down) starts there."""
+    hx, hy, hz = STEP_BOX_HALF_SIZE_M
+    return ((0.0, step_y_m - hy, -hz), (0.0, step_y_m + hy, step_height_m - hz))
+
+
 GROUND_KEYWORDS = (
     "track_length_m", "terrain_resolution_m", "terrain_rms_height_m", "terrain_correlation_length_m",
     "terrain_feature_density_per_m2", "terrain_feature_height_m", "terrain_feature_radius_m",
@@ -372,6 +399,8 @@ def build_mjcf(
         terrain_feature_radius_m=terrain_feature_radius_m,
     )
     hfield_asset, ground = _ground(heights, meta)
+    if terrain == "step":
+        ground = _step_ground()
     contact_pairs = ""
     if heights is not None:
         planes, contact_pairs = _tangent_planes()

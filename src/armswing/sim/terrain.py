@@ -228,3 +228,9 @@ class TangentPlanes:
         nx, ny, nz = -hx / norm, -hy / norm, 1.0 / norm
         q = np.stack([1.0 + nz, -ny, nx, np.zeros_like(nz)], axis=1)
         data.mocap_quat[self.mocap] = q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def step_height(y_m: np.ndarray | float, step_y_m: float, step_height_m: float) -> np.ndarray:
+    """Ground height (m) of the ``step`` terrain at forward positions ``y_m``: 0 before the edge at
+    ``step_y_m``, ``step_height_m`` from it on (> 0 a step up, < 0 a step down)."""
+    return np.where(np.asarray(y_m, dtype=float) < step_y_m, 0.0, float(step_height_m))
