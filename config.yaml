@@ -108,6 +108,7 @@ select:                                  # the returned policy, §4: "highest-pe
 evaluate:
   horizon_s: 20.0                        # not in paper (D-analysis-1)
   deterministic: true                    # §4: the returned policy's mean action
+  relief_ladder_m: [0.0025, 0.005, 0.01, 0.02]  # not in paper: stability's relief ladder, 0.02 = Table 8's terrain (D-analysis-12)
 
 metrics:
   steady_state_skip_s: 2.0               # not in paper (D-analysis-3)
@@ -139,6 +140,23 @@ walk_check:                              # "it walks" (armswing walk-check)
   min_passing_seeds: 4                   # not in paper (D-walk-2)
   robustness_start_states: 16            # not in paper (D-walk-20)
   min_rough_success_fraction: 0.6        # not in paper (D-walk-2)
+
+stability:                               # `armswing stability`: issue 24's measures
+  flat_horizon_s: 60.0                   # not in paper: flat staying power (D-analysis-12)
+  flat_start_states: 16                  # not in paper: reset seeds 2000.. (D-analysis-12)
+  settle_s: 5.0                          # not in paper: steady state before a disturbance (D-analysis-13)
+  phases: [0.0, 0.25, 0.5, 0.75]         # not in paper: stride fractions after a right heel strike (D-analysis-13)
+  survive_s: 5.0                         # not in paper: no termination this long after a push (D-analysis-14)
+  bisection_iterations: 8                # not in paper: halvings of the bracket (D-analysis-13)
+  step_y_m: 5.0                          # not in paper: the step's edge (D-analysis-13)
+  step_directions: [down, up]            # not in paper (D-analysis-13)
+  step_max_height_m: 0.2                 # not in paper: upper end of the bracket (D-analysis-13)
+  step_pass_m: 2.0                       # not in paper: survived = 2 m past the edge (D-analysis-13)
+  step_max_s: 30.0                       # not in paper: time allowed to get there (D-analysis-13)
+  push_directions: [lateral, sagittal]   # not in paper: +x and +y (D-analysis-14)
+  push_max_impulse_ns: 60.0              # not in paper: upper end of the bracket (D-analysis-14)
+  contact_height_m: 0.005                # not in paper: stance for Hof's margin (D-analysis-15)
+  ladder_min_walked_terrains: 3          # not in paper: Table 8's ladder columns (D-analysis-12)
 
 tune:
   n_trials: 12                           # not in paper (D-tune-6)

@@ -111,6 +111,7 @@ select:
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)
   deterministic: true                    # mean action (§4 returned policy)
+  relief_ladder_m: [0.0025, 0.005, 0.01, 0.02]  # not in paper: stability's relief ladder (D-analysis-12)
 
 metrics:
   steady_state_skip_s: 2.0               # not in paper: drop the first 2 s (gait start-up)
@@ -142,6 +143,23 @@ walk_check:                              # "it walks" (armswing walk-check)
   min_passing_seeds: 4                   # not in paper (D-walk-2)
   robustness_start_states: 16            # not in paper (D-walk-20)
   min_rough_success_fraction: 0.6        # not in paper (D-walk-2)
+
+stability:                               # not in paper: issue 24's stability evaluation (D-analysis-12 … 15)
+  flat_horizon_s: 60.0
+  flat_start_states: 16
+  settle_s: 5.0
+  phases: [0.0, 0.25, 0.5, 0.75]
+  survive_s: 5.0
+  bisection_iterations: 8
+  step_y_m: 5.0
+  step_directions: [down, up]
+  step_max_height_m: 0.2
+  step_pass_m: 2.0
+  step_max_s: 30.0
+  push_directions: [lateral, sagittal]
+  push_max_impulse_ns: 60.0
+  contact_height_m: 0.005
+  ladder_min_walked_terrains: 3
 
 tune:
   n_trials: 12

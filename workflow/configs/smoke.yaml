@@ -40,6 +40,18 @@ select:
 
 evaluate:
   horizon_s: 2.0                         # 80 control steps
+  relief_ladder_m: [0.01, 0.02]          # two relief levels
+
+stability:                               # tiny: proves the plumbing of the stability rules
+  flat_horizon_s: 1.0
+  flat_start_states: 2
+  settle_s: 0.5
+  phases: [0.0, 0.5]
+  survive_s: 0.5
+  bisection_iterations: 1
+  step_y_m: 0.3
+  step_pass_m: 0.2
+  step_max_s: 1.0
 
 metrics:
   steady_state_skip_s: 0.5               # leaves 1.5 s of the 2 s rollout

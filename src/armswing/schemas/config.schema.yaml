@@ -286,6 +286,12 @@ properties:
     properties:
       horizon_s: {$ref: "#/$defs/pos_number", default: 20.0}
       deterministic: {type: boolean, default: true}
+      relief_ladder_m:
+        description: "rough-terrain RMS heights (m, each > 0) of the stability evaluation's relief ladder: every terrain seed at each of them; 0.02 is Table 8's terrain (D-analysis-12)"
+        type: array
+        items: {$ref: "#/$defs/pos_number"}
+        minItems: 1
+        default: [0.0025, 0.005, 0.01, 0.02]
 
   metrics:
     description: gait metrics from the evaluation rollouts
@@ -366,6 +372,49 @@ properties:
         maximum: 900
         default: 16
       min_rough_success_fraction: {type: number, minimum: 0, maximum: 1, default: 0.6}
+
+  stability:
+    description: "the stability evaluation (armswing stability): flat staying power, step-down/up and push tolerance, margins (D-analysis-12 … D-analysis-15)"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      flat_horizon_s: {$ref: "#/$defs/pos_number", default: 60.0}
+      flat_start_states:
+        description: "start states of the flat staying-power rollouts: reset seeds 2000, 2001, … (no other stage uses them); at most 1000"
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 16
+      settle_s: {$ref: "#/$defs/nonneg_number", default: 5.0}
+      phases:
+        description: "gait phases of the disturbances, as fractions [0, 1) of the stride after a right heel strike"
+        type: array
+        items: {type: number, minimum: 0, exclusiveMaximum: 1}
+        minItems: 1
+        default: [0.0, 0.25, 0.5, 0.75]
+      survive_s: {$ref: "#/$defs/pos_number", default: 5.0}
+      bisection_iterations: {$ref: "#/$defs/nonneg_int", default: 8}
+      step_y_m: {$ref: "#/$defs/pos_number", default: 5.0}
+      step_directions:
+        type: array
+        items: {type: string, enum: [down, up]}
+        minItems: 1
+        uniqueItems: true
+        default: [down, up]
+      step_max_height_m: {$ref: "#/$defs/pos_number", default: 0.2}
+      step_pass_m: {$ref: "#/$defs/pos_number", default: 2.0}
+      step_max_s: {$ref: "#/$defs/pos_number", default: 30.0}
+      push_directions:
+        description: "lateral: +x (towards the robot's right); sagittal: +y (forward)"
+        type: array
+        items: {type: string, enum: [lateral, sagittal]}
+        minItems: 1
+        uniqueItems: true
+        default: [lateral, sagittal]
+      push_max_impulse_ns: {$ref: "#/$defs/pos_number", default: 60.0}
+      contact_height_m: {$ref: "#/$defs/pos_number", default: 0.005}
+      ladder_min_walked_terrains: {$ref: "#/$defs/pos_int", default: 3}
 
   tune:
     description: Bayesian optimisation of batch size and learning rates (§3.5, Eq 3.9)
