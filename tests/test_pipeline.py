@@ -20,7 +20,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-STAGE_ORDER = ["train", "evaluate", "metrics", "stats", "figures", "report"]
+STAGE_ORDER = ["train", "evaluate", "stability", "stability_gather", "metrics", "stats", "figures", "report"]
 #: files of the repository that rules declare as inputs (the code of the cheap stages, paper data)
 DECLARED_SOURCES = [
     "src/armswing/analysis/metrics.py",
@@ -30,7 +30,10 @@ DECLARED_SOURCES = [
     "src/armswing/analysis/walk_check.py",
     "paper/reported.yaml",
 ]
-FULL_RUN = {"train": 15, "evaluate": 90, "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
+#: 15 runs; each evaluated on flat + 5 rough terrains and measured on 4 stability measures (issue 24)
+FULL_RUN = {"train": 15, "evaluate": 90, "stability": 60, "stability_gather": 1, "metrics": 1, "stats": 1,
+            "figures": 1, "report": 1, "all": 1}
+STABILITY_FILES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
 
 
 def snakemake(*args: str, snakefile_dir: Path = REPO, workdir: Path, check: bool = True) -> subprocess.CompletedProcess:
@@ -77,8 +80,20 @@ def test_default_config_plans_every_output_of_the_paper(tmp_path):
 
 def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(tmp_path):
     counts = planned("--configfile", str(REPO / "workflow/configs/smoke.yaml"), workdir=tmp_path)
-    # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1
-    assert counts == {**FULL_RUN, "train": 6, "evaluate": 18}
+    # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1 and on the 4 stability measures
+    assert counts == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 24}
+
+
+def test_smoke_config_plans_the_stability_rules_and_their_outputs(tmp_path):
+    proc = snakemake("--dry-run", "--printshellcmds", "--configfile", str(REPO / "workflow/configs/smoke.yaml"),
+                     workdir=tmp_path)
+    out = proc.stdout + proc.stderr
+    for measure in STABILITY_FILES:
+        assert f"results/stability/{measure}.parquet" in out
+        assert (f"armswing stability --config results/config/" in out
+                and f"--mode fixed --measure {measure} --out results/stability/fixed/seed1/{measure}.parquet" in out)
+    assert "armswing stability-gather --inputs" in out
+    assert "--stability-dir results/stability" in out  # the stats rule reads the gathered files
 
 
 def test_slurm_profile_plans_the_paper_run_without_a_cluster(tmp_path):
@@ -100,8 +115,9 @@ def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs
     work = tmp_path / "work"
     work.mkdir()
     counts = planned("--config", "policies=shipped", f"release_dir={release}", workdir=work)
-    # 2 shipped runs x (flat + 5 rough); nothing trains
-    assert counts == {"evaluate": 12, "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
+    # 2 shipped runs x (flat + 5 rough) and x 4 stability measures; nothing trains
+    assert counts == {"evaluate": 12, "stability": 8, "stability_gather": 1, "metrics": 1, "stats": 1,
+                      "figures": 1, "report": 1, "all": 1}
     proc = snakemake("--dry-run", "--printshellcmds", "--config", "policies=shipped", f"release_dir={release}",
                      workdir=work)
     assert f"--policy {release}/train/normal/seed4/policy.pt" in proc.stdout + proc.stderr
@@ -245,6 +261,14 @@ def test_forcerun_one_rule_reruns_it_and_its_dependents(finished_workflow):
     }
 
 
+def test_changing_a_stability_key_reruns_only_stability_and_after(finished_workflow, tmp_path):
+    override = tmp_path / "override.yaml"
+    override.write_text("stability:\n  survive_s: 4.0\n")
+    assert plan_after(finished_workflow, "--configfile", str(override)) == {
+        "stability": 60, "stability_gather": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
+    }
+
+
 # ---------------------------------------------------------------------------- bad configs
 
 
@@ -254,6 +278,8 @@ BAD_CONFIGS = [
     ("agent:\n  netwrok: lstm\n", "agent", "netwrok"),
     ("train:\n  generations: ten\n", "generations", "ten"),
     ("stats:\n  pairwise_correction: sidak\n", "pairwise_correction", "sidak"),
+    ("evaluate:\n  relief_ladder_m: [0.01, -0.02]\n", "relief_ladder_m", "-0.02"),
+    ("stability:\n  push_directions: [lateral, upward]\n", "push_directions", "upward"),
 ]
 
 

@@ -69,8 +69,13 @@ RUNS = runs(config)
 TERRAINS = ["flat"] + [f"rough{k}" for k in range(len(config["terrain_seeds"]))]
 
 
+#: issue 24's stability measures (armswing.analysis.stability.MEASURES)
+STABILITY_MEASURES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
+
+
 wildcard_constraints:
     mode="|".join(MODES),
+    measure="|".join(STABILITY_MEASURES),
     seed=r"\d+",
     terrain=r"flat|rough\d+",
 
@@ -88,6 +93,7 @@ REPORT_DIR = f"{RESULTS}/report"
 WALK_CHECK_DIR = f"{RESULTS}/walk_check"
 TUNE_DIR = f"{RESULTS}/tune"
 ABLATION_DIR = f"{RESULTS}/ablation"
+STABILITY_DIR = f"{RESULTS}/stability"
 
 
 def write_resolved_config(cfg, directory):
@@ -229,17 +235,21 @@ METRICS_OUTPUTS = {
     name: f"{METRICS_DIR}/{name}.parquet"
     for name in ["gait_metrics", "gait_cycle", "phase_portraits", "learning_curves"]
 }
+#: the gathered stability results, one Parquet per measure (rule stability_gather)
+STABILITY_OUTPUTS = {measure: f"{STABILITY_DIR}/{measure}.parquet" for measure in STABILITY_MEASURES}
 STATS_OUTPUTS = {
     "table6": f"{STATS_DIR}/table6.csv",
     "table7": f"{STATS_DIR}/table7.csv",
     "table8": f"{STATS_DIR}/table8.csv",
     "tests": f"{STATS_DIR}/tests.csv",
     "numbers": f"{STATS_DIR}/numbers.json",
+    "stability_table": f"{STATS_DIR}/stability.csv",
+    "table8_ladder": f"{STATS_DIR}/table8_ladder.csv",
 }
 #: Figures 3 and 4 of the paper and the beyond-the-paper flat-vs-rough comparison
 FIGURES_OUTPUTS = {
     f"{fig}_{ext}": f"{FIGURES_DIR}/{fig}.{ext}"
-    for fig in ["fig3", "fig4", "fig_flat_vs_rough"]
+    for fig in ["fig3", "fig4", "fig_flat_vs_rough", "fig_stability_relief"]
     for ext in ["png", "pdf"]
 }
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
@@ -250,6 +260,7 @@ def all_outputs():
     return [
         *train_outputs(),
         *eval_outputs(),
+        *STABILITY_OUTPUTS.values(),
         *METRICS_OUTPUTS.values(),
         *STATS_OUTPUTS.values(),
         *FIGURES_OUTPUTS.values(),

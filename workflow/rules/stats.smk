@@ -4,13 +4,15 @@
 rule stats:
     input:
         **METRICS_OUTPUTS,
+        **STABILITY_OUTPUTS,
         code=source("src/armswing/analysis/stats.py"),
     output:
         **STATS_OUTPUTS,
     params:
         config_file=resolved_config,
-        sections=sections("stats"),
+        sections=sections("stats", "stability"),
         metrics_dir=lambda wildcards, input: parent_dir(input.gait_metrics),
+        stability_dir=lambda wildcards, input: parent_dir(input.relief_ladder),
         out_dir=lambda wildcards, output: parent_dir(output.table6),
     log:
         "logs/stats/stats.log",
@@ -22,4 +24,4 @@ rule stats:
         mem_mb=4000,
     shell:
         "armswing stats --config {params.config_file} --metrics-dir {params.metrics_dir}"
-        " --out-dir {params.out_dir} > {log} 2>&1"
+        " --stability-dir {params.stability_dir} --out-dir {params.out_dir} > {log} 2>&1"

@@ -467,10 +467,10 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         out = run_measure(policy, args.mode, _policy_seed(policy, args.policy), args.measure, config, args.out, log)
+        log(f"armswing stability: wrote {out}")
     finally:
         if log_fh:
             log_fh.close()
-    log(f"armswing stability: wrote {out}")
     return 0
 
 

@@ -2,7 +2,9 @@
 
 ``armswing stats --config FILE --metrics-dir DIR --out-dir DIR`` reads ``gait_metrics.parquet`` and
 ``learning_curves.parquet`` and writes ``table6.csv``, ``table7.csv``, ``table8.csv``, ``tests.csv``,
-``claims.csv`` and ``numbers.json`` (every number the report quotes).
+``claims.csv`` and ``numbers.json`` (every number the report quotes); with ``--stability-dir`` also
+``stability.csv`` (issue 24: seed median [IQR] per measure and mode, Kruskal–Wallis, η²_H; verdicts S1…
+in ``claims.csv``) and ``table8_ladder.csv`` (Table 8's relief-ladder columns).
 
 Aggregation (paper §3.5 and §4):
 
@@ -424,6 +426,104 @@ def collins_comparison(gm: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+# ------------------------------------------------------------------------ stability (issue 24)
+#: seed-level stability measures: name -> (gathered file, column, direction filter, unit)
+STABILITY_MEASURES: tuple[tuple[str, str, str, str | None, str], ...] = (
+    ("flat_60s_survival", "flat_60s", "survives", None, "fraction of start states"),
+    ("pitch_margin_min", "flat_60s", "pitch_margin_min_rad", None, "rad"),
+    ("mos_ml_min", "flat_60s", "mos_ml_min_m", None, "m"),
+    ("mos_ml_mean", "flat_60s", "mos_ml_mean_m", None, "m"),
+    ("step_down_tolerance", "step_tolerance", "tolerance_mm", "down", "mm"),
+    ("step_up_tolerance", "step_tolerance", "tolerance_mm", "up", "mm"),
+    ("step_down_tolerance_pct_leg", "step_tolerance", "tolerance_pct_leg", "down", "% leg"),
+    ("push_lateral_tolerance", "push_tolerance", "tolerance_ns", "lateral", "N·s"),
+    ("push_sagittal_tolerance", "push_tolerance", "tolerance_ns", "sagittal", "N·s"),
+)
+
+
+def stability_seed_values(stab: dict[str, pd.DataFrame]) -> dict[tuple[str, str], dict[str, np.ndarray]]:
+    """{(measure, unit): {mode: one value per policy seed}}: the median over start states or gait phases
+    (survival: the fraction of start states), and for every relief level the fraction of terrains covered
+    and the median distance before a fall."""
+    out: dict[tuple[str, str], dict[str, np.ndarray]] = {}
+    for name, measure, column, direction, unit in STABILITY_MEASURES:
+        df = stab.get(measure)
+        if df is None or df.empty:
+            continue
+        if direction is not None:
+            df = df[df["direction"] == direction]
+            if df.empty:
+                continue
+        agg = "mean" if df[column].dtype == bool else "median"
+        per_seed = df.groupby(["mode", "seed"])[column].agg(agg).reset_index()
+        out[(name, unit)] = {m: per_seed.loc[per_seed["mode"] == m, column].to_numpy(float)
+                             for m in _modes_present(per_seed)}
+    relief = stab.get("relief_ladder")
+    if relief is not None and not relief.empty:
+        for rms, g in relief.groupby("rms_m"):
+            for name, column, agg, unit in (("relief_covers", "covers", "mean", "fraction of terrains"),
+                                            ("relief_distance", "distance_m", "median", "m")):
+                per_seed = g.groupby(["mode", "seed"])[column].agg(agg).reset_index()
+                out[(f"{name}@{rms:g}m", unit)] = {m: per_seed.loc[per_seed["mode"] == m, column].to_numpy(float)
+                                                   for m in _modes_present(per_seed)}
+    return out
+
+
+def stability_table(stab: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per measure and mode the seed median [IQR], with the Kruskal–Wallis test and η²_H across modes."""
+    rows = []
+    for (measure, unit), groups in stability_seed_values(stab).items():
+        kw = kruskal_eta(groups)
+        for mode, x in groups.items():
+            x = x[np.isfinite(x)]
+            q1, med, q3 = (np.percentile(x, [25, 50, 75]) if x.size else (math.nan,) * 3)
+            rows.append({"measure": measure, "unit": unit, "mode": mode, "n_seeds": int(x.size), "median": float(med),
+                         "q1": float(q1), "q3": float(q3), "kw_H": kw["statistic"], "kw_p": kw["p"],
+                         "eta2_H": kw["eta2_H"], "note": kw["note"]})
+    cols = ["measure", "unit", "mode", "n_seeds", "median", "q1", "q3", "kw_H", "kw_p", "eta2_H", "note"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+def stability_claims(table: pd.DataFrame, alpha: float) -> pd.DataFrame:
+    """The thesis "the arm mode changes stability", one verdict per measure: reproduced when the
+    Kruskal–Wallis test across the modes is significant, else inconclusive."""
+    rows = []
+    for k, (measure, g) in enumerate(table.groupby("measure", sort=False), start=1):
+        p, eta = float(g["kw_p"].iloc[0]), float(g["eta2_H"].iloc[0])
+        rows.append({"claim_id": f"S{k}", "claim": f"the arm mode changes {measure}", "source": "§1, issue 24",
+                     "scope": "stability", "metric": measure,
+                     "test": f"Kruskal–Wallis (η²_H = {eta:.3f})" if np.isfinite(eta) else "Kruskal–Wallis",
+                     "p": p, "medians": "; ".join(f"{r.mode} {r.median:.4g}" for r in g.itertuples()),
+                     "verdict": "reproduced" if np.isfinite(p) and p < alpha else "inconclusive",
+                     "n_per_mode": "/".join(f"{r.mode}={r.n_seeds}" for r in g.itertuples())})
+    return pd.DataFrame(rows)
+
+
+def table8_ladder(relief: pd.DataFrame | None, min_walked_terrains: int,
+                  opt: StatsOptions) -> pd.DataFrame:
+    """Table 8's ladder columns: for each relief level, whether every mode walks 20 m on at least
+    ``min_walked_terrains`` terrain seeds (a terrain is walked when most of the mode's policies cover it),
+    and at the levels that qualify V_y and |X| as in Table 8 (median over policy seeds per terrain, then
+    median [IQR] across terrains) from the relief rollouts."""
+    cols = ["rms_m", "qualifies", "mode", "walked_terrains", "metric", "median", "q1", "q3", "n"]
+    if relief is None or relief.empty:
+        return pd.DataFrame(columns=cols)
+    rows = []
+    for rms, g in relief.groupby("rms_m"):
+        walked = {m: int((gm.groupby("terrain_seed")["covers"].mean() > 0.5).sum()) for m, gm in g.groupby("mode")}
+        qualifies = bool(walked) and all(v >= min_walked_terrains for v in walked.values())
+        for mode, gm in g.groupby("mode"):
+            for metric, column in (("V_y", "mean_vy_mps"), ("abs_X", "mean_abs_x_m")):
+                summary = {"median": math.nan, "q1": math.nan, "q3": math.nan, "n": 0}
+                if qualifies:
+                    per_terrain = gm.groupby("terrain_seed")[column].median().to_numpy()
+                    r = summarise(per_terrain, resamples=opt.resamples, seed=opt.seed, level=opt.level)
+                    summary = {k: r[k] for k in ("median", "q1", "q3", "n")}
+                rows.append({"rms_m": float(rms), "qualifies": qualifies, "mode": mode,
+                             "walked_terrains": walked[mode], "metric": metric, **summary})
+    return pd.DataFrame(rows, columns=cols)
+
+
 # ----------------------------------------------------------------------------- walk status
 def walk_status(gm: pd.DataFrame, crit: dict[str, Any]) -> dict[str, Any]:
     """Did the policies walk? Banner when most rollouts fell or a mode's median forward speed is below
@@ -471,13 +571,17 @@ def _nest(table: pd.DataFrame) -> dict[str, dict[str, Any]]:
     return out
 
 
-def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any]) -> dict[str, Any]:
-    """Every table and the numbers.json content."""
+def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any],
+                  stability: dict[str, pd.DataFrame] | None = None) -> dict[str, Any]:
+    """Every table and the numbers.json content (``stability``: the gathered stability files by measure)."""
     opt = StatsOptions.from_config(config)
     runs = run_summaries(curves)
     t6, t7, t8 = table6(runs, opt), table7(gm, opt), table8(gm, opt)
     tests = between_mode_tests(gm, runs, opt)
-    claims = evaluate_claims(gm, runs, opt.alpha)
+    stab = stability_table(stability or {})
+    ladder = table8_ladder((stability or {}).get("relief_ladder"),
+                           int(config["stability"]["ladder_min_walked_terrains"]), opt)
+    claims = pd.concat([evaluate_claims(gm, runs, opt.alpha), stability_claims(stab, opt.alpha)], ignore_index=True)
     collins = collins_comparison(gm)
     numbers = {
         "options": opt.__dict__, "final_window_fraction": FINAL_WINDOW_FRACTION, "reward_column": REWARD_COLUMN,
@@ -487,9 +591,10 @@ def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any]
         "claim_counts": {v: int((claims["verdict"] == v).sum())
                          for v in ("reproduced", "not reproduced", "inconclusive")},
         "curve_medians": _curve_medians(curves),
+        "stability": _records(stab), "table8_ladder": _records(ladder),
     }
     return {"table6": t6, "table7": t7, "table8": t8, "tests": tests, "claims": claims, "collins": collins,
-            "runs": runs, "numbers": _jsonable(numbers)}
+            "runs": runs, "stability": stab, "table8_ladder": ladder, "numbers": _jsonable(numbers)}
 
 
 def _curve_medians(curves: pd.DataFrame) -> dict[str, Any]:
@@ -506,7 +611,9 @@ def write_stats(result: dict[str, Any], out_dir: str | Path, provenance: dict[st
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    for name in ("table6", "table7", "table8", "tests", "claims", "collins", "runs"):
+    for name in ("table6", "table7", "table8", "tests", "claims", "collins", "runs", "stability", "table8_ladder"):
+        if name not in result:
+            continue
         written.append(atomic_write(out_dir / f"{name}.csv",
                                     lambda tmp, name=name: result[name].to_csv(tmp, index=False)))
     text = json.dumps({**result["numbers"], "provenance": _jsonable(provenance)}, indent=1,
@@ -529,11 +636,18 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--config", required=True)
     parser.add_argument("--metrics-dir", required=True)
+    parser.add_argument("--stability-dir", default=None,
+                        help="the gathered stability results (results/stability): stability.csv, table8_ladder.csv")
     parser.add_argument("--out-dir", required=True)
     args = parser.parse_args(argv)
     config = load_config(args.config)
     gm, curves, meta = load_metrics(args.metrics_dir)
-    result = compute_stats(gm, curves, config)
+    stability = None
+    if args.stability_dir is not None:
+        from armswing.analysis.stability import load_stability
+
+        stability = load_stability(args.stability_dir)
+    result = compute_stats(gm, curves, config, stability)
     for p in write_stats(result, args.out_dir, {"metrics_metadata": meta}):
         print(f"armswing stats: wrote {p}", file=sys.stderr)
     return 0

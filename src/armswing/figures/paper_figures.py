@@ -265,6 +265,31 @@ def fig_flat_vs_rough(gm: pd.DataFrame) -> plt.Figure:
     return fig
 
 
+def fig_stability_relief(stability: list[dict[str, Any]]) -> plt.Figure:
+    """Stability vs relief, by arm mode (issue 24, beyond the paper): per relief level (terrain RMS) the
+    fraction of a policy's terrains covered 20 m and its median distance before a fall, seed median and
+    IQR (``numbers.json`` ``stability``, measures ``relief_covers@…`` and ``relief_distance@…``)."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    table = pd.DataFrame(stability, columns=["measure", "mode", "median", "q1", "q3"])
+    panels = [("relief_covers", "pairs covering 20 m (fraction)"), ("relief_distance", "distance before a fall (m)")]
+    for ax, (prefix, label) in zip(axes, panels, strict=True):
+        part = table[table["measure"].str.startswith(prefix + "@")]
+        if part.empty:
+            _empty(ax)
+        part = part.assign(rms_mm=1000 * part["measure"].str.extract(r"@([0-9.e+-]+)m$", expand=False).astype(float))
+        for k, mode in enumerate(_modes(part) if not part.empty else []):
+            g = part[part["mode"] == mode].sort_values("rms_mm")
+            x = g["rms_mm"] * (1 + 0.03 * (k - 1))  # a small offset so the bars do not overlap
+            ax.errorbar(x, g["median"], yerr=[g["median"] - g["q1"], g["q3"] - g["median"]], marker="o",
+                        capsize=3, color=MODE_COLOR[mode], label=MODE_LABEL[mode])
+        ax.set(xscale="log", xlabel="terrain RMS height (mm)", ylabel=label)
+    axes[0].set_title("stability vs relief, by arm mode (seed median, IQR)", fontsize=8)
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
 # -------------------------------------------------------------------------------- I/O
 def save_figure(fig: plt.Figure, out_dir: Path, stem: str) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -288,6 +313,7 @@ def make_figures(metrics_dir: str | Path, stats_dir: str | Path, out_dir: str | 
     paths = save_figure(figure3(curves, runs, cycle, gm, numbers, meta), out_dir, "fig3")
     paths += save_figure(figure4(portraits), out_dir, "fig4")
     paths += save_figure(fig_flat_vs_rough(gm), out_dir, "fig_flat_vs_rough")
+    paths += save_figure(fig_stability_relief(numbers.get("stability", [])), out_dir, "fig_stability_relief")
     return paths
 
 

@@ -46,7 +46,8 @@ PACKAGES = ("armswing", "numpy", "scipy", "pandas", "pyarrow", "matplotlib", "ji
             "gymnasium", "snakemake")
 FIGURES = (("fig3", "Figure 3 — learning, steady-state gait and energy economy (flat)"),
            ("fig4", "Figure 4 — event-aligned phase portraits"),
-           ("fig_flat_vs_rough", "Beyond the paper — seed-level metrics, flat vs rough"))
+           ("fig_flat_vs_rough", "Beyond the paper — seed-level metrics, flat vs rough"),
+           ("fig_stability_relief", "Beyond the paper — stability vs relief, by arm mode (issue 24)"))
 
 
 # ---------------------------------------------------------------------------- formatting
@@ -368,6 +369,37 @@ def result_set(config: dict, policies_dir: Path | None, release_dir: Path | None
             "all_equal": bool(comparison) and all(c["equal"] for c in comparison)}
 
 
+def stability_rows(numbers: dict) -> list[dict[str, Any]]:
+    """The stability table (issue 24): one row per measure, seed median [IQR] per mode, KW p and η²_H."""
+    rows: dict[str, dict[str, Any]] = {}
+    for r in numbers.get("stability", []):
+        row = rows.setdefault(r["measure"], {"measure": r["measure"], "unit": r["unit"], "cells": {},
+                                             "p": fmt_p(r.get("kw_p")), "eta2_H": fmt(r.get("eta2_H"), 3),
+                                             "note": r.get("note") or ""})
+        row["cells"][r["mode"]] = f"{fmt(r.get('median'))} [{fmt(r.get('q1'), 3)}–{fmt(r.get('q3'), 3)}] (n = {r['n_seeds']})"
+    return [{**r, "cells": [r["cells"].get(m, "–") for m in MODES]} for r in rows.values()]
+
+
+def ladder_rows(numbers: dict) -> dict[str, Any]:
+    """Table 8's ladder columns: the qualifying relief levels and, per mode, V_y and |X| there."""
+    recs = numbers.get("table8_ladder", [])
+    levels = sorted({r["rms_m"] for r in recs})
+    qualifying = sorted({r["rms_m"] for r in recs if r["qualifies"]})
+    walked = {(r["rms_m"], r["mode"]): r["walked_terrains"] for r in recs}
+    rows = []
+    for mode in MODES:
+        cells = []
+        for rms in qualifying:
+            for metric in ("V_y", "abs_X"):
+                r = next((x for x in recs if x["rms_m"] == rms and x["mode"] == mode and x["metric"] == metric), {})
+                cells.append(f"{fmt(r.get('median'))} [{fmt(r.get('q1'), 3)}–{fmt(r.get('q3'), 3)}]")
+        if any((lv, mode) in walked for lv in levels):
+            rows.append({"mode": MODE_LABEL[mode], "cells": cells,
+                         "walked": ", ".join(f"{1000 * lv:g} mm: {walked.get((lv, mode), '–')}" for lv in levels)})
+    return {"levels_mm": [f"{1000 * lv:g}" for lv in levels], "qualifying_mm": [f"{1000 * lv:g}" for lv in qualifying],
+            "rows": rows}
+
+
 def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path,
                   bench_dir: Path | None, deviations: Path | None, walk_dir: Path | None = None,
                   policies_dir: Path | None = None, release_dir: Path | None = None,
@@ -383,6 +415,8 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "claims": [{**c, "p_fmt": fmt_p(c.get("p"))} for c in numbers.get("claims", [])],
         "table6": table6_rows(numbers, reported), "table6_tests": table6_tests(numbers, reported),
         "table7": table7_rows(numbers, reported), "table8": table8_rows(numbers, reported),
+        "stability": stability_rows(numbers), "ladder": ladder_rows(numbers),
+        "ladder_min": config.get("stability", {}).get("ladder_min_walked_terrains", "–"),
         "energy": energy_rows(numbers, reported), "beyond": beyond_rows(numbers), "tests": test_rows(numbers),
         "collins": collins_rows(numbers), "collins_caveat": _get(reported, "collins_2009", "caveat", default=""),
         "metric_headers": [METRIC_LABEL[m] for m in TABLE_METRICS], "figures": figures,
