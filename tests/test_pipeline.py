@@ -90,7 +90,7 @@ def test_smoke_config_plans_the_stability_rules_and_their_outputs(tmp_path):
     out = proc.stdout + proc.stderr
     for measure in STABILITY_FILES:
         assert f"results/stability/{measure}.parquet" in out
-        assert (f"armswing stability --config results/config/" in out
+        assert ("armswing stability --config results/config/" in out
                 and f"--mode fixed --measure {measure} --out results/stability/fixed/seed1/{measure}.parquet" in out)
     assert "armswing stability-gather --inputs" in out
     assert "--stability-dir results/stability" in out  # the stats rule reads the gathered files
