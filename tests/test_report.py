@@ -48,7 +48,9 @@ def test_report_has_every_table_and_figure(report):
     text = report.read_text()
     for tid in TABLE_IDS:
         assert f'id="{tid}"' in text, tid
-    assert len(re.findall(r'<img src="data:image/png;base64,', text)) == 4      # fig3, fig4, flat-vs-rough, filmstrip
+    # fig3, fig4, flat-vs-rough, stability-vs-relief, filmstrip
+    assert len(re.findall(r'<img src="data:image/png;base64,', text)) == 5
+    assert 'id="stability-table"' in text and 'id="table8-ladder"' in text  # issue 24's section (no data here)
     assert 'id="filmstrip_normal"' in text
     assert "http://" not in text and "https://" not in text          # self-contained
     assert "SYNTHETIC INPUT" in text and "THE POLICIES DID NOT WALK" not in text
