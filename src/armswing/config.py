@@ -175,10 +175,10 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     if mode is not None and not arm_mode(mode).shoulders_actuated:
         out["env"] = {k: v for k, v in out["env"].items() if k not in SHOULDER_ONLY_ENV_KEYS}
     if mode is not None and not arm_mode(mode).shoulders_actuated:
-        out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
+        out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
     elif mode is not None and any(k in config["train"] for k in ARM_PHASE_GUIDE_KEYS):
         gain = arm_phase_guide_gain(config["train"], mode)  # this mode's gain only; off = no key
-        out["train"] = {k: v for k, v in config["train"].items() if k not in ARM_PHASE_GUIDE_KEYS}
+        out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_PHASE_GUIDE_KEYS}
         if gain:
             out["train"]["arm_phase_guide_gain"] = gain
             out["train"]["arm_phase_guide_fade_generations"] = config["train"]["arm_phase_guide_fade_generations"]
