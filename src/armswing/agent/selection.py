@@ -89,6 +89,21 @@ def returned_policy_candidates(trainer: Trainer, with_probes: bool) -> list[dict
             + ([{**c, "source": "probe_archive"} for c in trainer.probe_archive] if with_probes else [])
             + [final])
 
+def _rows(trainer: Trainer, cands: list[dict], reps: int):
+    """Each candidate's parameters and observation statistics repeated ``reps`` times (row c·reps + k):
+    (params, obs_mean, obs_var), the statistics None when normalisation is off."""
+    params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
+    if trainer.agent_cfg["obs_normalization"] == "none":
+        return params, None, None
+    dim = trainer.obs_dim
+
+    def stat(key, fill):
+        return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
+                                   for c in cands]), reps, axis=0)
+
+    return params, stat("obs_mean", 0.0), stat("obs_var", 1.0 - OBS_EPS)
+
+
 def select_returned_policy(trainer: Trainer) -> tuple[Actor, dict]:
     """The returned policy among the run's candidates, by ``select.method`` (module docstring); sets
     ``trainer.returned_obs_stats`` to the chosen candidate's observation statistics."""
@@ -99,17 +114,9 @@ def select_returned_policy(trainer: Trainer) -> tuple[Actor, dict]:
     reps, steps = max(1, trainer.n_members // 4), trainer.max_steps
     env = trainer.env_factory(len(cands) * reps, int(trainer.env_rng.integers(2**31)))
     env.max_episode_steps = steps
-    params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
-    dim = trainer.obs_dim
-
-    def stat(key, fill):
-        return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
-                                   for c in cands]), reps, axis=0)
-
-    norm = trainer.agent_cfg["obs_normalization"] != "none"
+    params, mean, var = _rows(trainer, cands, reps)
     roll = rollout(env, int(trainer.env_rng.integers(2**31)), steps, trainer.act_dim,
-                   PopulationActor(trainer.actor, torch.from_numpy(params)),
-                   stat("obs_mean", 0.0) if norm else None, stat("obs_var", 1.0 - OBS_EPS) if norm else None)
+                   PopulationActor(trainer.actor, torch.from_numpy(params)), mean, var)
     scores = roll.returns.reshape(len(cands), reps).mean(1)
     survived = (roll.lengths >= steps).reshape(len(cands), reps).mean(1)
     best = select_best(scores)
@@ -144,15 +151,7 @@ def _batched_walk_rollouts(trainer: Trainer, cands: list[dict], resets: list[int
     c from reset e."""
     sel, env = trainer.config["select"], trainer.config["env"]
     n_eps = len(resets)
-    params = np.repeat(np.stack([c["params"] for c in cands]), n_eps, axis=0)
-    dim = trainer.obs_dim
-
-    def stat(key, fill):
-        return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
-                                   for c in cands]), n_eps, axis=0)
-
-    norm = trainer.agent_cfg["obs_normalization"] != "none"
-    mean, var = (stat("obs_mean", 0.0), stat("obs_var", 1.0 - OBS_EPS)) if norm else (None, None)
+    params, mean, var = _rows(trainer, cands, n_eps)
     with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
         template = trainer._new_actor()
     pop = PopulationActor(template, torch.from_numpy(params), device="cpu")
