@@ -58,7 +58,6 @@ def rollout(policy, mode: str, seed: int, config: dict, horizon_s: float, overri
     if override is not None:  # the override's set-points reach the shoulder's whole range (MuJoCo clamps to it)
         core._ctrl_scale = core._ctrl_scale.copy()
         core._ctrl_scale[6:8] *= 2.0
-        core._ctrl_scale_list = [float(v) for v in core._ctrl_scale]  # the scalar step path's copy
     joints = list(env.unwrapped.joint_names)
     obs, _ = env.reset(seed=seed)
     policy.reset()

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from armswing.modes import ARM_MODES, arm_mode
-from armswing.sim.core import TERMINATION_REASONS, EnvParams, WalkerCore
+from armswing.sim.core import INFO_ARRAY_KEYS, TERMINATION_REASONS, EnvParams, WalkerCore
 from armswing.sim.reward import TERM_NAMES
 
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
@@ -193,19 +193,7 @@ class BatchWalker:
         """(n,) MuJoCo warning counters of each member since its last reset (0 = healthy)."""
         return self.core.warning_counts()
 
-    _ARRAY_KEYS = (
-        "torso_pos_m",
-        "torso_vel_mps",
-        "torso_euler_rad",
-        "joint_angle_rad",
-        "joint_velocity_radps",
-        "joint_torque_nm",
-        "joint_power_w",
-        "foot_contact",
-        "foot_force_n",
-        "free_moment_nm",
-        "angular_momentum_z",
-    )
+    _ARRAY_KEYS = INFO_ARRAY_KEYS
 
     def _empty_infos(self) -> dict[str, np.ndarray]:
         n, j = self.n, self.act_dim

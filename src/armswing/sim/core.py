@@ -21,6 +21,20 @@ from armswing.sim import terrain as terrain_mod
 TERMINATION_REASONS = ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
 """Index 0 = not terminated. ``fell_*`` set ``info["fell"]``."""
 FALL_CODES = (1, 2)
+INFO_ARRAY_KEYS = (
+    "torso_pos_m",
+    "torso_vel_mps",
+    "torso_euler_rad",
+    "joint_angle_rad",
+    "joint_velocity_radps",
+    "joint_torque_nm",
+    "joint_power_w",
+    "foot_contact",
+    "foot_force_n",
+    "free_moment_nm",
+    "angular_momentum_z",
+)
+"""The info keys of ``WalkerEnv`` (after the reward terms) that ``WalkerCore.step`` returns as arrays."""
 
 
 SETPOINT_CENTERS = ("range_mid", "initial_pose")
@@ -154,35 +168,38 @@ def observation_names(joint_names: tuple[str, ...]) -> list[str]:
 
 
 def quat_to_euler(quat: np.ndarray) -> np.ndarray:
-    """(n, 4) unit quaternions (w, x, y, z) → (n, 3) angles (rad) about x, y, z.
+    """(n, 4) unit quaternions (w, x, y, z) → (n, 3) angles (rad) about x, y, z; one (4,) → (3,).
 
     Convention R = Rz(e_z)·Ry(e_y)·Rx(e_x); with the robot facing +y, e_x is the sagittal pitch
     (negative = leaning forward), e_y the frontal roll, e_z the heading (yaw):
     e_x = atan2(R21, R22), e_y = −asin(R20), e_z = atan2(R10, R00) with R from ``mju_quat2Mat``.
     """
+    if quat.ndim == 1:  # one member: the same entries and ufuncs, on (2,) and (1,) arrays as the batch's rows
+        mat = np.empty(9)
+        mujoco.mju_quat2Mat(mat, np.ascontiguousarray(quat))
+        (e_x, e_z), (e_y,) = (
+            np.arctan2(mat[_EULER_SIN], mat[_EULER_COS]).tolist(),
+            np.arcsin(clip_unit(-mat[6])).tolist(),
+        )
+        return np.array((e_x, e_y, e_z))
     n = quat.shape[0]
-    mat = np.empty((n, 9))
+    mat, out = np.empty((n, 9)), np.empty((n, 3))
     for k in range(n):
         mujoco.mju_quat2Mat(mat[k], np.ascontiguousarray(quat[k]))
-    out = np.empty((n, 3))
     out[:, 0::2] = np.arctan2(mat[:, _EULER_SIN], mat[:, _EULER_COS])
-    out[:, 1] = np.arcsin(np.minimum(np.maximum(-mat[:, 6], -1.0), 1.0))
+    out[:, 1] = np.arcsin(clip_unit(-mat[:, 6]))
     return out
 
 
+def clip_unit(value):
+    """``value`` clipped to [−1, 1]: ``np.minimum(np.maximum(·))`` for arrays, ``min(max(·))`` for one
+    float, which equal them bit for bit, NaN included (it propagates)."""
+    if isinstance(value, np.ndarray):
+        return np.minimum(np.maximum(value, -1.0), 1.0)
+    return (min(max(float(value), -1.0), 1.0),)  # a (1,) sequence, so that ufuncs run on an array
+
+
 _EULER_SIN, _EULER_COS = np.array([7, 3]), np.array([8, 0])  # (R21, R10), (R22, R00) of the row-major R
-_EULER_ENTRIES = np.array([7, 3, 8, 0, 6])  # R21, R10, R22, R00, R20
-
-
-def quat_to_euler_single(quat: np.ndarray, scratch: np.ndarray) -> list[float]:
-    """``quat_to_euler`` of one (4,) quaternion as ``[e_x, e_y, e_z]`` (rad), using ``scratch`` (9,)
-    for R: the same ufuncs on arrays of the same lengths, so bit-identical to ``quat_to_euler``."""
-    mujoco.mju_quat2Mat(scratch, quat)
-    r00, _, _, r10, _, _, r20, r21, r22 = scratch.tolist()
-    e_x, e_z = np.arctan2((r21, r10), (r22, r00)).tolist()  # tuples become contiguous (2,) arrays
-    # min/max of Python floats equal np.minimum/np.maximum here, NaN included (it propagates).
-    (e_y,) = np.arcsin((min(max(-r20, -1.0), 1.0),)).tolist()
-    return [e_x, e_y, e_z]
 
 
 def termination_codes(
@@ -192,38 +209,24 @@ def termination_codes(
     y_m: np.ndarray,
     no_progress: np.ndarray,
     p: EnvParams,
+    where=np.where,
 ) -> np.ndarray:
     """Index into ``TERMINATION_REASONS`` for each member; the first matching reason in order
-    track_end, fell_height, fell_tilt, out_of_corridor, no_progress wins."""
-    code = np.zeros(dz_m.shape[0], dtype=np.int64)
-    code[no_progress] = 5
-    code[np.abs(x_m) > p.max_abs_x_m] = 3
-    code[np.abs(euler_rad).max(axis=1) > p.max_tilt_rad] = 2
-    code[dz_m < p.min_dz_m] = 1
-    code[y_m >= p.track_length_m] = 4
-    return code
+    track_end, fell_height, fell_tilt, out_of_corridor, no_progress wins. Like ``np.max``, a NaN
+    angle never counts as tilted. One member: floats, (3,) angles and ``where=scalar_where`` give an int."""
+    ex, ey, ez = euler_rad.T.tolist() if where is scalar_where else euler_rad.T
+    limit = p.max_tilt_rad  # max(|e|) > limit, with max's NaN rule: no angle may be NaN
+    tilted = ((abs(ex) > limit) | (abs(ey) > limit) | (abs(ez) > limit)) & (ex == ex) & (ey == ey) & (ez == ez)
+    code = where(no_progress, 5, 0)
+    code = where(abs(x_m) > p.max_abs_x_m, 3, code)
+    code = where(tilted, 2, code)
+    code = where(dz_m < p.min_dz_m, 1, code)
+    return where(y_m >= p.track_length_m, 4, code)
 
 
-def termination_code(
-    dz_m: float,
-    euler_rad: tuple[float, float, float],
-    x_m: float,
-    y_m: float,
-    no_progress: bool,
-    p: EnvParams,
-) -> int:
-    """Scalar twin of ``termination_codes`` for one member (``WalkerEnv``'s path); same precedence,
-    and like ``np.max`` a NaN angle never counts as tilted."""
-    if y_m >= p.track_length_m:
-        return 4
-    if dz_m < p.min_dz_m:
-        return 1
-    ex, ey, ez = euler_rad
-    if max(abs(ex), abs(ey), abs(ez)) > p.max_tilt_rad and ex == ex and ey == ey and ez == ez:
-        return 2
-    if abs(x_m) > p.max_abs_x_m:
-        return 3
-    return 5 if no_progress else 0
+def scalar_where(condition: bool, if_true, if_false):
+    """``np.where`` for one member's Python scalars: the formulas here take it as ``where``."""
+    return if_true if condition else if_false
 
 
 assert TERMINATION_REASONS == ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
@@ -239,17 +242,14 @@ def free_moment_from_wrench(torque_nm: np.ndarray, force_n: np.ndarray) -> np.nd
     T_free = M_Q,z = T_z + (T_x·F_x + T_y·F_y) / F_z — independent of d and of P. On flat ground this is
     Σ_c [(r_c − r_cop) × f_c]_z over the contacts. Feet carrying ≤ 1 N of vertical force give 0.
     """
-    fz = force_n[..., 2]
+    return free_moment(*np.moveaxis(torque_nm, -1, 0), *np.moveaxis(force_n, -1, 0))
+
+
+def free_moment(tx, ty, tz, fx, fy, fz, where=np.where):
+    """``free_moment_from_wrench`` from the wrench's components (``cfrc_ext`` row order T, F): arrays,
+    or one foot's floats with ``where=scalar_where``."""
     loaded = fz > 1.0
-    horizontal = torque_nm[..., 0] * force_n[..., 0] + torque_nm[..., 1] * force_n[..., 1]
-    return np.where(loaded, torque_nm[..., 2] + horizontal / np.where(loaded, fz, 1.0), 0.0)
-
-
-def free_moment_scalar(wrench: list[float]) -> float:
-    """Scalar twin of ``free_moment_from_wrench`` for one foot: ``wrench`` = [T_x, T_y, T_z, F_x, F_y, F_z]
-    (``cfrc_ext`` row order); the same operations in the same order, so the result is bit-identical."""
-    tx, ty, tz, fx, fy, fz = wrench
-    return tz + (tx * fx + ty * fy) / fz if fz > 1.0 else 0.0
+    return where(loaded, tz + (tx * fx + ty * fy) / where(loaded, fz, 1.0), 0.0)
 
 
 def _as_slice(cols: np.ndarray) -> slice:
@@ -305,6 +305,7 @@ class WalkerCore:
             else 0
         )
         self.no_progress_window_steps = window
+        self._frame_skip = params.frame_skip
         self._y_ring = np.zeros((self.n, max(window, 1)))
         self.step_count = np.zeros(self.n, dtype=np.int64)
         self.prev_torque = np.zeros((self.n, self.act_dim))
@@ -350,7 +351,7 @@ class WalkerCore:
         touch = self._c_sensor + self.index.touch_adr
         qa = self._c_qpos + self.index.qpos_adr
         va = self._c_qvel + self.index.dof_adr
-        self._col_angle, self._col_velocity, self._col_touch = (c.astype(np.intp) for c in (qa, va, touch))
+        self._col_angle, self._col_velocity, self._col_touch = (_as_slice(c) for c in (qa, va, touch))
         qv = self._c_qvel
         # Observation columns gathered from the state row; Euler angles, contacts and dz are filled after.
         self._gather = np.concatenate(
@@ -366,7 +367,7 @@ class WalkerCore:
             ]
         ).astype(np.int64)
         self._foot_bodies = np.asarray(self.index.foot_body_ids)
-        self._foot_bodies_list = [int(b) for b in self.index.foot_body_ids]
+        self._foot_body_ids = tuple(int(b) for b in self.index.foot_body_ids)
         lo, hi = self.index.joint_range_rad.T
         self._reset_pose = (
             self.index.initial_qpos.copy(),
@@ -374,33 +375,11 @@ class WalkerCore:
             lo.copy(),
             hi.copy(),
         )
-        # Single-member path (step_single): Python lists of the action map, views of member 0's arrays
-        # (MjData's buffers live as long as the MjData; mj_resetData refills them in place).
-        self._single_ids = (0,)
-        self._mat_scratch = np.empty(9)
-        self._ctrl_offset_list = [float(v) for v in self._ctrl_offset]
-        self._ctrl_scale_list = [float(v) for v in self._ctrl_scale]
-        d0 = self.datas[0]
-        self._single_views = (
-            d0.qpos,
-            d0.qvel,
-            d0.actuator_force,
-            d0.sensordata,
-            d0.cfrc_ext,
-            d0.subtree_angmom,
-            d0.ctrl,
-        )
-        self._frame_skip = self.params.frame_skip
         # every member's MjData and views of the arrays the batched step reads and writes
         self._member_views = [
             (d, d.ctrl, d.qpos, d.qvel, d.actuator_force, d.sensordata) for d in self.datas
         ]
-        self._single_cols = tuple(
-            _as_slice(c) for c in (self._col_angle, self._col_velocity, self._col_touch)
-        )
-        self._gather_single = self._gather.copy()
-        prev = self._gather_single >= self._c_prev
-        self._gather_single[prev] += self._c_force - self._c_prev
+        self._analysis_views = [(d.cfrc_ext, d.subtree_angmom) for d in self.datas]  # read by analysis
         self._hip_sign = arm_mode_of(self.arm_mode).hip_sign
 
     # --- reset ----------------------------------------------------------------------------------
@@ -430,22 +409,13 @@ class WalkerCore:
                 f"action must have shape {expected_shape} (one value in [-1, 1] per joint "
                 f"{list(self.joint_names)}), got {a.shape}"
             )
-        if not np.isfinite(a).all():
+        finite = all(map(math.isfinite, a.tolist())) if a.ndim == 1 else np.isfinite(a).all()  # one action: floats
+        if not finite:
             raise ValueError(_NOT_FINITE)
         return np.minimum(np.maximum(a, -1.0), 1.0)
 
-    def check_action_single(self, action) -> list[float]:
-        """``check_actions`` for one (act_dim,) action, returned as a list of floats in [−1, 1]."""
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (self.act_dim,):
-            self.check_actions(a, (self.act_dim,))  # raises the shape error
-        values = a.tolist()
-        if not all(map(math.isfinite, values)):
-            raise ValueError(_NOT_FINITE)
-        return [-1.0 if v < -1.0 else (1.0 if v > 1.0 else v) for v in values]
-
     def action_to_ctrl(self, actions: np.ndarray) -> np.ndarray:
-        """(n, act_dim) actions in [−1, 1] → MuJoCo ctrl (set-point rad or torque N·m)."""
+        """(n, act_dim) or (act_dim,) actions in [−1, 1] → MuJoCo ctrl (set-point rad or torque N·m)."""
         return self._ctrl_offset + actions * self._ctrl_scale
 
     # --- stepping -------------------------------------------------------------------------------
@@ -458,11 +428,12 @@ class WalkerCore:
             raise ValueError("impulse_ns must be finite (N·s, one (x, y, z) row per member)")
         self.push_force[ids] = imp / self.params.control_dt_s
 
-    def physics_step(self, ids: np.ndarray, ctrl: np.ndarray) -> None:
-        """Apply ``ctrl[k]`` (and any pending push) to member ``ids[k]`` and advance it one control step."""
-        nstep = self.params.frame_skip
-        members = ids.tolist()
-        pushed = self.push_force[ids].any(axis=1).tolist() if self.push_force.any() else None
+    def physics_step(self, ids: np.ndarray | int, ctrl: np.ndarray) -> None:
+        """Apply ``ctrl[k]`` (and any pending push) to member ``ids[k]`` and advance it one control step;
+        one member ``ids`` (an int) takes one (act_dim,) ``ctrl``."""
+        nstep = self._frame_skip
+        members, ctrl = (ids.tolist(), ctrl) if isinstance(ids, np.ndarray) else ([ids], (ctrl,))
+        pushed = self.push_force[members].any(axis=1).tolist() if np.count_nonzero(self.push_force) else None
         if self.tangent_planes is None and pushed is None:  # the hot path: flat ground, no push
             model, step, views = self.model, mujoco.mj_step, self._member_views
             for k, i in enumerate(members):
@@ -482,8 +453,12 @@ class WalkerCore:
                 d.xfrc_applied[torso, :3] = 0.0
                 self.push_force[i] = 0.0
 
-    def read_state(self, ids: np.ndarray) -> np.ndarray:
-        """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque."""
+    def read_state(self, ids: np.ndarray | int) -> np.ndarray:
+        """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque; one member
+        ``ids`` (an int) gives its (width,) row."""
+        if not isinstance(ids, np.ndarray):
+            _, _, qpos, qvel, force, sensordata = self._member_views[ids]
+            return np.concatenate((qpos, qvel, force, sensordata, self.prev_torque[ids]))
         rows = np.empty((len(ids), self._width))
         a, b, c, e = self._c_qvel, self._c_force, self._c_sensor, self._c_prev
         views = self._member_views
@@ -498,29 +473,38 @@ class WalkerCore:
         return rows
 
     def observe(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Observation (§3.3) from state rows, and the torso Euler angles."""
-        obs = rows[:, self._gather]
-        euler = quat_to_euler(rows[:, 3:7])
-        obs[:, 0:2] = obs[:, 0:2] > 0.0
-        obs[:, 2:5] = euler
-        obs[:, 9] -= self.z0
+        """Observation (§3.3) from (n, width) state rows or one (width,) row, and the torso Euler angles."""
+        obs = rows.take(self._gather, -1)
+        euler = quat_to_euler(rows[..., 3:7])
+        by_name = obs.T  # by_name[k]: observation k of one member, or its (n,) column of the batch
+        by_name[0:2] = by_name[0:2] > 0.0
+        by_name[2:5] = euler.T
+        by_name[9] -= self.z0
         return obs, euler
 
-    def step(self, ids: np.ndarray, actions: np.ndarray, analysis: bool = True) -> dict[str, np.ndarray]:
+    def step(self, ids: np.ndarray | int, actions: np.ndarray, analysis: bool = True) -> dict[str, np.ndarray]:
         """Advance members ``ids`` by one control step with (len(ids), act_dim) checked actions.
 
+        One member ``ids`` (an int: ``WalkerEnv``'s batch of one) takes one (act_dim,) action, and every
+        output loses its leading member axis: the same formulas then run on that member's Python
+        floats (``where=scalar_where``), which costs far fewer numpy calls, and give the numbers of
+        ``step([ids], actions[None])`` bit for bit (the same operations in the same order; the
+        transcendental functions stay numpy ufuncs on arrays of the same lengths, ``quat_to_euler``).
         ``analysis=False`` skips the free moment and angular momentum (:meth:`analysis`; NaN in the
         output): they only read the state, so the dynamics are the same, bit for bit."""
         self.physics_step(ids, self.action_to_ctrl(actions))
         rows = self.read_state(ids)
-        torque = rows[:, self._c_force : self._c_force + self.act_dim]
-        rows[:, self._c_prev :] = torque  # u_{t-1} of the next observation = torque applied now
+        torque = rows[..., self._c_force : self._c_force + self.act_dim]
+        rows[..., self._c_prev :] = torque  # u_{t-1} of the next observation = torque applied now
         self.prev_torque[ids] = torque
         obs, euler = self.observe(rows)
-        x, y, z = rows[:, 0], rows[:, 1], rows[:, 2]
+        one = not isinstance(ids, np.ndarray)
+        where = scalar_where if one else np.where
+        column = rows.tolist() if one else rows.T  # column[c]: one member's float, or (n,) of the batch
+        x, y, z = column[0], column[1], column[2]
         qv = self._c_qvel
-        angle = rows[:, self._col_angle]
-        velocity = rows[:, self._col_velocity]
+        angle = rows[..., self._col_angle]
+        velocity = rows[..., self._col_velocity]
         # No-progress check over the last window (MATLAB example).
         self.step_count[ids] += 1
         count = self.step_count[ids]
@@ -530,25 +514,25 @@ class WalkerCore:
             no_progress = (count >= window) & (y - self._y_ring[ids, slot] < self.params.no_progress_min_m)
             self._y_ring[ids, slot] = y
         else:
-            no_progress = np.zeros(len(ids), dtype=bool)
-        code = termination_codes(z - self.z0, euler, x, y, no_progress, self.params)
+            no_progress = np.zeros(np.shape(y), dtype=bool)
+        code = termination_codes(z - self.z0, euler, x, y, no_progress, self.params, where)
         fell = (code == FALL_CODES[0]) | (code == FALL_CODES[1])
         terms = reward_mod.reward_terms(
             arm_mode=self.arm_mode,
             weights=self.weights,
-            upright=~fell,
-            v_y_mps=rows[:, qv + 1],
+            upright=(code != FALL_CODES[0]) & (code != FALL_CODES[1]),
+            v_y_mps=column[qv + 1],
             x_m=x,
-            v_z_mps=rows[:, qv + 2],
+            v_z_mps=column[qv + 2],
             torque_nm=torque,
             velocity_radps=velocity,
-            joint_angle_rad=angle,
+            joint_angle_rad=column[self._col_angle] if one else angle,
             power_penalty=self.params.power_penalty,
         )
         if analysis:
             free_moment, angmom = self.analysis(ids)
         else:
-            free_moment = angmom = np.full(len(ids), np.nan)
+            free_moment = angmom = np.full(np.shape(y), np.nan)
         return {
             "obs": obs,
             "reward": reward_mod.total(terms),
@@ -556,130 +540,21 @@ class WalkerCore:
             "code": code,
             "fell": fell,
             "terms": terms,
-            "torso_pos_m": rows[:, 0:3],
-            "torso_vel_mps": rows[:, qv : qv + 3],
+            "torso_pos_m": rows[..., 0:3],
+            "torso_vel_mps": rows[..., qv : qv + 3],
             "torso_euler_rad": euler,
             "joint_angle_rad": angle,
             "joint_velocity_radps": velocity,
             "joint_torque_nm": torque,
             "joint_power_w": torque * velocity,
-            "foot_contact": obs[:, 0:2] > 0.0,
-            "foot_force_n": rows[:, self._col_touch],
+            "foot_contact": obs[..., 0:2] > 0.0,
+            "foot_force_n": rows[..., self._col_touch],
             "free_moment_nm": free_moment,
             "angular_momentum_z": angmom,
         }
 
-    def step_single(self, action) -> tuple[np.ndarray, float, int, dict]:
-        """``WalkerEnv``'s path: one control step of member 0 (of a one-member core) with a raw action.
-
-        Returns ``(obs, reward, termination code, info)``: the quantities of ``step`` from the same
-        floating-point operations in the same order (bit-identical; tests/test_batch.py compares),
-        computed on Python floats and one state row rather than (n, ·) arrays, which costs far fewer
-        numpy calls per step. Transcendental functions stay numpy ufuncs on arrays of the same
-        lengths as in ``quat_to_euler``, so both paths use the same implementation on any CPU.
-        """
-        p, j, w = self.params, self.act_dim, self.weights
-        clipped = self.check_action_single(action)
-        # action_to_ctrl: offset + a·scale, elementwise.
-        ctrl = [
-            o + a * s for o, a, s in zip(self._ctrl_offset_list, clipped, self._ctrl_scale_list, strict=True)
-        ]
-        m, d = self.model, self.datas[0]
-        qpos, qvel, force, sensordata, cfrc_ext, subtree_angmom, ctrl_view = self._single_views
-        ctrl_view[:] = ctrl  # physics_step, for one member
-        self._advance(d, self._frame_skip)
-        # qpos | qvel | actuator_force | sensordata | prev_torque (= torque applied now), as read_state.
-        row = np.concatenate((qpos, qvel, force, sensordata))
-        qv, c_force = self._c_qvel, self._c_force
-        torque = row[c_force : c_force + j]
-        self.prev_torque[0] = torque
-        values = row.tolist()
-        obs, euler, contact, foot_force = self._observe_single(row, values)
-        x, y, z = values[0:3]
-        v_y, v_z = values[qv + 1 : qv + 3]
-        dz = z - self.z0
-        angle_cols, velocity_cols, _ = self._single_cols
-        angle = row[angle_cols]
-        velocity = row[velocity_cols]
-        joint_power = torque * velocity
-        # No-progress check over the last window (MATLAB example).
-        count = int(self.step_count[0]) + 1
-        self.step_count[0] = count
-        window = self.no_progress_window_steps
-        no_progress = False
-        if window > 0:
-            slot = count % window
-            no_progress = count >= window and y - float(self._y_ring[0, slot]) < p.no_progress_min_m
-            self._y_ring[0, slot] = y
-        code = termination_code(dz, euler, x, y, no_progress, p)
-        fell = code in FALL_CODES
-        # reward_mod.reward_terms on scalars.
-        power_w = float(reward_mod.power_from_joint_power(joint_power, p.power_penalty))
-        terms = {
-            "reward_duration": w["duration_reward_weight"]
-            * reward_mod.duration(not fell, w["duration_reward"]),
-            "reward_forward": w["forward_reward_weight"] * reward_mod.forward(v_y),
-            "reward_lateral": w["lateral_penalty_weight"] * reward_mod.lateral(x),
-            "reward_vertical": w["vertical_penalty_weight"] * reward_mod.vertical(v_z),
-            "reward_power": w["power_penalty_weight"] * power_w,
-            "reward_arm_antiphase": 0.0,
-            "reward_arm_symmetry": 0.0,
-        }
-        if arm_mode_of(self.arm_mode).shoulders_actuated:
-            q = values[angle_cols]
-            terms["reward_arm_antiphase"] = w["arm_antiphase_weight"] * reward_mod.arm_antiphase(
-                q[6], q[7], q[0], q[3], self._hip_sign
-            )
-            terms["reward_arm_symmetry"] = w["arm_symmetry_weight"] * reward_mod.arm_symmetry(q[6], q[7])
-        # Analysis extras, as ``analysis``.
-        mujoco.mj_rnePostConstraint(m, d)
-        mujoco.mj_subtreeVel(m, d)
-        right, left = self._foot_bodies_list
-        wrench_right, wrench_left = cfrc_ext[right].tolist(), cfrc_ext[left].tolist()
-        info = {
-            **terms,
-            "torso_pos_m": row[0:3],
-            "torso_vel_mps": row[qv : qv + 3],
-            "torso_euler_rad": np.array(euler),
-            "joint_angle_rad": angle,
-            "joint_velocity_radps": velocity,
-            "joint_torque_nm": torque,
-            "joint_power_w": joint_power,
-            "foot_contact": np.array(contact),
-            "foot_force_n": foot_force,
-            "free_moment_nm": free_moment_scalar(wrench_right) + free_moment_scalar(wrench_left),
-            "angular_momentum_z": float(subtree_angmom[self.index.torso_body_id, 2]),
-            "fell": fell,
-            "termination_reason": TERMINATION_REASONS[code],
-        }
-        return obs, reward_mod.total(terms), code, info
-
-    def _observe_single(
-        self, row: np.ndarray, values: list[float]
-    ) -> tuple[np.ndarray, list[float], tuple[bool, bool], np.ndarray]:
-        """``observe`` of one row qpos | qvel | actuator_force | sensordata (no prev_torque columns:
-        ``_gather_single`` takes u_{t-1} from the force columns = the torque just applied), with
-        ``values = row.tolist()``. Returns the observation, Euler angles, foot contacts and touch forces."""
-        obs = row[self._gather_single]
-        touch_cols = self._single_cols[2]
-        foot_force = row[touch_cols]
-        touch_right, touch_left = values[touch_cols]
-        contact = (touch_right > 0.0, touch_left > 0.0)
-        euler = quat_to_euler_single(row[3:7], self._mat_scratch)
-        obs[0:5] = (float(contact[0]), float(contact[1]), *euler)
-        obs[9] = values[2] - self.z0
-        return obs, euler, contact, foot_force
-
-    def reset_obs_single(self) -> np.ndarray:
-        """``reset_obs`` of member 0 (u_{t-1} = 0), by the single-member path."""
-        qpos, qvel, force, sensordata = self._single_views[:4]
-        row = np.concatenate((qpos, qvel, force, sensordata))
-        obs = self._observe_single(row, row.tolist())[0]
-        obs[self.obs_dim - self.act_dim :] = self.prev_torque[0]
-        return obs
-
-    def reset_obs(self, ids: np.ndarray) -> np.ndarray:
-        """Observation of freshly reset members (u_{t-1} = 0)."""
+    def reset_obs(self, ids: np.ndarray | int) -> np.ndarray:
+        """Observation of freshly reset members (u_{t-1} = 0); one member ``ids`` (an int) gives its (obs_dim,)."""
         return self.observe(self.read_state(ids))[0]
 
     def warning_counts(self, ids: np.ndarray | None = None) -> np.ndarray:
@@ -688,24 +563,35 @@ class WalkerCore:
         return np.array([int(self.datas[i].warning.number.sum()) for i in ids])
 
     # --- analysis extras ------------------------------------------------------------------------
-    def analysis(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Free moment (N·m) and whole-body vertical angular momentum (kg·m²/s) per member.
+    def analysis(self, ids: np.ndarray | int) -> tuple[np.ndarray, np.ndarray]:
+        """Free moment (N·m) and whole-body vertical angular momentum (kg·m²/s) per member (one member
+        ``ids``, an int: two scalars).
 
         Both from the last physics substep: ``mj_rnePostConstraint`` gives each foot's contact
         wrench (``cfrc_ext``), reduced to the vertical free moment about its centre of pressure
         (``free_moment_from_wrench``) and summed over the feet; ``mj_subtreeVel`` gives the angular
         momentum about the whole-body CoM (``subtree_angmom[torso]``, z component).
         """
-        m, k = self.model, len(ids)
+        m = self.model
         torso, feet = self.index.torso_body_id, self._foot_bodies
-        wrench = np.empty((k, 2, 6))
-        angmom = np.empty(k)
-        for row, i in enumerate(ids):
+        if not isinstance(ids, np.ndarray):  # one member: the same formula on its floats
+            d = self.datas[ids]
+            mujoco.mj_rnePostConstraint(m, d)
+            mujoco.mj_subtreeVel(m, d)
+            cfrc_ext, subtree_angmom = self._analysis_views[ids]
+            right, left = self._foot_body_ids
+            free_right = free_moment(*cfrc_ext[right].tolist(), where=scalar_where)
+            free_left = free_moment(*cfrc_ext[left].tolist(), where=scalar_where)
+            return free_right + free_left, float(subtree_angmom[torso, 2])
+        wrench = np.empty((len(ids), 2, 6))
+        angmom = np.empty(len(ids))
+        for row, i in enumerate(ids.tolist()):
             d = self.datas[i]
             mujoco.mj_rnePostConstraint(m, d)
             mujoco.mj_subtreeVel(m, d)
-            wrench[row] = d.cfrc_ext[feet]
-            angmom[row] = d.subtree_angmom[torso, 2]
+            cfrc_ext, subtree_angmom = self._analysis_views[i]
+            wrench[row] = cfrc_ext[feet]
+            angmom[row] = subtree_angmom[torso, 2]
         free = free_moment_from_wrench(wrench[..., :3], wrench[..., 3:])
         return free[:, 0] + free[:, 1], angmom
 

@@ -9,7 +9,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from armswing.sim.core import EnvParams, WalkerCore
+from armswing.sim.core import INFO_ARRAY_KEYS, TERMINATION_REASONS, EnvParams, WalkerCore
+from armswing.sim.reward import TERM_NAMES
 
 _P = EnvParams()
 
@@ -179,13 +180,25 @@ class WalkerEnv(gym.Env):
         """Standing pose plus noise from ``self.np_random`` (seeded by ``seed``)."""
         super().reset(seed=seed)
         self.core.reset_member(0, self.np_random)
-        obs = self.core.reset_obs_single()
-        return obs, {}
+        return self.core.reset_obs(0), {}
 
     def step(self, action):
-        """One 0.025 s control step; returns (obs, reward, terminated, truncated=False, info)."""
-        obs, reward, code, info = self.core.step_single(action)
-        return obs, reward, code > 0, False, info
+        """One 0.025 s control step; returns (obs, reward, terminated, truncated=False, info).
+
+        The core's batched step for member 0 (``WalkerCore.step`` with one member id), its scalars
+        as Python floats, bools and str."""
+        core = self.core
+        out = core.step(0, core.check_actions(action, (core.act_dim,)))
+        info = dict(zip(TERM_NAMES, map(float, map(out["terms"].__getitem__, TERM_NAMES)), strict=True))
+        info.update(zip(INFO_ARRAY_KEYS, map(out.__getitem__, INFO_ARRAY_KEYS), strict=True))
+        code = int(out["code"])
+        info.update(
+            free_moment_nm=float(out["free_moment_nm"]),
+            angular_momentum_z=float(out["angular_momentum_z"]),
+            fell=bool(out["fell"]),
+            termination_reason=TERMINATION_REASONS[code],
+        )
+        return out["obs"], float(out["reward"]), code > 0, False, info
 
     def render(self):
         """RGB array (H, W, 3) from the side camera, or None when ``render_mode`` is None."""

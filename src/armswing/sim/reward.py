@@ -105,11 +105,16 @@ def reward_terms(
 ) -> dict[str, np.ndarray]:
     """Weighted reward terms (Eq 3.6), each of shape (n,); fixed mode's arm terms are 0.
 
+    One member: floats for ``upright`` … ``v_z_mps``, (J,) arrays for torque and velocity, and
+    ``joint_angle_rad`` as J floats (or a (J,) array); the terms are then scalars, bit for bit the
+    batch's numbers (the same operations in the same order).
+
     ``weights`` keys: ``duration_reward`` (r_d value), ``duration_reward_weight``,
     ``forward_reward_weight``, ``lateral_penalty_weight``, ``vertical_penalty_weight``,
     ``power_penalty_weight``, ``arm_antiphase_weight``, ``arm_symmetry_weight``.
     ``joint_angle_rad`` columns follow ``model.JOINTS`` (hips at 0 and 3, shoulders at 6 and 7).
     """
+    q = np.moveaxis(joint_angle_rad, -1, 0) if isinstance(joint_angle_rad, np.ndarray) else joint_angle_rad  # q[k]: joint k
     terms = {
         "reward_duration": weights["duration_reward_weight"] * duration(upright, weights["duration_reward"]),
         "reward_forward": weights["forward_reward_weight"] * forward(v_y_mps),
@@ -119,16 +124,15 @@ def reward_terms(
     }
     mode = get_arm_mode(arm_mode)
     if not mode.shoulders_actuated:
-        zeros = np.zeros_like(terms["reward_forward"])
+        forward_term = terms["reward_forward"]
+        zeros = np.zeros_like(forward_term) if isinstance(forward_term, np.ndarray) else 0.0
         terms["reward_arm_antiphase"] = zeros
-        terms["reward_arm_symmetry"] = zeros.copy()
+        terms["reward_arm_symmetry"] = zeros.copy() if isinstance(zeros, np.ndarray) else 0.0
     else:
-        hip_sign = mode.hip_sign
-        q = joint_angle_rad
         terms["reward_arm_antiphase"] = weights["arm_antiphase_weight"] * arm_antiphase(
-            q[..., 6], q[..., 7], q[..., 0], q[..., 3], hip_sign
+            q[6], q[7], q[0], q[3], mode.hip_sign
         )
-        terms["reward_arm_symmetry"] = weights["arm_symmetry_weight"] * arm_symmetry(q[..., 6], q[..., 7])
+        terms["reward_arm_symmetry"] = weights["arm_symmetry_weight"] * arm_symmetry(q[6], q[7])
     return terms
 
 
