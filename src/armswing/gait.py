@@ -14,7 +14,7 @@ from typing import Protocol
 
 import numpy as np
 
-from armswing.modes import arm_leg_phase_correlation, arm_mode
+from armswing.modes import arm_leg_phase_correlation, arm_mode, weaker_side
 
 
 class PolicyLike(Protocol):
@@ -100,9 +100,7 @@ class Rollout:
     @property
     def arm_phase_corr(self) -> float:
         """The weaker side's arm–leg phase correlation in the mode's phase (NaN for fixed arms)."""
-        if np.isnan(self.arm_phase_corr_right) or np.isnan(self.arm_phase_corr_left):
-            return float("nan")
-        return float(min(self.arm_phase_corr_right, self.arm_phase_corr_left))
+        return float(weaker_side(self.arm_phase_corr_right, self.arm_phase_corr_left))
 
 
 def alternation_fraction(right: np.ndarray, left: np.ndarray, same_step: int = 1, debounce_steps: int = 0) -> float:

@@ -98,8 +98,13 @@ def arm_leg_phase_correlation(joint_angle_rad: np.ndarray, joint_names: Sequence
                  for side, hip in zip(("right", "left"), partner, strict=True))
 
 
+def weaker_side(right, left):
+    """The weaker of the two shoulders' phase correlations, NaN when either is NaN: floats, or
+    elementwise for arrays and columns (``np.minimum`` propagates NaN)."""
+    return np.minimum(right, left)
+
+
 def mode_phase_correlation(joint_angle_rad: np.ndarray, joint_names: Sequence[str], mode: str) -> float:
     """The weaker side's :func:`arm_leg_phase_correlation` in ``mode``'s own phase (the mode's
     ``arm_phase``): the number that says whether the arms do the mode; NaN for fixed arms."""
-    right, left = arm_leg_phase_correlation(joint_angle_rad, joint_names, arm_mode(mode).arm_phase)
-    return float(min(right, left)) if np.isfinite(right) and np.isfinite(left) else float("nan")
+    return float(weaker_side(*arm_leg_phase_correlation(joint_angle_rad, joint_names, arm_mode(mode).arm_phase)))

@@ -188,8 +188,10 @@ class _Batch:
     def __init__(self, policy, mode: str, config: dict, n: int, terrain: str, max_steps: int):
         from armswing.sim.batch import BatchWalker
 
-        self.walker = BatchWalker(n, mode, terrain, 0, max_episode_steps=max_steps, seed=0, **config["env"])
-        self.walker.rngs = [np.random.default_rng(EVAL_RESET_SEED) for _ in range(n)]  # = WalkerEnv.reset(seed=0)
+        # analysis off: no stability measure reads the free moment or the angular momentum
+        self.walker = BatchWalker(n, mode, terrain, 0, max_episode_steps=max_steps, seed=0, analysis=False,
+                                  **config["env"])
+        self.walker.seed_each([EVAL_RESET_SEED] * n)  # each member = WalkerEnv.reset(seed=0)
         self.policy, self.n, self.dt = policy, n, self.walker.dt
 
     def run(self, steps: int, before_step: Callable[[int], None] | None = None, stop=None):
@@ -336,17 +338,26 @@ def relief_ladder(policy, mode: str, seed: int, config: dict, log=print) -> pd.D
     return pd.DataFrame(rows)
 
 
-def margins(states: np.ndarray, mode: str, env_kwargs: dict, dt: float, skip_s: float,
-            contact_height_m: float) -> dict[str, float]:
-    """Pitch and medio-lateral margins of a flat rollout from its qpos history (one row per control step)."""
-    import mujoco
-
+def margin_model(mode: str, env_kwargs: dict):
+    """(MjModel, its ModelIndex, EnvParams) of ``mode`` on flat ground: what :func:`margins` replays a
+    rollout's states on, built once per policy."""
     from armswing.sim import model as model_mod
-    from armswing.sim.core import EnvParams, quat_to_euler
+    from armswing.sim.core import EnvParams
 
     params = EnvParams.from_kwargs(env_kwargs)
     m = model_mod.load_model(mode, "flat", 0, **params.model_kwargs())
-    index = model_mod.index_model(m, mode)
+    return m, model_mod.index_model(m, mode), params
+
+
+def margins(states: np.ndarray, model, dt: float, skip_s: float, contact_height_m: float) -> dict[str, float]:
+    """Pitch and medio-lateral margins of a flat rollout from its qpos history (one row per control step),
+    replayed on ``model`` (:func:`margin_model`)."""
+    import mujoco
+
+    from armswing.sim import model as model_mod
+    from armswing.sim.core import quat_to_euler
+
+    m, index, params = model
     d = mujoco.MjData(m)
     r = model_mod.FOOT_SPHERE_RADIUS_M
     n = len(states)
@@ -380,11 +391,12 @@ def flat_60s(policy, mode: str, seed: int, config: dict, log=print) -> pd.DataFr
     dt = float(config["env"]["control_dt_s"])
     rows = []
     crit = config["walk_check"]
+    model = margin_model(mode, config["env"])
     for k in range(int(st["flat_start_states"])):
         reset = FLAT_60S_FIRST_RESET_SEED + k
         r, states = rollout_policy(policy, mode, reset, "flat", 0, config["env"], st["flat_horizon_s"],
                                    record_states=True, contact_debounce_s=config["metrics"]["contact_debounce_s"])
-        mg = margins(states, mode, config["env"], dt, config["metrics"]["steady_state_skip_s"], st["contact_height_m"])
+        mg = margins(states, model, dt, config["metrics"]["steady_state_skip_s"], st["contact_height_m"])
         rows.append({"mode": mode, "seed": seed, "reset_seed": reset, "survives": not r.fell,
                      "passes_walk_check": flat_passes(r, crit), "duration_s": r.duration_s,
                      "distance_m": r.distance_m, "mean_vy_mps": r.mean_vy_mps,

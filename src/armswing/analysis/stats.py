@@ -45,6 +45,7 @@ from armswing.analysis.schema import (
 )
 from armswing.gait import min_speed_mps
 from armswing.io import atomic_write
+from armswing.modes import weaker_side
 
 #: the eight columns of Tables 7 and 8, in the paper's order
 TABLE_METRICS: tuple[str, ...] = (
@@ -607,7 +608,7 @@ def arm_phase_table(arm: pd.DataFrame, gm: pd.DataFrame) -> pd.DataFrame:
                 "arm_phase_corr_right", "arm_phase_corr_left"]].copy()
     out["walked"] = [not bool(fell.get((m, s), True)) for m, s in zip(out["mode"], out["seed"], strict=True)]
     out["shoulder_rom_rad"] = out[["shoulder_rom_right_rad", "shoulder_rom_left_rad"]].mean(axis=1, skipna=False)
-    out["arm_phase_corr"] = out[["arm_phase_corr_right", "arm_phase_corr_left"]].min(axis=1, skipna=False)
+    out["arm_phase_corr"] = weaker_side(out["arm_phase_corr_right"], out["arm_phase_corr_left"])
     out["meets_phase_target"] = out["arm_phase_corr"] >= ARM_PHASE_TARGET_CORR  # NaN compares False
     return out[cols].sort_values(["mode", "seed"], kind="stable").reset_index(drop=True)
 
@@ -678,8 +679,6 @@ def write_stats(result: dict[str, Any], out_dir: str | Path, provenance: dict[st
     written = []
     for name in ("table6", "table7", "table8", "tests", "claims", "collins", "runs", "table1", "arm_phase",
                  "stability", "table8_ladder"):
-        if name not in result:
-            continue
         written.append(atomic_write(out_dir / f"{name}.csv",
                                     lambda tmp, name=name: result[name].to_csv(tmp, index=False)))
     text = json.dumps({**result["numbers"], "provenance": _jsonable(provenance)}, indent=1,
