@@ -29,5 +29,7 @@ dependencies:
       - snakemake-executor-plugin-slurm==2.8.0
       - optuna==5.1.0
       - pytest==9.2.0
+      - pytest-xdist==3.8.0
+      - execnet==2.1.2
       - ruff==0.17.7
       - imageio==2.38.2
