@@ -48,7 +48,12 @@ from armswing.agent.policy import Policy, normalize_obs
 from armswing.agent.population import EnvFactory, Rollout, reset_env, rollout
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner
-from armswing.agent.schedules import arm_guide_factor_at, arm_reward_scale_at, arm_swing_reward_on, episode_cap_at
+from armswing.agent.schedules import (
+    arm_guide_factor_at,
+    arm_reward_scale_at,
+    arm_swing_reward_on,
+    episode_cap_at,
+)
 from armswing.config import arm_phase_guide_gain, arm_swing_reward_generations
 from armswing.modes import MODE_NAMES, arm_mode
 
