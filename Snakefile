@@ -9,8 +9,10 @@
 import os
 
 
-# The repository's config.yaml, wherever the working directory (--directory) is.
+# The repository's config.yaml (what is trained) and workflow/analysis.yaml (how it is measured),
+# wherever the working directory (--directory) is; a --configfile or --config overrides both.
 configfile: os.path.join(workflow.basedir, "config.yaml")
+configfile: os.path.join(workflow.basedir, "workflow/analysis.yaml")
 
 
 include: "workflow/rules/common.smk"

@@ -1,7 +1,8 @@
-# armswing default configuration: the budget a 2-core machine runs overnight (`snakemake --cores 2`).
-# Each comment gives the paper's value and section, or "not in paper" and the record in
-# paper/DEVIATIONS.md. The paper's setting: workflow/configs/paper.yaml; schema:
-# src/armswing/schemas/config.schema.yaml.
+# armswing default configuration, what is trained: the 15 runs' robot, reward, agent and budget, the
+# budget a 2-core machine runs overnight (`snakemake --cores 2`). How the policies are measured and
+# analysed (evaluation, walk-check, metrics, statistics, stability, tune, ablation): workflow/analysis.yaml.
+# Each comment gives the paper's value and section, or "not in paper" and the record in paper/DEVIATIONS.md.
+# The paper's setting: workflow/configs/paper.yaml; schema: src/armswing/schemas/config.schema.yaml.
 
 modes: [normal, anti_normal, fixed]      # §4, Table 5
 seeds: [0, 1, 2, 3, 4]                   # §3.5: five seeds per condition
@@ -117,66 +118,3 @@ select:                                  # the returned policy, §4: "highest-pe
   push_max_impulse_ns: 0.0               # not in paper: no pushes in the choice (D-walk-25)
   push_interval_s: 2.0                   # not in paper (D-walk-25)
   min_arm_phase_corr: 0.0                # not in paper (D-walk-27)
-
-evaluate:
-  horizon_s: 20.0                        # not in paper (D-analysis-1)
-  deterministic: true                    # §4: the returned policy's mean action
-  relief_ladder_m: [0.0025, 0.005, 0.01, 0.02]  # not in paper: stability's relief ladder, 0.02 = Table 8's terrain (D-analysis-12)
-
-metrics:
-  steady_state_skip_s: 2.0               # not in paper (D-analysis-3)
-  contact_debounce_s: 0.05               # not in paper (D-walk-10)
-  gait_cycle_points: 101                 # not in paper (D-analysis-10)
-  phase_portrait_max_samples: 4000       # not in paper (D-analysis-10)
-
-stats:
-  bootstrap_resamples: 2000              # not in paper (D-analysis-8)
-  bootstrap_seed: 0                      # not in paper (D-analysis-8)
-  confidence_level: 0.95                 # not in paper (D-analysis-8)
-  pairwise_correction: holm              # not in paper (D-analysis-8)
-  alpha: 0.05                            # not in paper (D-analysis-8)
-
-ablation:                                # `snakemake ablation`
-  mode: normal                           # not in paper (D-walk-5)
-  algorithms: [es_sac, sac, es]          # not in paper (D-walk-5)
-  seeds: [0, 1, 2]                       # not in paper (D-walk-5)
-  env_steps: 4500000                     # not in paper (D-walk-5)
-  generations: 3000                      # not in paper (D-walk-5)
-
-walk_check:                              # "it walks" (armswing walk-check)
-  flat_horizon_s: 20.0                   # not in paper (D-walk-2)
-  rough_distance_m: 20.0                 # not in paper (D-walk-2)
-  rough_max_s: 60.0                      # not in paper (D-walk-2)
-  min_speed_mps: {normal: 1.0, anti_normal: 1.0, fixed: 0.8}  # not in paper (D-walk-2)
-  max_mean_abs_x_m: 0.5                  # not in paper (D-walk-2)
-  min_alternation: 0.8                   # not in paper (D-walk-2)
-  min_passing_seeds: 4                   # not in paper (D-walk-2)
-  robustness_start_states: 16            # not in paper (D-walk-20)
-  min_rough_success_fraction: 0.6        # not in paper (D-walk-2)
-
-stability:                               # `armswing stability`: issue 24's measures
-  flat_horizon_s: 60.0                   # not in paper: flat staying power (D-analysis-12)
-  flat_start_states: 16                  # not in paper: reset seeds 2000.. (D-analysis-12)
-  settle_s: 5.0                          # not in paper: steady state before a disturbance (D-analysis-13)
-  phases: [0.0, 0.25, 0.5, 0.75]         # not in paper: stride fractions after a right heel strike (D-analysis-13)
-  survive_s: 5.0                         # not in paper: no termination this long after a push (D-analysis-14)
-  bisection_iterations: 8                # not in paper: halvings of the bracket (D-analysis-13)
-  step_y_m: 5.0                          # not in paper: the step's edge (D-analysis-13)
-  step_directions: [down, up]            # not in paper (D-analysis-13)
-  step_max_height_m: 0.2                 # not in paper: upper end of the bracket (D-analysis-13)
-  step_pass_m: 2.0                       # not in paper: survived = 2 m past the edge (D-analysis-13)
-  step_max_s: 30.0                       # not in paper: time allowed to get there (D-analysis-13)
-  push_directions: [lateral, sagittal]   # not in paper: +x and +y (D-analysis-14)
-  push_max_impulse_ns: 60.0              # not in paper: upper end of the bracket (D-analysis-14)
-  contact_height_m: 0.005                # not in paper: stance for Hof's margin (D-analysis-15)
-  ladder_min_walked_terrains: 3          # not in paper: Table 8's ladder columns (D-analysis-12)
-
-tune:
-  n_trials: 12                           # not in paper (D-tune-6)
-  n_startup_trials: 4                    # not in paper (D-tune-2)
-  sampler_seed: 0                        # not in paper (D-tune-7)
-  generations: 20                        # not in paper (D-tune-4)
-  mode: normal                           # not in paper (D-tune-4)
-  batch_size: [64, 512]                  # not in paper (D-tune-3)
-  actor_lr: [1.0e-5, 1.0e-3]             # not in paper (D-tune-3)
-  critic_lr: [5.0e-5, 5.0e-3]            # not in paper (D-tune-3)

@@ -1,5 +1,5 @@
-"""The config contract: the schema's defaults are config.yaml, the shipped configs validate, and a
-bad config is rejected by `armswing validate-config` with a message naming the key."""
+"""The config contract: the schema's defaults are config.yaml and workflow/analysis.yaml (the Snakefile
+loads both), the shipped configs validate, and a bad config is rejected by `armswing validate-config` with a message naming the key."""
 
 from __future__ import annotations
 
@@ -12,7 +12,19 @@ import yaml
 from armswing.config import ConfigError, load_config, load_schema, main, validate_config
 
 REPO = Path(__file__).resolve().parents[1]
-SHIPPED = ["config.yaml", "workflow/configs/paper.yaml", "workflow/configs/smoke.yaml"]
+SHIPPED = ["config.yaml", "workflow/analysis.yaml", "workflow/configs/paper.yaml", "workflow/configs/smoke.yaml"]
+#: the default config, in the Snakefile's order: what is trained, then how it is measured
+DEFAULTS = [REPO / "config.yaml", REPO / "workflow/analysis.yaml"]
+
+
+def _defaults() -> dict:
+    """The two default files merged (their sections are disjoint)."""
+    out: dict = {}
+    for path in DEFAULTS:
+        part = yaml.safe_load(path.read_text())
+        assert not set(part) & set(out), f"{path.name} repeats a section"
+        out.update(part)
+    return out
 
 
 def _leaves(schema: dict, prefix: str = "") -> dict[str, dict]:
@@ -35,9 +47,9 @@ def _flatten(config: dict, prefix: str = "") -> dict:
     return out
 
 
-def test_schema_has_exactly_the_keys_of_config_yaml_with_its_values_as_defaults():
+def test_schema_has_exactly_the_keys_of_the_default_files_with_their_values_as_defaults():
     leaves = _leaves(load_schema())
-    config = _flatten(yaml.safe_load((REPO / "config.yaml").read_text()))
+    config = _flatten(_defaults())
     assert sorted(leaves) == sorted(config)
     for key, value in config.items():
         assert leaves[key]["default"] == value and type(leaves[key]["default"]) is type(value), key
@@ -54,8 +66,8 @@ def test_every_object_in_the_schema_forbids_unknown_keys():
     assert all(obj.get("additionalProperties") is False or "propertyNames" in obj for obj in objects(load_schema()))
 
 
-def test_an_empty_config_is_filled_with_config_yaml():
-    assert validate_config({}) == yaml.safe_load((REPO / "config.yaml").read_text())
+def test_an_empty_config_is_filled_with_the_default_files():
+    assert validate_config({}) == _defaults()
 
 
 @pytest.mark.parametrize("path", SHIPPED)
@@ -142,9 +154,9 @@ def _section_keys(config: dict) -> set[str]:
     return {f"{section}.{key}" for section, values in config.items() if isinstance(values, dict) for key in values}
 
 
-def test_every_config_yaml_key_gives_the_papers_value_or_its_deviation_record():
-    comments = _commented_keys(REPO / "config.yaml")
-    assert set(comments) == _section_keys(yaml.safe_load((REPO / "config.yaml").read_text()))
+def test_every_default_key_gives_the_papers_value_or_its_deviation_record():
+    comments = {k: v for path in DEFAULTS for k, v in _commented_keys(path).items()}
+    assert set(comments) == _section_keys(_defaults())
     text = (REPO / "paper/DEVIATIONS.md").read_text()
     known = set(re.findall(r"(?m)^## (D-[a-z]+-\d+)\b", text)) | set(re.findall(r"(?m)^\| (D-[a-z]+-\d+) \|", text))
     for key, comment in comments.items():
@@ -158,7 +170,7 @@ def test_paper_yaml_sets_every_key_whose_default_is_not_the_papers():
     """A key whose config.yaml comment says "not in paper" (or cites a deviation record) is a choice of
     ours: workflow/configs/paper.yaml must set it, so the paper's setting never inherits it silently."""
     paper = _section_keys(yaml.safe_load((REPO / "workflow/configs/paper.yaml").read_text()))
-    ours = [key for key, comment in _commented_keys(REPO / "config.yaml").items()
+    ours = [key for path in DEFAULTS for key, comment in _commented_keys(path).items()
             if "not in paper" in comment or re.search(r"D-[a-z]+-\d+", comment)]
     assert {"env.setpoint_center", "agent.actor_output_init_scale", "metrics.contact_debounce_s"} <= set(ours)
     assert [key for key in ours if key not in paper] == []

@@ -18,8 +18,9 @@ REPO = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def base_config() -> dict:
-    with (REPO / "config.yaml").open() as fh:
-        config = yaml.safe_load(fh)
+    from armswing.config import load_config
+
+    config = load_config(REPO / "config.yaml")  # with workflow/analysis.yaml's defaults (tune)
     config["tune"].update(n_trials=3, n_startup_trials=2, sampler_seed=0)
     return config
 

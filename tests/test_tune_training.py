@@ -17,10 +17,9 @@ REPO = Path(__file__).resolve().parents[1]
 
 @pytest.fixture
 def tiny_config() -> dict:
-    from armswing.config import validate_config
+    from armswing.config import load_config, validate_config
 
-    with (REPO / "config.yaml").open() as fh:
-        config = yaml.safe_load(fh)
+    config = load_config(REPO / "config.yaml")  # with workflow/analysis.yaml's defaults (tune)
     config["agent"].update(
         network="mlp", hidden_size=16, lstm_hidden_size=16, replay_size=2000, warm_start_steps=64
     )

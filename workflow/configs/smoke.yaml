@@ -2,8 +2,8 @@
 # in a few minutes on 2 cores; this is what .ci/run runs. It proves the plumbing, not the science:
 # the policies it returns do not walk.
 #   snakemake --cores 2 --configfile workflow/configs/smoke.yaml
-# Snakemake merges this file over config.yaml: the keys below win (lists such as modes and seeds
-# are replaced, not appended), every other key keeps its config.yaml / schema default.
+# Snakemake merges this file over config.yaml and workflow/analysis.yaml: the keys below win (lists such as modes and seeds
+# are replaced, not appended), every other key keeps its default.
 
 modes: [normal, anti_normal, fixed]      # all three, so the statistics compare three groups
 seeds: [0, 1]                            # 2 seeds per mode (the tests need >= 2 per group)

@@ -1,6 +1,6 @@
 """Config validation, wildcard constraints, paths and the final-target helper.
 
-The config (config.yaml, with any --configfile merged over it and any --config applied) is
+The config (config.yaml and workflow/analysis.yaml, with any --configfile merged over them and any --config applied) is
 validated against workflow/schemas/config.schema.yaml before any job is planned; missing keys are
 filled from the schema's defaults. The resolved config is then written to
 results/config/<content hash>.yaml (RESOLVED_CONFIG) and every stage CLI reads that file with
