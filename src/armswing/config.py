@@ -126,6 +126,9 @@ LEVER_DEFAULTS = {
     ("train", "common_random_numbers"): False, ("train", "max_tilt_rad"): None,
     ("train", "reset_noise_scale"): None, ("es", "sac_member_deterministic"): False,
     ("select", "batched"): False, ("select", "push_max_impulse_ns"): 0.0, ("select", "push_interval_s"): 2.0,
+    # dynamics randomisation (D-walk-29)
+    ("train", "randomize_friction"): 0.0, ("train", "randomize_mass"): 0.0,
+    ("train", "randomize_actuator_gain"): 0.0, ("train", "obs_noise_std"): 0.0,
 }
 #: ``env`` levers that act on the shoulders only: fixed-mode runs (no shoulders) are never keyed by them
 SHOULDER_ONLY_ENV_KEYS = ("shoulder_damping_nms_per_rad",)

@@ -104,6 +104,10 @@ train:
   walk_restarts: 0                       # paper: each of the five seeds is trained once
   push_max_impulse_ns: 0.0               # paper: one unperturbed flat episode per member (§4)
   push_interval_s: 2.0                   # not in paper: unused without pushes (D-walk-25)
+  randomize_friction: 0.0                # paper: one nominal model (D-walk-29)
+  randomize_mass: 0.0                    # paper: one nominal model (D-walk-29)
+  randomize_actuator_gain: 0.0           # paper: one nominal model (D-walk-29)
+  obs_noise_std: 0.0                     # paper: no observation noise (D-walk-29)
   common_random_numbers: false           # paper: silent; each member its own start state (D-walk-25)
   max_tilt_rad: null                     # paper: training and evaluation terminate alike (D-walk-25)
   reset_noise_scale: null                # paper: one reset noise (D-walk-25)

@@ -7,7 +7,8 @@ parameters (mirrored pairs included). A push plan puts one push in each ``train.
 window after the first, at a uniform time inside the window; its impulse (N·s) has a uniform
 horizontal direction and a magnitude uniform in [0, ``train.push_max_impulse_ns``]. Pushes land at
 every gait phase because their times are uniform. 0 N·s (the default) draws nothing, so the
-generator is never advanced and training is the unperturbed one, bit for bit.
+generator is never advanced and training is the unperturbed one, bit for bit. The dynamics
+randomisation (:func:`draw_dynamics`, D-walk-29) follows the same rules.
 """
 
 from __future__ import annotations
@@ -61,3 +62,33 @@ def draw_push_plan(rng: np.random.Generator, n_members: int, slots: int, horizon
             rows.append(slot_rows)
             impulses.append(np.repeat(kick[None], n_members, axis=0))
     return PushPlan(tuple(steps), tuple(rows), tuple(impulses))
+
+
+@dataclass(frozen=True)
+class DynamicsDraw:
+    """One generation's dynamics randomisation (issue 24, D-walk-29), shared by every member (they share
+    one MjModel): scales on the contacts' sliding friction, on every body's mass and inertia
+    (``mass_scale``, one per body, the world's included and kept at 1) and on the set-point actuators'
+    stiffness and damping; ``obs_noise`` ((steps, obs_dim) standard normal draws, the same for every
+    member) times ``train.obs_noise_std`` is added to the policy's normalised observation."""
+
+    friction_scale: float
+    mass_scale: np.ndarray
+    gain_scale: float
+    obs_noise: np.ndarray | None
+
+
+def draw_dynamics(rng: np.random.Generator, n_bodies: int, horizon_steps: int, obs_dim: int, friction: float,
+                  mass: float, gain: float, obs_noise_std: float) -> DynamicsDraw | None:
+    """The generation's :class:`DynamicsDraw`: each scale uniform in [1 − r, 1 + r] for its fraction r
+    (``train.randomize_friction``, ``…_mass``, ``…_actuator_gain``), Gaussian observation noise for
+    ``obs_noise_std`` > 0. None when every fraction and the noise are 0 (no draw: the generator is
+    never advanced and training is the unrandomised one, bit for bit)."""
+    if not (friction or mass or gain or obs_noise_std):
+        return None
+    friction_scale = float(rng.uniform(1.0 - friction, 1.0 + friction))
+    mass_scale = rng.uniform(1.0 - mass, 1.0 + mass, n_bodies)
+    mass_scale[0] = 1.0  # the world body
+    gain_scale = float(rng.uniform(1.0 - gain, 1.0 + gain))
+    noise = rng.standard_normal((horizon_steps, obs_dim)) if obs_noise_std else None
+    return DynamicsDraw(friction_scale, mass_scale, gain_scale, noise)

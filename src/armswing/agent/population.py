@@ -83,6 +83,7 @@ def rollout(
     random_rng: np.random.Generator | None = None,
     pushes=None,
     shared_slots: int = 0,
+    obs_noise: np.ndarray | None = None,
 ) -> Rollout:
     """Run every environment of ``env`` for one episode in lockstep.
 
@@ -93,7 +94,8 @@ def rollout(
     tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
     Environments that finished keep being stepped (lockstep) but their data is ignored.
     ``pushes`` (an ``armswing.agent.perturb.PushPlan``) pushes its rows before their step ``t``;
-    ``shared_slots``: as :func:`reset_env`.
+    ``shared_slots``: as :func:`reset_env`. ``obs_noise`` ((max_steps, obs_dim), D-walk-29) is added to
+    every row's normalised observation at step ``t`` (what the actor sees; the buffers keep the clean one).
     """
     obs = reset_env(env, reset_seed, shared_slots)
     n, obs_dim = obs.shape
@@ -114,7 +116,10 @@ def rollout(
         if actor is None:
             actions = random_rng.uniform(-1.0, 1.0, (n, act_dim)).astype(np.float32)
         else:
-            x = torch.from_numpy(normalize_obs(obs, obs_mean, obs_var)).to(device)  # one transfer
+            x = normalize_obs(obs, obs_mean, obs_var)
+            if obs_noise is not None:
+                x = (x + obs_noise[t]).astype(np.float32)
+            x = torch.from_numpy(x).to(device)  # one transfer
             mean, log_std, state = actor(x, state)
             if any_stochastic:
                 noise = torch.randn(mean.shape, generator=generator, device=device)

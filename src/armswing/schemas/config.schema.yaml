@@ -240,6 +240,29 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 2.0
+      randomize_friction:
+        description: "dynamics randomisation (not in paper, DEVIATIONS D-walk-29): every generation the contacts' sliding friction is scaled by one draw uniform in [1 − this, 1 + this], shared by every member (they share one model); 0 = off"
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+      randomize_mass:
+        description: "dynamics randomisation (D-walk-29): every generation each body's mass and inertia are scaled by a draw of its own, uniform in [1 − this, 1 + this], shared by every member; 0 = off"
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+      randomize_actuator_gain:
+        description: "dynamics randomisation (D-walk-29): every generation the actuators' gain and bias (set-point stiffness and damping) are scaled by one draw uniform in [1 − this, 1 + this], shared by every member; 0 = off"
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+      obs_noise_std:
+        description: "dynamics randomisation (D-walk-29): Gaussian noise of this standard deviation (in units of the running observation std) added to every observation the population's policies see, the same draws for every member, fresh every generation; 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
       common_random_numbers:
         description: "every member's k-th training episode starts from the same reset-noise draw (not in paper, D-walk-25); false = a draw of its own per member"
         type: boolean
