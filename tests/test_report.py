@@ -144,3 +144,14 @@ def test_report_shows_table1_and_the_arm_phase_per_seed(report):
     phase = phase[:phase.index("</table>")]
     assert phase.count("<tr>") == 1 + 6  # a header and 3 modes × 2 seeds
     assert "arm_leg_phase_correlation" in text
+
+
+def test_arm_phase_verdict_and_the_anti_normal_finding():
+    numbers = {"arm_phase": {"target_corr": 0.5, "target_rom_ratio": 0.6, "median_rom_rad": {},
+                             "phase_target_met": {"anti_normal": False, "normal": True}}}
+    summary = build.arm_phase_summary(numbers)
+    assert summary["verdict"] == "Normal yes; Anti-normal no"  # in the modes' order
+    assert summary["anti_normal_missed"] is True
+    numbers["arm_phase"]["phase_target_met"]["anti_normal"] = True
+    assert build.arm_phase_summary(numbers)["anti_normal_missed"] is False
+    assert build.arm_phase_summary({})["verdict"] == "–" and not build.arm_phase_summary({})["anti_normal_missed"]

@@ -309,7 +309,11 @@ def arm_phase_summary(numbers: dict) -> dict[str, str]:
             "median_rom": ", ".join(f"{MODE_LABEL[m]} {fmt(v, 3)} rad"
                                     for m, v in sorted((phase.get("median_rom_rad") or {}).items(),
                                                        key=lambda kv: MODES.index(kv[0]))) or "–",
-            "ratio": "–" if ratio is None else fmt(ratio, 3)}
+            "ratio": "–" if ratio is None else fmt(ratio, 3),
+            "verdict": "; ".join(f"{MODE_LABEL[m]} {'yes' if ok else 'no'}" for m, ok in
+                                 sorted((phase.get("phase_target_met") or {}).items(),
+                                        key=lambda kv: MODES.index(kv[0]))) or "–",
+            "anti_normal_missed": (phase.get("phase_target_met") or {}).get("anti_normal") is False}
 
 
 def embed_png(path: Path) -> str | None:
