@@ -6,7 +6,8 @@ import pandas as pd
 import pytest
 
 from armswing.agent.schedules import arm_reward_scale_at
-from armswing.config import ARM_REWARD_CURRICULUM_KEYS, checkpoint_settings, validate_config
+from armswing.config import ARM_REWARD_CURRICULUM_KEYS, checkpoint_settings
+from tiny_config import tiny_config
 
 
 def test_arm_reward_scale_by_hand():
@@ -19,12 +20,7 @@ def test_arm_reward_scale_by_hand():
 
 
 def tiny(mode_train: dict):
-    return validate_config({
-        "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
-                  "replay_size": 5000},
-        "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": 4, "max_episode_steps": 10, "walk_restarts": 0, **mode_train},
-    })
+    return tiny_config({"walk_restarts": 0, **mode_train})
 
 
 def test_trainer_scales_the_arm_weights_and_keeps_reshaped_candidates_out_of_the_hall_of_fame():

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from armswing.agent.schedules import arm_guide_factor_at
-from armswing.config import checkpoint_settings, training_settings, validate_config
+from armswing.config import checkpoint_settings, training_settings
 from armswing.sim.batch import BatchWalker
+from tiny_config import tiny_config
 
 
 def test_guide_factor_by_hand():
@@ -59,13 +60,7 @@ def test_guide_refuses_fixed_arms_torque_mode_and_negative_gains():
 
 
 def tiny(train: dict):
-    return validate_config({
-        "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
-                  "replay_size": 5000},
-        "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": 4, "max_episode_steps": 10, "arm_reward_warmup_generations": 1,
-                  "arm_reward_ramp_generations": 1, **train},
-    })
+    return tiny_config({"arm_reward_warmup_generations": 1, "arm_reward_ramp_generations": 1, **train})
 
 
 def test_trainer_guides_the_mode_and_keeps_guided_generations_out_of_the_candidates():

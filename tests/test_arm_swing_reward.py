@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from armswing.agent.schedules import arm_swing_reward_on
-from armswing.config import ConfigError, checkpoint_settings, training_settings, validate_config
+from armswing.config import ConfigError, checkpoint_settings, training_settings
 from armswing.sim.batch import BatchWalker
 from armswing.sim.reward import total
+from tiny_config import tiny_config
 
 SWING = ("right_shoulder", "left_shoulder", "right_hip", "left_hip")
 
@@ -79,13 +80,7 @@ def test_refuses_fixed_arms_and_negative_tau():
 
 
 def tiny(train: dict):
-    return validate_config({
-        "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
-                  "replay_size": 5000},
-        "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": 4, "max_episode_steps": 10, "arm_reward_warmup_generations": 1,
-                  "arm_reward_ramp_generations": 0, **train},
-    })
+    return tiny_config({"arm_reward_warmup_generations": 1, "arm_reward_ramp_generations": 0, **train})
 
 
 def test_trainer_pays_the_swing_and_keeps_those_generations_out_of_the_candidates():

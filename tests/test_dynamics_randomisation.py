@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from armswing.agent import perturb
-from armswing.config import checkpoint_settings, validate_config
+from armswing.config import checkpoint_settings
 from armswing.sim.batch import BatchWalker
+from tiny_config import tiny_config
 
 
 def test_no_draw_when_off_and_the_draws_by_hand():
@@ -20,7 +21,7 @@ def test_no_draw_when_off_and_the_draws_by_hand():
     masses[0] = 1.0
     assert np.array_equal(d.mass_scale, masses)
     assert d.gain_scale == ref.uniform(0.7, 1.3)
-    assert np.array_equal(d.obs_noise, ref.standard_normal((10, 3)))
+    assert np.array_equal(d.obs_noise, (0.05 * ref.standard_normal((10, 3))).astype(np.float32))
 
 
 def test_set_dynamics_scales_the_shared_model_and_restores_it_bit_for_bit():
@@ -47,12 +48,7 @@ def test_set_dynamics_scales_the_shared_model_and_restores_it_bit_for_bit():
 
 
 def tiny(train: dict):
-    return validate_config({
-        "agent": {"hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16, "warm_start_steps": 32,
-                  "replay_size": 5000},
-        "es": {"population_size": 4, "train_epochs": 1},
-        "train": {"generations": 3, "max_episode_steps": 20, **train},
-    })
+    return tiny_config(train, generations=3, max_episode_steps=20)
 
 
 def test_randomised_training_is_repeatable_differs_from_nominal_and_leaves_the_model_nominal():

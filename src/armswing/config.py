@@ -182,6 +182,17 @@ def training_env_kwargs(config: dict[str, Any]) -> dict[str, Any]:
     return env
 
 
+def _own_mode_only(train_out: dict[str, Any], train: dict[str, Any], keys: tuple[str, ...], value) -> dict[str, Any]:
+    """``train_out`` without the per-mode lever's ``keys``; when ``value`` (this mode's entry of ``keys[0]``)
+    is on, ``keys[0]`` = ``value`` and its companion keys from ``train``: a run is keyed by its own mode's
+    value only, and not at all when that is off (so the runs trained before the lever still match)."""
+    out = {k: v for k, v in train_out.items() if k not in keys}
+    if value:
+        out[keys[0]] = value
+        out.update({k: train[k] for k in keys[1:]})
+    return out
+
+
 def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
@@ -190,26 +201,16 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     :data:`LEVER_DEFAULTS` keys are left out at their old value, and :data:`SHOULDER_ONLY_ENV_KEYS` in
     fixed mode."""
     out = without_default_levers({key: config[key] for key in TRAINING_SECTIONS})
-    if mode is not None and not arm_mode(mode).shoulders_actuated:
+    if mode is not None and not arm_mode(mode).shoulders_actuated:  # fixed arms: no shoulder lever keys them
         out["env"] = {k: v for k, v in out["env"].items() if k not in SHOULDER_ONLY_ENV_KEYS}
-    if mode is not None and not arm_mode(mode).shoulders_actuated:
         out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
-    elif mode is not None and any(k in config["train"] for k in ARM_PHASE_GUIDE_KEYS):
-        gain = arm_phase_guide_gain(config["train"], mode)  # this mode's gain only; off = no key
-        out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_PHASE_GUIDE_KEYS}
-        if gain:
-            out["train"]["arm_phase_guide_gain"] = gain
-            out["train"]["arm_phase_guide_fade_generations"] = config["train"]["arm_phase_guide_fade_generations"]
-    if mode is not None and arm_mode(mode).shoulders_actuated:  # this mode's swing reward only; off = no key
-        swing = arm_swing_reward_generations(config["train"], mode)
-        out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_SWING_REWARD_KEYS}
-        if swing:
-            out["train"]["arm_swing_reward_generations"] = swing
-            out["train"]["arm_swing_reward_tau_s"] = config["train"]["arm_swing_reward_tau_s"]
-    elif mode is None:  # every mode's view: off for all = no key (the runs trained before the lever)
+    elif mode is not None:  # a swinging mode: keyed by its own mode's guide gain and swing reward only
         t = config["train"]
-        if not any(arm_swing_reward_generations(t, m) for m in SWINGING_MODES):
-            out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_SWING_REWARD_KEYS}
+        out["train"] = _own_mode_only(out["train"], t, ARM_PHASE_GUIDE_KEYS, arm_phase_guide_gain(t, mode))
+        out["train"] = _own_mode_only(out["train"], t, ARM_SWING_REWARD_KEYS, arm_swing_reward_generations(t, mode))
+    elif not any(arm_swing_reward_generations(config["train"], m) for m in SWINGING_MODES):
+        # every mode's view: the swing reward off for all = no key (the runs trained before the lever)
+        out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_SWING_REWARD_KEYS}
     if not config["train"].get("late_episode_steps"):  # the late-episode schedule off: neither key
         out["train"] = {k: v for k, v in out["train"].items() if k not in LATE_EPISODE_KEYS}
     return out

@@ -69,8 +69,8 @@ class DynamicsDraw:
     """One generation's dynamics randomisation (issue 24, D-walk-29), shared by every member (they share
     one MjModel): scales on the contacts' sliding friction, on every body's mass and inertia
     (``mass_scale``, one per body, the world's included and kept at 1) and on the set-point actuators'
-    stiffness and damping; ``obs_noise`` ((steps, obs_dim) standard normal draws, the same for every
-    member) times ``train.obs_noise_std`` is added to the policy's normalised observation."""
+    stiffness and damping; ``obs_noise`` ((steps, obs_dim) float32 Gaussian draws of standard deviation
+    ``train.obs_noise_std``, the same for every member) is added to the policy's normalised observation."""
 
     friction_scale: float
     mass_scale: np.ndarray
@@ -90,5 +90,5 @@ def draw_dynamics(rng: np.random.Generator, n_bodies: int, horizon_steps: int, o
     mass_scale = rng.uniform(1.0 - mass, 1.0 + mass, n_bodies)
     mass_scale[0] = 1.0  # the world body
     gain_scale = float(rng.uniform(1.0 - gain, 1.0 + gain))
-    noise = rng.standard_normal((horizon_steps, obs_dim)) if obs_noise_std else None
+    noise = (obs_noise_std * rng.standard_normal((horizon_steps, obs_dim))).astype(np.float32) if obs_noise_std else None
     return DynamicsDraw(friction_scale, mass_scale, gain_scale, noise)

@@ -94,7 +94,7 @@ def rollout(
     tanh(μ). ``obs_mean``/``obs_var`` are (obs_dim,) or per environment (n, obs_dim).
     Environments that finished keep being stepped (lockstep) but their data is ignored.
     ``pushes`` (an ``armswing.agent.perturb.PushPlan``) pushes its rows before their step ``t``;
-    ``shared_slots``: as :func:`reset_env`. ``obs_noise`` ((max_steps, obs_dim), D-walk-29) is added to
+    ``shared_slots``: as :func:`reset_env`. ``obs_noise`` ((max_steps, obs_dim) float32, D-walk-29) is added to
     every row's normalised observation at step ``t`` (what the actor sees; the buffers keep the clean one).
     """
     obs = reset_env(env, reset_seed, shared_slots)
@@ -118,7 +118,7 @@ def rollout(
         else:
             x = normalize_obs(obs, obs_mean, obs_var)
             if obs_noise is not None:
-                x = (x + obs_noise[t]).astype(np.float32)
+                x = x + obs_noise[t]  # float32 + float32
             x = torch.from_numpy(x).to(device)  # one transfer
             mean, log_std, state = actor(x, state)
             if any_stochastic:

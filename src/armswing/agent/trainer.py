@@ -225,10 +225,10 @@ class Trainer:
                                     t["obs_noise_std"]) if hasattr(self.env, "set_dynamics") else None
         if dyn is not None:
             self.env.set_dynamics(dyn.friction_scale, dyn.mass_scale, dyn.gain_scale)
-        noise = None if dyn is None or dyn.obs_noise is None else (t["obs_noise_std"] * dyn.obs_noise).astype(np.float32)
         roll = rollout(self.env, reset_seed, self.episode_steps, self.act_dim, pop, obs_mean, obs_var,
                        np.repeat(stochastic, rep), self.rollout_gen, pushes=pushes,
-                       shared_slots=rep if t["common_random_numbers"] else 0, obs_noise=noise)
+                       shared_slots=rep if t["common_random_numbers"] else 0,
+                       obs_noise=None if dyn is None else dyn.obs_noise)
         if dyn is not None:
             self.env.set_dynamics()  # the nominal model again
         return roll, roll.returns.reshape(-1, rep).mean(1)

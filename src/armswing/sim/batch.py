@@ -197,6 +197,13 @@ class BatchWalker:
         for key in ("arm_antiphase_weight", "arm_symmetry_weight"):
             self.core.weights[key] = scale * getattr(self.params, key)
 
+    def _require_shoulders(self, what: str) -> None:
+        """ValueError naming ``what`` and the allowed arm modes unless this mode actuates the shoulders."""
+        if not arm_mode(self.arm_mode).shoulders_actuated:
+            swinging = [m.name for m in ARM_MODES.values() if m.shoulders_actuated]
+            raise ValueError(f"{what}: arm_mode must be one of {swinging} (fixed arms have no "
+                             f"shoulders), got {self.arm_mode!r}")
+
     def guide_arms(self, gain: float) -> None:
         """From the next step on, add the arm-phase guide with ``gain`` (0 = off) to the shoulder actions.
 
@@ -208,10 +215,8 @@ class BatchWalker:
         [−1, 1] and is what ``applied_actions`` (and so the replay) shows. Set-point actuation only.
         """
         gain = _finite_number("gain", gain)
-        if gain and not arm_mode(self.arm_mode).shoulders_actuated:
-            swinging = [m.name for m in ARM_MODES.values() if m.shoulders_actuated]
-            raise ValueError(f"guide_arms: arm_mode must be one of {swinging} (fixed arms have no "
-                             f"shoulders), got {self.arm_mode!r}")
+        if gain:
+            self._require_shoulders("guide_arms")
         if gain and self.params.action_mode != "setpoint":
             raise ValueError(f"guide_arms: env.action_mode must be 'setpoint' (the guide moves set-points), "
                              f"got {self.params.action_mode!r}")
@@ -231,10 +236,8 @@ class BatchWalker:
         tau_s = _finite_number("tau_s", tau_s)
         if tau_s < 0:
             raise ValueError(f"pay_arm_swing: tau_s must be >= 0 (0 = off), got {tau_s!r}")
-        if tau_s and not arm_mode(self.arm_mode).shoulders_actuated:
-            swinging = [m.name for m in ARM_MODES.values() if m.shoulders_actuated]
-            raise ValueError(f"pay_arm_swing: arm_mode must be one of {swinging} (fixed arms have no "
-                             f"shoulders), got {self.arm_mode!r}")
+        if tau_s:
+            self._require_shoulders("pay_arm_swing")
         if tau_s and not self.arm_swing_tau_s:
             joints = self.joint_names
             names = ("right_shoulder", "left_shoulder", "right_hip", "left_hip")
