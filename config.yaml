@@ -109,8 +109,6 @@ train:
   arm_reward_ramp_generations: 50        # not in paper (D-walk-12)
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.75}  # not in paper (D-walk-22)
   arm_phase_guide_fade_generations: 100  # not in paper (D-walk-22)
-  arm_swing_reward_generations: {normal: 0, anti_normal: 0}  # not in paper: 0 = off (D-walk-28)
-  arm_swing_reward_tau_s: 1.0            # not in paper (D-walk-28)
   device: cpu                            # not in paper (D-agent-19)
 
 select:                                  # the returned policy, §4: "highest-performing policy"

@@ -16,10 +16,9 @@ from typing import Any
 import jsonschema
 import yaml
 
-from armswing.modes import ARM_MODES, arm_mode
+from armswing.modes import arm_mode
 
 SCHEMA_RESOURCE = "schemas/config.schema.yaml"
-SWINGING_MODES = tuple(name for name, m in ARM_MODES.items() if m.shoulders_actuated)
 
 
 class ConfigError(ValueError):
@@ -105,15 +104,11 @@ TRAINING_SECTIONS = ("env", "agent", "es", "train")
 #: ``train`` keys that act only on the arm reward terms, which are exactly 0 in fixed mode: a fixed-arms
 #: run neither depends on them nor is keyed by them (changing them never retrains fixed mode)
 ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations",
-                              "arm_phase_guide_gain", "arm_phase_guide_fade_generations",
-                              "arm_swing_reward_generations", "arm_swing_reward_tau_s")
+                              "arm_phase_guide_gain", "arm_phase_guide_fade_generations")
 
 #: ``train`` keys of the arm-phase guide (D-walk-22): ``arm_phase_guide_gain`` maps each swinging mode to its
 #: gain; a run's settings hold its own mode's gain only, and neither key when that gain is 0 (off)
 ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generations")
-#: ``train`` keys of the swing-paying r_a1 (D-walk-28), keyed like the guide's: a run's settings hold its own
-#: mode's ``arm_swing_reward_generations`` and the time constant only when that is > 0 (on)
-ARM_SWING_REWARD_KEYS = ("arm_swing_reward_generations", "arm_swing_reward_tau_s")
 
 
 #: levers added after runs were trained, (section, key) with the value that leaves everything as it was
@@ -147,23 +142,13 @@ def without_default_levers(sections: dict[str, Any]) -> dict[str, Any]:
 LATE_EPISODE_KEYS = ("late_episode_steps", "late_episode_from_generation")
 
 
-def per_mode(train: dict[str, Any], key: str, mode: str) -> float:
-    """``mode``'s value of a per-mode ``train`` key (a mapping from swinging mode to value, or one value
-    for all); 0 when the key or the mode is absent: older runs, or fixed mode, which has no shoulders."""
-    value = train.get(key, 0.0)
-    if isinstance(value, dict):
-        value = value.get(mode, 0.0)
-    return float(value)
-
-
 def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
-    """``mode``'s arm-phase guide gain in a ``train`` section (D-walk-22; :func:`per_mode`)."""
-    return per_mode(train, "arm_phase_guide_gain", mode)
-
-
-def arm_swing_reward_generations(train: dict[str, Any], mode: str) -> int:
-    """``mode``'s generations of the swing-paying r_a1 after the arm-reward warm-up (D-walk-28; 0 = off)."""
-    return int(per_mode(train, "arm_swing_reward_generations", mode))
+    """``mode``'s arm-phase guide gain in a ``train`` section (0 when the key is absent: older runs, or
+    fixed mode, which has no shoulders)."""
+    gain = train.get("arm_phase_guide_gain", 0.0)
+    if isinstance(gain, dict):
+        gain = gain.get(mode, 0.0)
+    return float(gain)
 
 
 #: ``train`` keys that replace the ``env`` value of the same name in the training env only (null = the
@@ -182,17 +167,6 @@ def training_env_kwargs(config: dict[str, Any]) -> dict[str, Any]:
     return env
 
 
-def _own_mode_only(train_out: dict[str, Any], train: dict[str, Any], keys: tuple[str, ...], value) -> dict[str, Any]:
-    """``train_out`` without the per-mode lever's ``keys``; when ``value`` (this mode's entry of ``keys[0]``)
-    is on, ``keys[0]`` = ``value`` and its companion keys from ``train``: a run is keyed by its own mode's
-    value only, and not at all when that is off (so the runs trained before the lever still match)."""
-    out = {k: v for k, v in train_out.items() if k not in keys}
-    if value:
-        out[keys[0]] = value
-        out.update({k: train[k] for k in keys[1:]})
-    return out
-
-
 def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[str, Any]:
     """The training sections (:data:`TRAINING_SECTIONS`) of ``config`` that a run of ``mode`` can
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
@@ -204,13 +178,12 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     if mode is not None and not arm_mode(mode).shoulders_actuated:  # fixed arms: no shoulder lever keys them
         out["env"] = {k: v for k, v in out["env"].items() if k not in SHOULDER_ONLY_ENV_KEYS}
         out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
-    elif mode is not None:  # a swinging mode: keyed by its own mode's guide gain and swing reward only
-        t = config["train"]
-        out["train"] = _own_mode_only(out["train"], t, ARM_PHASE_GUIDE_KEYS, arm_phase_guide_gain(t, mode))
-        out["train"] = _own_mode_only(out["train"], t, ARM_SWING_REWARD_KEYS, arm_swing_reward_generations(t, mode))
-    elif not any(arm_swing_reward_generations(config["train"], m) for m in SWINGING_MODES):
-        # every mode's view: the swing reward off for all = no key (the runs trained before the lever)
-        out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_SWING_REWARD_KEYS}
+    elif mode is not None and any(k in config["train"] for k in ARM_PHASE_GUIDE_KEYS):
+        gain = arm_phase_guide_gain(config["train"], mode)  # this mode's gain only; off = no key
+        out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_PHASE_GUIDE_KEYS}
+        if gain:
+            out["train"]["arm_phase_guide_gain"] = gain
+            out["train"]["arm_phase_guide_fade_generations"] = config["train"]["arm_phase_guide_fade_generations"]
     if not config["train"].get("late_episode_steps"):  # the late-episode schedule off: neither key
         out["train"] = {k: v for k, v in out["train"].items() if k not in LATE_EPISODE_KEYS}
     return out

@@ -99,8 +99,6 @@ train:
   arm_reward_ramp_generations: 0         # paper: no curriculum
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
-  arm_swing_reward_generations: {normal: 0, anti_normal: 0}  # paper: Table 2–3's r_a1 throughout
-  arm_swing_reward_tau_s: 1.0            # not in paper: unused without the swing-paying r_a1 (D-walk-28)
   walk_restarts: 0                       # paper: each of the five seeds is trained once
   push_max_impulse_ns: 0.0               # paper: one unperturbed flat episode per member (§4)
   push_interval_s: 2.0                   # not in paper: unused without pushes (D-walk-25)

@@ -1,5 +1,5 @@
 """Per-generation schedules of a training run (not in paper): the arm-reward curriculum (D-walk-12) and
-the arm-phase guide (D-walk-22), the swing-paying r_a1 (D-walk-28). σ's schedule is ``es.sigma_at``; the late-episode cap (D-walk-21) is
+the arm-phase guide (D-walk-22). σ's schedule is ``es.sigma_at``; the late-episode cap (D-walk-21) is
 :func:`episode_cap_at`."""
 
 from __future__ import annotations
@@ -33,16 +33,6 @@ def arm_guide_factor_at(generation: int, warmup: int, fade: int) -> float:
     if fade < 0:
         raise ValueError(f"train.arm_phase_guide_fade_generations must be >= 0, got {fade!r}")
     return 1.0 - arm_reward_scale_at(generation, warmup, fade)
-
-
-def arm_swing_reward_on(generation: int, warmup: int, generations: int) -> bool:
-    """Swing-paying r_a1 (D-walk-28): whether generation ``generation`` computes Eq 3.7 on running-mean-
-    centred angles (``BatchWalker.pay_arm_swing``): through the arm-reward warm-up (generations
-    0 … warmup − 1, where the arm weights are 0 anyway) and the ``generations`` after it; never when
-    ``generations`` is 0 (off)."""
-    if generations < 0:
-        raise ValueError(f"train.arm_swing_reward_generations must be >= 0, got {generations!r}")
-    return bool(generations) and generation < warmup + generations
 
 
 def episode_cap_at(generation: int, max_steps: int, late_steps: int, late_from: int) -> int:

@@ -48,13 +48,8 @@ from armswing.agent.policy import Policy, normalize_obs
 from armswing.agent.population import EnvFactory, Rollout, reset_env, rollout
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner
-from armswing.agent.schedules import (
-    arm_guide_factor_at,
-    arm_reward_scale_at,
-    arm_swing_reward_on,
-    episode_cap_at,
-)
-from armswing.config import arm_phase_guide_gain, arm_swing_reward_generations
+from armswing.agent.schedules import arm_guide_factor_at, arm_reward_scale_at, episode_cap_at
+from armswing.config import arm_phase_guide_gain
 from armswing.modes import MODE_NAMES, arm_mode
 
 MODES = MODE_NAMES
@@ -267,21 +262,6 @@ class Trainer:
             guide(gain)
         return gain
 
-    def arm_swing_paid(self, generation: int) -> bool:
-        """Whether this generation's r_a1 pays the swing, not the posture (D-walk-28,
-        :func:`arm_swing_reward_on`); never in fixed mode or when the mode's generations are 0."""
-        t = self.train_cfg
-        generations = arm_swing_reward_generations(t, self.mode) if self.arm_dims else 0
-        return arm_swing_reward_on(generation, t["arm_reward_warmup_generations"], generations)
-
-    def _apply_arm_swing_reward(self, generation: int) -> bool:
-        """Set this generation's r_a1 on the population's env (``BatchWalker.pay_arm_swing``)."""
-        paid = self.arm_swing_paid(generation)
-        pay = getattr(self.env, "pay_arm_swing", None)
-        if pay is not None:
-            pay(self.train_cfg["arm_swing_reward_tau_s"] if paid else 0.0)
-        return paid
-
     def candidate_policy(self, params: np.ndarray, obs_mean, obs_var) -> Policy:
         """A deterministic Policy of one parameter vector and its observation statistics (the walk
         probe's, select.method walk's); the global torch stream does not move."""
@@ -328,8 +308,7 @@ class Trainer:
         t0 = time.perf_counter()
         self._apply_episode_cap(g)
         arm_scale = self._apply_arm_reward_scale(g)
-        paid = self._apply_arm_swing_reward(g)
-        guided = bool(self._apply_arm_guide(g)) or paid  # guided or swing-paid: not the paper's task
+        guided = self._apply_arm_guide(g)
         noise_scale = self.scale
         obs_mean, obs_var = self.obs_stats()
         n = self.n_members
@@ -374,7 +353,7 @@ class Trainer:
         if self.algorithm in ("sac", "es_sac"):
             updates += self.sac_phase(obs_mean, obs_var)
 
-        if arm_scale == 1.0 and not guided:  # reshaped, guided or swing-paid: not the paper's task
+        if arm_scale == 1.0 and not guided:  # reshaped or guided: not the paper's task
             selection.update_hall_of_fame(self.hall_of_fame, params, fitness, g, obs_mean, obs_var)
         sac_return = float("nan")
         if self.algorithm == "sac":

@@ -300,18 +300,6 @@ properties:
         type: integer
         minimum: 0
         default: 100
-      arm_swing_reward_generations:
-        description: "swing-paying r_a1 (not in paper, DEVIATIONS D-walk-28), per swinging mode: through the arm-reward warm-up and this many generations after it, the training population's Eq 3.7 is computed on each angle minus its running mean (time constant arm_swing_reward_tau_s), so a held posture earns nothing and a swing in the mode's phase earns its covariance; then Table 2–3's r_a1. Its generations never enter the returned-policy candidates; 0 = off; no effect in fixed mode"
-        type: object
-        additionalProperties: false
-        properties:
-          normal: {type: integer, minimum: 0, default: 0}
-          anti_normal: {type: integer, minimum: 0, default: 0}
-        default: {normal: 0, anti_normal: 0}
-      arm_swing_reward_tau_s:
-        description: "swing-paying r_a1: time constant (s) of each angle's running mean (D-walk-28); unused while arm_swing_reward_generations is 0"
-        $ref: "#/$defs/pos_number"
-        default: 1.0
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string

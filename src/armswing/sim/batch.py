@@ -9,7 +9,7 @@ import numpy as np
 
 from armswing.modes import ARM_MODES, arm_mode
 from armswing.sim.core import INFO_ARRAY_KEYS, TERMINATION_REASONS, EnvParams, WalkerCore
-from armswing.sim.reward import TERM_NAMES, arm_antiphase, total
+from armswing.sim.reward import TERM_NAMES
 
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 
@@ -57,7 +57,6 @@ class BatchWalker:
             raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
         self.analysis = bool(analysis)
         self.arm_guide_gain = 0.0  # the arm-phase guide's gain (guide_arms)
-        self.arm_swing_tau_s = 0.0  # r_a1 on running-mean-centred angles (pay_arm_swing); 0 = Eq 3.7's
         self.params = EnvParams.from_kwargs(env_kwargs)
         self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
         self.n = self.core.n
@@ -109,8 +108,6 @@ class BatchWalker:
         self.terminated[idx] = False
         self.truncated[idx] = False
         self.episode_steps[idx] = 0
-        if self.arm_swing_tau_s and idx.size:  # the running means start at the start pose
-            self._arm_mean[idx] = self._obs[np.ix_(idx, self._swing_obs)]
         return self._obs.copy()
 
     def step(self, actions: np.ndarray):
@@ -137,9 +134,6 @@ class BatchWalker:
             self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~out[
                 "terminated"
             ]
-            if self.arm_swing_tau_s:  # r_a1 paid for the swing, not the posture (D-walk-28)
-                self._swing_antiphase(running, out)
-                reward[running] = total(out["terms"])
             for name, v in out["terms"].items():
                 infos[name][running] = v
             for key in self._ARRAY_KEYS:
@@ -197,13 +191,6 @@ class BatchWalker:
         for key in ("arm_antiphase_weight", "arm_symmetry_weight"):
             self.core.weights[key] = scale * getattr(self.params, key)
 
-    def _require_shoulders(self, what: str) -> None:
-        """ValueError naming ``what`` and the allowed arm modes unless this mode actuates the shoulders."""
-        if not arm_mode(self.arm_mode).shoulders_actuated:
-            swinging = [m.name for m in ARM_MODES.values() if m.shoulders_actuated]
-            raise ValueError(f"{what}: arm_mode must be one of {swinging} (fixed arms have no "
-                             f"shoulders), got {self.arm_mode!r}")
-
     def guide_arms(self, gain: float) -> None:
         """From the next step on, add the arm-phase guide with ``gain`` (0 = off) to the shoulder actions.
 
@@ -215,8 +202,10 @@ class BatchWalker:
         [−1, 1] and is what ``applied_actions`` (and so the replay) shows. Set-point actuation only.
         """
         gain = _finite_number("gain", gain)
-        if gain:
-            self._require_shoulders("guide_arms")
+        if gain and not arm_mode(self.arm_mode).shoulders_actuated:
+            swinging = [m.name for m in ARM_MODES.values() if m.shoulders_actuated]
+            raise ValueError(f"guide_arms: arm_mode must be one of {swinging} (fixed arms have no "
+                             f"shoulders), got {self.arm_mode!r}")
         if gain and self.params.action_mode != "setpoint":
             raise ValueError(f"guide_arms: env.action_mode must be 'setpoint' (the guide moves set-points), "
                              f"got {self.params.action_mode!r}")
@@ -225,36 +214,6 @@ class BatchWalker:
             self._guide_index = (joints.index("right_shoulder"), joints.index("left_shoulder"),
                                  obs.index("angle_right_hip"), obs.index("angle_left_hip"))
         self.arm_guide_gain = gain
-
-    def pay_arm_swing(self, tau_s: float) -> None:
-        """From the next reset on, Eq 3.7's r_a1 is computed on each of its four angles (θRs, θLs, θRh,
-        θLh) minus that angle's running mean m, an exponential average with time constant ``tau_s``
-        (s; 0 = off, Table 2–3's r_a1): m ← m + (Δt/τ)(θ − m) after each step, m = the start pose at a
-        reset. A held posture then earns nothing and a swing in the mode's phase earns its covariance,
-        weighted by the current w_a1 (D-walk-28). ``info["reward_arm_antiphase"]`` and the reward hold
-        the centred term, so ``reward == sum(terms)`` still. Training-time shaping only."""
-        tau_s = _finite_number("tau_s", tau_s)
-        if tau_s < 0:
-            raise ValueError(f"pay_arm_swing: tau_s must be >= 0 (0 = off), got {tau_s!r}")
-        if tau_s:
-            self._require_shoulders("pay_arm_swing")
-        if tau_s and not self.arm_swing_tau_s:
-            joints = self.joint_names
-            names = ("right_shoulder", "left_shoulder", "right_hip", "left_hip")
-            self._swing_joints = [joints.index(n) for n in names]
-            self._swing_obs = [self.observation_names.index(f"angle_{n}") for n in names]
-            self._arm_mean = self._obs[:, self._swing_obs].copy()
-        self.arm_swing_tau_s = tau_s
-
-    def _swing_antiphase(self, running: np.ndarray, out: dict) -> None:
-        """Put the centred r_a1 of :meth:`pay_arm_swing` into ``out["terms"]`` for members ``running``,
-        and advance their running means."""
-        theta = out["joint_angle_rad"][:, self._swing_joints]
-        c = theta - self._arm_mean[running]
-        centred = self.core.weights["arm_antiphase_weight"] * arm_antiphase(
-            c[:, 0], c[:, 1], c[:, 2], c[:, 3], arm_mode(self.arm_mode).hip_sign)
-        out["terms"]["reward_arm_antiphase"] = centred
-        self._arm_mean[running] += min(1.0, self.dt / self.arm_swing_tau_s) * c
 
     def guided_actions(self, actions: np.ndarray) -> np.ndarray:
         """``actions`` (n, act_dim) with the arm-phase guide of ``guide_arms`` added (a copy)."""
