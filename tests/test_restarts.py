@@ -129,3 +129,30 @@ def test_the_trial_of_a_tuning_study_never_restarts():
 
     cfg = validate_config({"train": {"walk_restarts": 2}})
     assert trial_config(cfg, {"batch_size": 64, "actor_lr": 1e-4, "critic_lr": 1e-4})["train"]["walk_restarts"] == 0
+
+
+def test_an_attempt_that_has_not_walked_by_the_abort_generation_ends_there(tmp_path, monkeypatch):
+    """`train.walk_abort_generation` (D-walk-30): attempt 0 ends at G without a probe pass; the last
+    attempt trains the whole schedule; a resumed checkpoint at G does not train on."""
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=()))
+    cfg = config(1, generations=6, walk_abort_generation=2)
+    _, prov = train(tmp_path, cfg)
+    assert [a["generations"] for a in prov["attempts"]] == [2, 6]
+    assert load_checkpoint(attempt_dir(tmp_path / "ck_run", 0))["next_generation"] == 2
+    assert trainer_mod.walk_abort_generation(cfg, 0, 1) == 2 and trainer_mod.walk_abort_generation(cfg, 1, 1) is None
+    # rerun over the finished checkpoints: attempt 0 is not trained past G
+    _, again = train(tmp_path, cfg)
+    assert [a["generations"] for a in again["attempts"]] == [2, 6]
+    # keying: a rerun trigger when on, never a checkpoint's key; at 0 neither (LEVER_DEFAULTS)
+    assert checkpoint_settings(cfg, "normal") == checkpoint_settings(config(1, generations=6), "normal")
+    assert training_settings(cfg, "normal")["train"]["walk_abort_generation"] == 2
+    assert "walk_abort_generation" not in training_settings(config(1, generations=6), "normal")["train"]
+
+
+def test_an_attempt_that_walked_before_the_abort_generation_is_the_attempt_without_it(tmp_path, monkeypatch):
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=(3,), generations=(1,)))
+    with_abort, prov = train(tmp_path, config(1, generations=6, walk_abort_generation=2), name="with")
+    without, _ = train(tmp_path, config(1, generations=6), name="without")
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(with_abort[cols], without[cols])
+    assert [a["generations"] for a in prov["attempts"]] == [6]

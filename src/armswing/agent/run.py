@@ -102,6 +102,14 @@ def walk_restarts(config: dict) -> int:
     return restarts
 
 
+def walk_abort_generation(config: dict, attempt: int, restarts: int) -> int | None:
+    """The generation at which attempt ``attempt`` ends early when no walk probe of it has passed
+    (``train.walk_abort_generation``, D-walk-30): only an attempt that a restart follows; None = it
+    trains the whole schedule (the key at 0, or the last attempt)."""
+    g = int(config["train"].get("walk_abort_generation", 0) or 0)
+    return g if g and attempt < restarts else None
+
+
 def attempt_rank(attempt: dict) -> tuple:
     """Best first among attempts none of whose walk probes passed: the returned policy's walk-select
     score (episodes that walk, then survive, then mean distance)."""
@@ -111,8 +119,10 @@ def attempt_rank(attempt: dict) -> tuple:
 
 
 def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
-                   env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None) -> Trainer:
-    """Run (or resume) one training to ``train.generations``; return the trainer."""
+                   env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None,
+                   abort_at: int | None = None) -> Trainer:
+    """Run (or resume) one training to ``train.generations``, or to ``abort_at`` if no walk probe
+    has passed by then; return the trainer."""
     trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
     state = load_checkpoint(checkpoint_dir)
     if state is not None:
@@ -122,15 +132,22 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
         trainer.warm_start()
     every, total = config["train"]["checkpoint_every"], trainer.generations
     t_session, done_session = time.perf_counter(), 0
-    while trainer.next_generation < total and not trainer.budget_spent():
+
+    def abandoned() -> bool:
+        return abort_at is not None and trainer.next_generation >= abort_at and trainer.time_to_walk is None
+
+    while trainer.next_generation < total and not trainer.budget_spent() and not abandoned():
         row = trainer.run_generation()
         done_session += 1
         if (trainer.next_generation % every == 0 or trainer.next_generation == total
-                or trainer.budget_spent()):
+                or trainer.budget_spent() or abandoned()):
             save_checkpoint(checkpoint_dir, trainer.state_dict())
         log.info(_progress_line(row, total, time.perf_counter() - t_session, done_session))
         if on_generation is not None:
             on_generation(row)
+    if abandoned() and trainer.next_generation < total:
+        log.info(f"ended at generation {trainer.next_generation}: no walk probe passed by "
+                 f"train.walk_abort_generation ({abort_at})")
     if trainer.budget_spent() and trainer.next_generation < total:
         log.info(f"stopped at generation {trainer.next_generation}: train.max_env_steps "
                  f"({config['train']['max_env_steps']}) reached")
@@ -178,7 +195,7 @@ def run_training(
                 log.info(f"attempt {k} of {restarts} more: no walk probe of attempt {k - 1} met the flat criterion; "
                          f"training afresh with seed {attempt_seed(seed, k)} in {attempt_dir(checkpoint_dir, k)}")
             trainer = _train_attempt(config, mode, attempt_seed(seed, k), attempt_dir(checkpoint_dir, k),
-                                     env_factory, on_generation)
+                                     env_factory, on_generation, walk_abort_generation(config, k, restarts))
             actor, info = trainer.select_returned_policy()
             score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
                      f"rollouts, survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"

@@ -230,6 +230,11 @@ properties:
         type: integer
         minimum: 0
         default: 1
+      walk_abort_generation:
+        description: "not in paper (DEVIATIONS D-walk-30): an attempt that a restart follows (train.walk_restarts) ends at this generation if none of its walk probes has met the flat criterion by then, and the next attempt starts; the last attempt trains the whole schedule. 0 = off (every attempt trains train.generations)"
+        type: integer
+        minimum: 0
+        default: 0
       push_max_impulse_ns:
         description: "fitness under perturbation (not in paper, DEVIATIONS D-walk-25): the largest torso push (N·s, uniform horizontal direction and magnitude in [0, this]) in each train.push_interval_s window of every training episode after the first, drawn afresh every generation and shared by every member (armswing.agent.perturb). 0 = off"
         type: number
