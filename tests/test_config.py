@@ -210,3 +210,20 @@ def test_levers_at_their_old_value_are_left_out_of_every_rerun_trigger():
         on = {section: {**config[section], key: changed}}
         assert without_default_levers(on)[section][key] == changed
     assert without_default_levers({"stats": config["stats"]}) == {"stats": config["stats"]}
+
+
+def test_the_rough_ground_keys_never_key_a_training_run():
+    """Training is on flat ground only (§4): editing `env.terrain_*` (the evaluation's rough ground)
+    reruns the evaluations, not the 15 trainings (tests/test_env.py: the flat env ignores the keys)."""
+    import copy
+
+    from armswing.config import TERRAIN_ENV_KEYS, checkpoint_settings, load_config, training_settings
+
+    config = load_config(REPO / "config.yaml")
+    assert set(TERRAIN_ENV_KEYS) == {k for k in config["env"] if k.startswith("terrain_")}
+    rougher = copy.deepcopy(config)
+    rougher["env"].update(terrain_rms_height_m=0.01, terrain_feature_height_m=0.0)
+    for mode in ("normal", "anti_normal", "fixed"):
+        assert training_settings(rougher, mode) == training_settings(config, mode)
+        assert checkpoint_settings(rougher, mode) == checkpoint_settings(config, mode)
+        assert not set(TERRAIN_ENV_KEYS) & set(training_settings(config, mode)["env"])

@@ -281,3 +281,20 @@ def test_setpoint_center_initial_pose_holds_the_start_pose_at_zero_action():
     np.testing.assert_allclose(mid.action_to_ctrl(np.zeros((1, 8)))[0], (lo + hi) / 2)  # MATLAB's mapping
     with pytest.raises(ValueError, match="setpoint_center"):
         gym.make("armswing/Walker-v0", arm_mode="normal", setpoint_center="middle")
+
+
+def test_flat_ground_ignores_the_rough_ground_keys():
+    """The premise of armswing.config.TERRAIN_ENV_KEYS: on flat ground the terrain_* keys change nothing."""
+    rough_keys = {"terrain_rms_height_m": 0.05, "terrain_correlation_length_m": 0.3, "terrain_feature_density_per_m2": 1.0,
+                  "terrain_feature_height_m": 0.1, "terrain_feature_radius_m": 0.1, "terrain_resolution_m": 0.1}
+    runs = []
+    for kwargs in ({}, rough_keys):
+        env = WalkerEnv(arm_mode="normal", terrain="flat", **kwargs)
+        obs, _ = env.reset(seed=5)
+        rng = np.random.default_rng(0)
+        trace = [obs]
+        for _ in range(40):
+            obs, reward, *_ = env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
+            trace.append(np.append(obs, reward))
+        runs.append(np.concatenate(trace))
+    np.testing.assert_array_equal(runs[0], runs[1])

@@ -127,6 +127,10 @@ LEVER_DEFAULTS = {
     # an attempt that has not walked ends early (D-walk-30)
     ("train", "walk_abort_generation"): 0,
 }
+#: ``env`` keys that shape the rough evaluation ground only: training, its walk probe and the returned
+#: policy's choice are on flat ground (§4), so no training run depends on them or is keyed by them
+TERRAIN_ENV_KEYS = ("terrain_rms_height_m", "terrain_correlation_length_m", "terrain_feature_density_per_m2",
+                    "terrain_feature_height_m", "terrain_feature_radius_m", "terrain_resolution_m")
 #: ``env`` levers that act on the shoulders only: fixed-mode runs (no shoulders) are never keyed by them
 SHOULDER_ONLY_ENV_KEYS = ("shoulder_damping_nms_per_rad",)
 
@@ -174,9 +178,10 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     depend on: a training run's rerun trigger. With ``mode="fixed"`` the arm-reward curriculum keys
     (:data:`ARM_REWARD_CURRICULUM_KEYS`) are left out: they cannot change a fixed-arms run; with
     ``train.late_episode_steps`` 0 (off) the :data:`LATE_EPISODE_KEYS` are left out; the
-    :data:`LEVER_DEFAULTS` keys are left out at their old value, and :data:`SHOULDER_ONLY_ENV_KEYS` in
-    fixed mode."""
+    :data:`LEVER_DEFAULTS` keys are left out at their old value, the :data:`TERRAIN_ENV_KEYS` always
+    (training is on flat ground), and :data:`SHOULDER_ONLY_ENV_KEYS` in fixed mode."""
     out = without_default_levers({key: config[key] for key in TRAINING_SECTIONS})
+    out["env"] = {k: v for k, v in out["env"].items() if k not in TERRAIN_ENV_KEYS}
     if mode is not None and not arm_mode(mode).shoulders_actuated:  # fixed arms: no shoulder lever keys them
         out["env"] = {k: v for k, v in out["env"].items() if k not in SHOULDER_ONLY_ENV_KEYS}
         out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
