@@ -14,6 +14,11 @@ train:
   common_random_numbers: true            # every member's episode from the same start state (D-walk-25)
   max_tilt_rad: 0.35                     # 20° in training against the evaluation's 30° (D-walk-25)
   reset_noise_scale: 0.03                # training starts 3x the evaluation's reset noise (D-walk-25)
+  randomize_friction: 0.3                # contacts' friction × U(0.7, 1.3), one draw a generation (D-walk-29)
+  randomize_mass: 0.1                    # body masses and inertias × U(0.9, 1.1) (D-walk-29)
+  randomize_actuator_gain: 0.1           # actuator gain and bias × U(0.9, 1.1) (D-walk-29)
+  obs_noise_std: 0.05                    # observation noise, running-std units (D-walk-29)
+  walk_abort_generation: 600             # an attempt without a walk probe pass by 600 makes way for its restart (D-walk-30)
 select:
   batched: true                          # every candidate × start state in one batch (D-walk-26)
   push_max_impulse_ns: 10.0              # the returned policy is chosen under pushes too (D-walk-25)
