@@ -12,7 +12,7 @@ from armswing.figures import paper_figures
 from armswing.report import build
 
 CONFIG = "config.yaml"
-TABLE_IDS = ("claims-table", "table1-table", "arm-phase-table", "table6-table", "table6-tests", "table7-table", "table8-table", "energy-table",
+TABLE_IDS = ("claims-table", "table1-table", "arm-phase-table", "table6-table", "table6-tests", "sac-table", "table7-table", "table8-table", "energy-table",
              "collins-table", "tests-table", "beyond-table", "versions-table", "benchmarks-table")
 
 
@@ -155,3 +155,25 @@ def test_arm_phase_verdict_and_the_anti_normal_finding():
     numbers["arm_phase"]["phase_target_met"]["anti_normal"] = True
     assert build.arm_phase_summary(numbers)["anti_normal_missed"] is False
     assert build.arm_phase_summary({})["verdict"] == "–" and not build.arm_phase_summary({})["anti_normal_missed"]
+
+
+def test_the_sac_half_per_seed_and_whether_it_ever_entered():
+    """The SAC half (issue 24): each seed's injected generations; 'never' only when counted and all 0."""
+    runs = [{"mode": "normal", "seed": 1, "sac_injected": 0.0, "generations": 850},
+            {"mode": "normal", "seed": 0, "sac_injected": 0.0, "generations": 850},
+            {"mode": "fixed", "seed": 0, "sac_injected": float("nan"), "generations": 850}]
+    sac = build.sac_rows({"runs": runs})
+    assert sac["rows"] == [{"mode": "Normal", "cells": "seed 0: 0 of 850; seed 1: 0 of 850"},
+                           {"mode": "Fixed arms", "cells": "seed 0: –"}]
+    assert sac["recorded"] and sac["never"]
+    runs[0]["sac_injected"] = 149.0
+    sac = build.sac_rows({"runs": runs})
+    assert not sac["never"] and sac["rows"][0]["cells"] == "seed 0: 0 of 850; seed 1: 149 of 850"
+    assert build.sac_rows({"runs": runs[2:]}) == {"rows": [{"mode": "Fixed arms", "cells": "seed 0: –"}],
+                                                  "recorded": False, "never": False}
+
+
+def test_the_report_says_when_no_run_records_injections(report):
+    text = report.read_text()
+    section = text[text.index('id="sac-half"'):text.index('id="table7"')]
+    assert "records no injections" in section and section.count("<tr>") == 1 + 3  # header + 3 modes

@@ -198,3 +198,12 @@ def test_arm_phase_table_and_numbers_by_hand():
     # anti-normal's only walking seed (0) meets 0.5 on both sides; normal's seed 1 does not
     assert n["phase_target_met"] == {"anti_normal": True, "normal": False}
     assert "fixed" not in n["median_rom_rad"]
+
+
+def test_sac_injected_generations_by_hand():
+    import pandas as pd
+
+    assert stats.sac_injected_generations(pd.DataFrame({"sac_injected": [0.0, 1.0, 1.0, 0.0]})) == 2.0
+    assert stats.sac_injected_generations(pd.DataFrame({"sac_injected": [0.0, 0.0]})) == 0.0
+    assert np.isnan(stats.sac_injected_generations(pd.DataFrame({"sac_injected": [np.nan, np.nan]})))
+    assert np.isnan(stats.sac_injected_generations(pd.DataFrame({"generation": [0, 1]})))

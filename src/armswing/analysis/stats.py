@@ -193,16 +193,25 @@ def plateau_generation(curve: pd.DataFrame, column: str = REWARD_COLUMN,
     return float(curve["generation"].to_numpy()[hit[0]]) if len(hit) else float("nan")
 
 
+def sac_injected_generations(curve: pd.DataFrame) -> float:
+    """How many generations the SAC actor replaced the ES centre θ_c (``sac_injected`` = 1); NaN when
+    the run's update scheme records no injections (the column all NaN)."""
+    col = curve["sac_injected"] if "sac_injected" in curve else pd.Series(dtype=float)
+    return float((col == 1.0).sum()) if col.notna().any() else float("nan")
+
+
 def run_summaries(curves: pd.DataFrame) -> pd.DataFrame:
-    """One row per (mode, seed): average_reward, q0, elite_reward, plateau_generation, generations."""
+    """One row per (mode, seed): average_reward, q0, elite_reward, plateau_generation, generations and
+    sac_injected (:func:`sac_injected_generations`)."""
     rows = []
     for (mode, seed), c in curves.groupby(["mode", "seed"], sort=True):
         fw = final_window(c)
         rows.append({"mode": mode, "seed": int(seed), "average_reward": float(fw[REWARD_COLUMN].mean()),
                      "q0": float(fw["q0"].mean()), "elite_reward": float(fw["elite_return_mean"].mean()),
-                     "plateau_generation": plateau_generation(c), "generations": int(len(c))})
+                     "plateau_generation": plateau_generation(c), "generations": int(len(c)),
+                     "sac_injected": sac_injected_generations(c)})
     return pd.DataFrame(rows, columns=["mode", "seed", "average_reward", "q0", "elite_reward",
-                                       "plateau_generation", "generations"])
+                                       "plateau_generation", "generations", "sac_injected"])
 
 
 # --------------------------------------------------------------------------------- tables

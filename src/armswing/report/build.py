@@ -166,6 +166,25 @@ def table6_rows(numbers: dict, reported: dict) -> list[dict[str, str]]:
     return rows
 
 
+def sac_rows(numbers: dict) -> dict[str, Any]:
+    """The SAC half (issue 24): per mode, each seed's generations in which the SAC actor replaced the
+    ES centre θ_c, and whether it ever did in any run."""
+    rows, any_known, total = [], False, 0.0
+    for mode in MODES:
+        runs = sorted((r for r in numbers.get("runs", []) if r.get("mode") == mode), key=lambda r: r["seed"])
+        if not runs:
+            continue
+        cells = []
+        for r in runs:
+            k = r.get("sac_injected")
+            known = isinstance(k, (int, float)) and k == k
+            any_known |= known
+            total += k if known else 0.0
+            cells.append(f"seed {r['seed']}: {int(k)} of {r['generations']}" if known else f"seed {r['seed']}: –")
+        rows.append({"mode": MODE_LABEL[mode], "cells": "; ".join(cells)})
+    return {"rows": rows, "recorded": any_known, "never": any_known and total == 0}
+
+
 def table6_tests(numbers: dict, reported: dict) -> list[dict[str, str]]:
     rows = []
     for t in numbers.get("tests", []):
@@ -472,6 +491,7 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "walk": walk, "synthetic": synthetic, "claim_counts": numbers.get("claim_counts", {}),
         "claims": [{**c, "p_fmt": fmt_p(c.get("p"))} for c in numbers.get("claims", [])],
         "table6": table6_rows(numbers, reported), "table6_tests": table6_tests(numbers, reported),
+        "sac": sac_rows(numbers),
         "table7": table7_rows(numbers, reported), "table8": table8_rows(numbers, reported),
         "stability": stability_rows(numbers), "ladder": ladder_rows(numbers),
         "ladder_min": config.get("stability", {}).get("ladder_min_walked_terrains", "–"),
