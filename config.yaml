@@ -1,16 +1,12 @@
-# armswing default configuration, what is trained: the 15 runs' robot, reward, agent and budget, the
-# budget a 2-core machine runs overnight (`snakemake --cores 2`). How the policies are measured and
-# analysed (evaluation, walk-check, metrics, statistics, stability, tune, ablation): workflow/analysis.yaml.
-# Each comment gives the paper's value and section, or "not in paper" and the record in paper/DEVIATIONS.md.
-# The paper's setting: workflow/configs/paper.yaml; schema: src/armswing/schemas/config.schema.yaml.
+# armswing: what is trained (robot, reward, agent, budget, the returned-policy choice) for `snakemake --cores 2`.
+# How it is measured, the rough evaluation ground and the result set: workflow/analysis.yaml. Each comment gives
+# the paper's value and section, or "not in paper" and its record in paper/DEVIATIONS.md. Paper's setting:
+# workflow/configs/paper.yaml; schema: src/armswing/schemas/config.schema.yaml.
 
 modes: [normal, anti_normal, fixed]      # §4, Table 5
 seeds: [0, 1, 2, 3, 4]                   # §3.5: five seeds per condition
 terrain_seeds: [0, 1, 2, 3, 4]           # §4, Table 8: five terrains
 seeds_by_mode: {}                        # not in paper: per-mode seeds replacing `seeds`, D-pipeline-6
-policies: trained                        # not in paper: trained (results/train) | shipped (release_dir/train), D-pipeline-6
-release_dir: paper/results               # not in paper: the released result set, D-pipeline-6
-release_max_mb: 20                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6
 
 env:                                     # armswing/Walker-v0's keywords (src/armswing/sim/env.py)
   control_dt_s: 0.025                    # Table 4: 0.025 s
@@ -38,12 +34,6 @@ env:                                     # armswing/Walker-v0's keywords (src/ar
   reset_noise_scale: 0.01                # not in paper (D-sim-7)
   torso_world_damping: 0.0               # not in paper (D-sim-11)
   shoulder_damping_nms_per_rad: 6.0      # not in paper (D-walk-27)
-  terrain_rms_height_m: 0.02             # not in paper (D-sim-12)
-  terrain_correlation_length_m: 1.0      # not in paper (D-sim-12)
-  terrain_feature_density_per_m2: 0.2    # not in paper (D-sim-12)
-  terrain_feature_height_m: 0.03         # not in paper (D-sim-12)
-  terrain_feature_radius_m: 0.3          # not in paper (D-sim-12)
-  terrain_resolution_m: 0.05             # not in paper (D-sim-12)
 
 agent:
   algorithm: es_sac                      # §3: ES–SAC

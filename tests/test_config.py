@@ -18,12 +18,17 @@ DEFAULTS = [REPO / "config.yaml", REPO / "workflow/analysis.yaml"]
 
 
 def _defaults() -> dict:
-    """The two default files merged (their sections are disjoint)."""
+    """The two default files merged as the Snakefile merges them (a section in both, `env`, merges key
+    by key); no key is set twice."""
     out: dict = {}
     for path in DEFAULTS:
-        part = yaml.safe_load(path.read_text())
-        assert not set(part) & set(out), f"{path.name} repeats a section"
-        out.update(part)
+        for section, value in yaml.safe_load(path.read_text()).items():
+            if isinstance(value, dict) and isinstance(out.get(section), dict):
+                assert not set(value) & set(out[section]), f"{path.name} repeats a key of {section}"
+                out[section] = {**out[section], **value}
+            else:
+                assert section not in out, f"{path.name} repeats {section}"
+                out[section] = value
     return out
 
 

@@ -1,9 +1,22 @@
-# armswing: how the trained policies are measured and analysed (evaluation, "it walks", gait
-# metrics, statistics, the stability measures) and the side studies (`snakemake tune`, `snakemake
-# ablation`). Loaded after config.yaml by the Snakefile; a --configfile overrides both. No key here
-# invalidates a training checkpoint: walk_check's criteria and metrics.contact_debounce_s re-run only
-# each run's returned-policy choice (from its checkpoint). Each comment gives the paper's value and section, or "not in paper" and the
-# record in paper/DEVIATIONS.md; schema: src/armswing/schemas/config.schema.yaml.
+# armswing: how the trained policies are measured and analysed (evaluation, "it walks", gait metrics,
+# statistics, the stability measures), the side studies (`snakemake tune`, `snakemake ablation`), the rough
+# evaluation ground (env.terrain_*: training is on flat ground) and the result set. Loaded after config.yaml
+# by the Snakefile; a --configfile overrides both. No key here invalidates a training checkpoint:
+# walk_check's criteria and metrics.contact_debounce_s re-run only each run's returned-policy choice (from
+# its checkpoint). Each comment gives the paper's value and section, or "not in paper" and its record in
+# paper/DEVIATIONS.md; schema: src/armswing/schemas/config.schema.yaml.
+
+policies: trained                        # not in paper: trained (results/train) | shipped (release_dir/train), D-pipeline-6
+release_dir: paper/results               # not in paper: the released result set, D-pipeline-6
+release_max_mb: 20                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6
+
+env:                                     # the rough evaluation ground (§4, Table 8); no training run depends on it
+  terrain_rms_height_m: 0.02             # not in paper (D-sim-12)
+  terrain_correlation_length_m: 1.0      # not in paper (D-sim-12)
+  terrain_feature_density_per_m2: 0.2    # not in paper (D-sim-12)
+  terrain_feature_height_m: 0.03         # not in paper (D-sim-12)
+  terrain_feature_radius_m: 0.3          # not in paper (D-sim-12)
+  terrain_resolution_m: 0.05             # not in paper (D-sim-12)
 
 evaluate:
   horizon_s: 20.0                        # not in paper (D-analysis-1)
