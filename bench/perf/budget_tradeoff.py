@@ -6,7 +6,8 @@ walk-check's criterion). For each budget of G generations this prints the traine
 spent by then (median and maximum over the runs) and how many runs' probe had met the flat criterion
 by then: what a run stopped at G would have cost, and whether it had found a gait. Stopping at G is
 not the same run as training for G with the late-episode schedule moved, so the table bounds the
-choice, it does not make it. One row per run gives its total minutes and its time-to-walk.
+choice, it does not make it. One row per run gives its total minutes and its time-to-walk (of the
+returned attempt's curve), and the attempts trained with their minutes in all (provenance.json).
 
     .venv/bin/python bench/perf/budget_tradeoff.py --train-dir results/train [--budgets 300,400,500,600,700,850]
 """
@@ -14,6 +15,7 @@ choice, it does not make it. One row per run gives its total minutes and its tim
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 from pathlib import Path
 
@@ -25,6 +27,15 @@ def runs(train_dir: Path) -> dict[str, pd.DataFrame]:
     """``{"mode/seedN": learning curve}`` of every finished run under ``train_dir``."""
     return {f"{p.parent.parent.name}/{p.parent.name}": pd.read_parquet(p)
             for p in sorted(train_dir.glob("*/seed*/learning_curve.parquet"))}
+
+
+def attempts(train_dir: Path, name: str) -> tuple[int, float | None]:
+    """(attempts trained, trainer minutes of them all) from the run's provenance.json (train.walk_restarts)."""
+    path = train_dir / name / "provenance.json"
+    prov = json.loads(path.read_text()) if path.is_file() else {}
+    tried = prov.get("attempts") or []
+    total = prov.get("wall_s_all_attempts")
+    return max(len(tried), 1), (total / 60.0 if total is not None else None)
 
 
 def first_walk(curve: pd.DataFrame) -> pd.Series | None:
@@ -59,13 +70,15 @@ def main() -> None:
     curves = runs(args.train_dir)
     if not curves:
         raise SystemExit(f"--train-dir: no */seed*/learning_curve.parquet under {args.train_dir}")
-    print("| run | generations | trainer min | env steps (M) | probe first walks: generation | at min |")
-    print("|---|---|---|---|---|---|")
+    print("| run | generations | trainer min | env steps (M) | probe first walks: generation | at min | attempts | min, all attempts |")
+    print("|---|---|---|---|---|---|---|---|")
     for name, curve in curves.items():
         w = first_walk(curve)
         at = ("never", "–") if w is None else (str(int(w["generation"]) + 1), f"{w['wall_s'] / 60:.1f}")
+        k, total = attempts(args.train_dir, name)
         print(f"| {name} | {int(curve['generation'].max()) + 1} | {curve['wall_s'].iloc[-1] / 60:.1f} | "
-              f"{curve['env_steps'].iloc[-1] / 1e6:.2f} | {at[0]} | {at[1]} |")
+              f"{curve['env_steps'].iloc[-1] / 1e6:.2f} | {at[0]} | {at[1]} | {k} | "
+              f"{'–' if total is None else f'{total:.1f}'} |")
     print()
     print("| budget (generations) | runs | trainer min by then: median | max | runs whose probe had walked |")
     print("|---|---|---|---|---|")
