@@ -77,6 +77,42 @@ def test_feet_touch_only_their_planes_and_the_body_the_height_field():
     assert m.geom("floor").contype == 2  # the height field: body segments only
 
 
+def _bilinear(a, meta, x, y):
+    """The textbook bilinear interpolation of one map, clamped at its edges, one point at a time."""
+    rows, cols = a.shape
+    u = min(max((x - meta.x_min_m) / meta.resolution_m, 0.0), cols - 1)
+    v = min(max((y - meta.y_min_m) / meta.resolution_m, 0.0), rows - 1)
+    j, i = min(int(u), cols - 2), min(int(v), rows - 2)
+    fu, fv = u - j, v - i
+    return ((1 - fv) * (1 - fu) * a[i, j] + (1 - fv) * fu * a[i, j + 1] + fv * (1 - fu) * a[i + 1, j]
+            + fv * fu * a[i + 1, j + 1])
+
+
+def test_the_planes_are_the_textbook_interpolation_bit_for_bit():
+    # one gather of (h, ∂h/∂x, ∂h/∂y) per sphere gives the same bits as three separate interpolations
+    # (the same operations in the same order), inside the map, at its edges and outside it
+    heights, meta = M.ground_heights("rough", 1)
+    rng = np.random.default_rng(5)
+    planes = TangentPlanes(heights, meta, np.arange(12), np.arange(12)[::-1])
+    x_max = meta.x_min_m + (heights.shape[1] - 1) * meta.resolution_m
+    y_max = meta.y_min_m + (heights.shape[0] - 1) * meta.resolution_m
+    for _ in range(200):
+        spheres = np.column_stack([rng.uniform(meta.x_min_m - 0.5, x_max + 0.5, 12),
+                                   rng.uniform(meta.y_min_m - 0.5, y_max + 0.5, 12), rng.uniform(0, 1, 12)])
+        spheres[0, :2] = meta.x_min_m, meta.y_min_m  # a grid node exactly, and the far corner
+        spheres[1, :2] = x_max, y_max
+        data = _Data(spheres)
+        planes.place(data)
+        for k, (x, y, _) in enumerate(spheres):
+            h, hx, hy = (_bilinear(a, meta, x, y) for a in (planes.h, planes.dh_dx, planes.dh_dy))
+            m = planes.mocap[k]
+            assert data.mocap_pos[m].tolist() == [x, y, h]
+            norm = np.sqrt(1.0 + hx * hx + hy * hy)
+            q = np.array([1.0 + 1.0 / norm, hy / norm, -hx / norm, 0.0])
+            np.testing.assert_allclose(data.mocap_quat[m], q / np.linalg.norm(q), rtol=0, atol=1e-15)
+        np.testing.assert_array_equal(data.geom_xpos, spheres)  # the sphere positions are only read
+
+
 def test_a_flat_map_is_exactly_the_plane(monkeypatch):
     # the same random actions on the plane and on a zero-height map touched through tangent planes:
     # bit-identical while only the feet touch the ground (the robot falls at step ~75; its body then

@@ -199,34 +199,43 @@ class TangentPlanes:
         if self.geoms.shape != self.mocap.shape:
             raise ValueError("one mocap plane per foot sphere is required")
         self._max = (self.h.shape[1] - 1, self.h.shape[0] - 1)
+        # (h, ∂h/∂x, ∂h/∂y) of each grid node, row-major, so that one gather reads all three
+        self._cols = self.h.shape[1]
+        self._hxy = np.stack([self.h, self.dh_dx, self.dh_dy], axis=-1).reshape(-1, 3)
+
+    def _interp(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """(len(x), 3) bilinear (h, ∂h/∂x, ∂h/∂y) at points (x, y); outside the map the edge values hold.
+        The same operations in the same order on each value as three separate interpolations, so
+        the same bits, in a tenth of the numpy calls (``place`` runs before every physics step)."""
+        res = self.meta.resolution_m
+        u = np.minimum(np.maximum((x - self.meta.x_min_m) / res, 0.0), self._max[0])
+        v = np.minimum(np.maximum((y - self.meta.y_min_m) / res, 0.0), self._max[1])
+        j = np.minimum(u.astype(np.intp), self._max[0] - 1)
+        i = np.minimum(v.astype(np.intp), self._max[1] - 1)
+        fu, fv = (u - j)[:, None], (v - i)[:, None]
+        w00, w01, w10, w11 = (1 - fv) * (1 - fu), (1 - fv) * fu, fv * (1 - fu), fv * fu
+        node, a = i * self._cols + j, self._hxy
+        return w00 * a[node] + w01 * a[node + 1] + w10 * a[node + self._cols] + w11 * a[node + self._cols + 1]
 
     def surface(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Bilinear (h, ∂h/∂x, ∂h/∂y) at points (x, y); outside the map the edge values hold."""
-        res = self.meta.resolution_m
-        u = np.clip((np.asarray(x) - self.meta.x_min_m) / res, 0.0, self._max[0])
-        v = np.clip((np.asarray(y) - self.meta.y_min_m) / res, 0.0, self._max[1])
-        j = np.minimum(u.astype(np.intp), self._max[0] - 1)
-        i = np.minimum(v.astype(np.intp), self._max[1] - 1)
-        fu, fv = u - j, v - i
-        w00, w01, w10, w11 = (1 - fv) * (1 - fu), (1 - fv) * fu, fv * (1 - fu), fv * fu
-
-        def interp(a: np.ndarray) -> np.ndarray:
-            return w00 * a[i, j] + w01 * a[i, j + 1] + w10 * a[i + 1, j] + w11 * a[i + 1, j + 1]
-
-        return interp(self.h), interp(self.dh_dx), interp(self.dh_dy)
+        hxy = self._interp(np.asarray(x, dtype=np.float64).ravel(), np.asarray(y, dtype=np.float64).ravel())
+        return hxy[:, 0], hxy[:, 1], hxy[:, 2]
 
     def place(self, data) -> None:
         """Move ``data``'s tangent planes under the foot spheres' current positions."""
         p = data.geom_xpos[self.geoms]
-        h, hx, hy = self.surface(p[:, 0], p[:, 1])
+        hxy = self._interp(p[:, 0], p[:, 1])
+        hx, hy = hxy[:, 1], hxy[:, 2]
         pos = data.mocap_pos
-        pos[self.mocap, 0] = p[:, 0]
-        pos[self.mocap, 1] = p[:, 1]
-        pos[self.mocap, 2] = h
+        p[:, 2] = hxy[:, 0]
+        pos[self.mocap] = p
         # Unit quaternion turning +z onto n = (−hx, −hy, 1)/|·|: (1 + n_z, −n_y, n_x, 0), normalised.
         norm = np.sqrt(1.0 + hx * hx + hy * hy)
-        nx, ny, nz = -hx / norm, -hy / norm, 1.0 / norm
-        q = np.stack([1.0 + nz, -ny, nx, np.zeros_like(nz)], axis=1)
+        q = np.zeros((len(norm), 4))
+        q[:, 0] = 1.0 + 1.0 / norm
+        q[:, 1] = hy / norm
+        q[:, 2] = -hx / norm
         data.mocap_quat[self.mocap] = q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
