@@ -9,6 +9,7 @@ from armswing.agent.checkpoint import (
     NDARRAY_TAG,
     checkpoint_path,
     load_checkpoint,
+    note_machine,
     pack_arrays,
     save_checkpoint,
 )
@@ -75,3 +76,14 @@ def test_another_format_is_refused(tmp_path):
     torch.save({"format": "something-else"}, checkpoint_path(tmp_path))
     with pytest.raises(ValueError, match="not an armswing checkpoint.*something-else"):
         load_checkpoint(tmp_path)
+
+
+def test_note_machine_adds_a_segment_only_when_the_machine_changes():
+    a, b = {"cpu": "A"}, {"cpu": "B"}
+    assert note_machine([], 0, a) == [{"from_generation": 0, "machine": a}]
+    one = [{"from_generation": 0, "machine": a}]
+    assert note_machine(one, 40, a) == one  # resumed on the same machine
+    assert note_machine(one, 40, b) == one + [{"from_generation": 40, "machine": b}]
+    # a checkpoint from before the record: its first generations' machine is unknown
+    assert note_machine([], 120, b) == [{"from_generation": 0, "machine": None},
+                                        {"from_generation": 120, "machine": b}]

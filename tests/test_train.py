@@ -107,6 +107,24 @@ def test_resume_after_kill_equals_uninterrupted(tmp_path, network):
         assert np.array_equal(v.numpy(), p_res.actor.state_dict()[k].numpy())
 
 
+def test_provenance_names_each_machine_that_trained_the_run(tmp_path, monkeypatch):
+    import armswing.agent.run as run_mod
+
+    here, there = {"cpu": "A", "cpu_flags_sha256": "1"}, {"cpu": "B", "cpu_flags_sha256": "2"}
+    config = tiny_config(network="linear", generations=4)
+    monkeypatch.setattr(run_mod, "machine", lambda: dict(here))
+    train(tmp_path, "one", config)
+    assert json.loads((tmp_path / "one" / "provenance.json").read_text())["machines"] == [
+        {"from_generation": 0, "machine": here}]
+    with pytest.raises(Killed):
+        train(tmp_path, "moved", config, on_generation=kill_after_second)
+    monkeypatch.setattr(run_mod, "machine", lambda: dict(there))  # resumed on another machine
+    train(tmp_path, "moved", config)
+    prov = json.loads((tmp_path / "moved" / "provenance.json").read_text())
+    assert prov["machines"] == [{"from_generation": 0, "machine": here}, {"from_generation": 2, "machine": there}]
+    assert prov["machine"] == there
+
+
 def test_resume_refuses_a_different_config(tmp_path):
     train(tmp_path, "x", tiny_config())
     with pytest.raises(ValueError, match="different config"):

@@ -9,6 +9,8 @@ A checkpoint holds everything the next generation depends on:
 - ``rng``: every numpy Generator's ``bit_generator.state``, the rollout torch Generator's state and
   torch's global RNG state,
 - ``curve`` (learning-curve rows so far), ``env_steps``, ``wall_s``, ``next_generation``,
+- ``machines``: the machines that trained it, one ``{"from_generation", "machine"}`` per change of
+  machine (:func:`note_machine`; the CPU decides the last bits, D-agent-18),
 - ``config`` (resolved), ``mode``, ``seed``: a resume with different settings is refused
   (``train.device`` excepted: tensors are saved on the CPU and loaded with ``map_location="cpu"``).
 
@@ -104,6 +106,7 @@ def trainer_state(trainer: Trainer) -> dict:
         "curve": copy.deepcopy(trainer.curve), "hall_of_fame": copy.deepcopy(trainer.hall_of_fame),
         "probe_archive": copy.deepcopy(trainer.probe_archive),
         "warm_started": trainer.warm_started, "time_to_walk": copy.deepcopy(trainer.time_to_walk),
+        "machines": copy.deepcopy(getattr(trainer, "machines", [])),
         "actor": trainer.actor.state_dict(),
         "learner": trainer.learner.state_dict() if trainer.learner is not None else None,
         "es": {"scale": trainer.scale.copy(), "centre": trainer.centre.copy()},
@@ -115,6 +118,18 @@ def trainer_state(trainer: Trainer) -> dict:
             "rollout_torch_device": trainer.rollout_gen.device.type, "torch_global": torch.get_rng_state(),
         },
     })
+
+def note_machine(machines: list[dict], from_generation: int, this: dict) -> list[dict]:
+    """``machines`` (a run's machine segments so far) with ``this`` machine added from ``from_generation``
+    unless it is the last one's. A run resumed from a checkpoint that predates the record starts with
+    ``{"from_generation": 0, "machine": None}`` (not recorded)."""
+    segments = [dict(m) for m in machines]
+    if not segments and from_generation > 0:
+        segments.append({"from_generation": 0, "machine": None})
+    if not segments or segments[-1]["machine"] != this:
+        segments.append({"from_generation": int(from_generation), "machine": dict(this)})
+    return segments
+
 
 def restore_trainer(trainer: Trainer, state: dict) -> None:
     """Resume ``trainer`` from ``state``; its config must match the run's on

@@ -17,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 import torch
 
-from armswing.agent.checkpoint import load_checkpoint, save_checkpoint
+from armswing.agent.checkpoint import load_checkpoint, note_machine, save_checkpoint
 from armswing.agent.policy import save_policy
 from armswing.agent.population import EnvFactory, make_batch_walker
 from armswing.agent.trainer import ALGORITHMS, CURVE_COLUMNS, MODES, Trainer
@@ -128,6 +128,8 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
     if state is not None:
         trainer.load_state_dict(state)
         log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
+    trainer.machines = note_machine(state.get("machines", []) if state is not None else [],
+                                    trainer.next_generation, machine())
     if not trainer.warm_started:
         trainer.warm_start()
     every, total = config["train"]["checkpoint_every"], trainer.generations
@@ -208,6 +210,7 @@ def run_training(
             record = {"attempt": k, "seed": attempt_seed(seed, k), "checkpoint_dir": str(attempt_dir(checkpoint_dir, k)),
                       "generations": trainer.next_generation, "wall_s": trainer.wall_s, "env_steps": trainer.env_steps,
                       "probe_passes": int(sum(r.get("probe_walks") == 1.0 for r in trainer.curve)),
+                      "machines": trainer.machines,
                       "time_to_walk": ttw, "returned_policy": {key: v for key, v in info.items() if key != "candidates"}}
             results.append({"record": record, "actor": actor, "info": info, "curve": curve_frame(trainer.curve),
                             "obs_stats": trainer.returned_obs_stats})
@@ -232,6 +235,7 @@ def run_training(
         prov = provenance(config, command or ["run_training", mode, str(seed)])
         prov["returned_policy"] = info
         prov["time_to_walk"] = chosen["record"]["time_to_walk"]
+        prov["machines"] = chosen["record"]["machines"]  # who trained the returned attempt, from which generation
         if restarts:
             prov["attempts"] = [r["record"] for r in results]
             prov["wall_s_all_attempts"] = spent_s
