@@ -3,6 +3,7 @@
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 
@@ -177,3 +178,41 @@ def test_the_report_says_when_no_run_records_injections(report):
     text = report.read_text()
     section = text[text.index('id="sac-half"'):text.index('id="table7"')]
     assert "records no injections" in section and section.count("<tr>") == 1 + 3  # header + 3 modes
+
+
+def test_training_attempts_per_seed_from_provenance(tmp_path):
+    """Issue 24's 'how many pass on their first attempt': read from each run's provenance.json."""
+    import json
+
+    def write(mode, seed, doc):
+        d = tmp_path / mode / f"seed{seed}"
+        d.mkdir(parents=True)
+        (d / "provenance.json").write_text(json.dumps(doc))
+
+    walked = {"generation": 268, "wall_s": 1200.0, "env_steps": 1, "vy_mps": 1.8}
+    write("normal", 0, {"time_to_walk": walked, "returned_policy": {"attempt": 0}, "wall_s_all_attempts": 3600.0,
+                        "attempts": [{"attempt": 0, "time_to_walk": walked}]})
+    second = {**walked, "generation": 438, "attempt": 1, "wall_s": 2400.0}
+    write("normal", 1, {"time_to_walk": second, "returned_policy": {"attempt": 1}, "wall_s_all_attempts": 4800.0,
+                        "attempts": [{"attempt": 0, "time_to_walk": None}, {"attempt": 1, "time_to_walk": second}]})
+    write("fixed", 0, {"time_to_walk": None, "returned_policy": {}})  # one attempt (no restarts), never walked
+    config = {"modes": ["normal", "fixed"], "seeds": [0, 1], "seeds_by_mode": {}}
+    got = build.attempt_rows(config, tmp_path)
+    assert [(r["mode"], r["seed"], r["attempts"], r["returned"], r["first"], r["walks_at"], r["minutes"])
+            for r in got["rows"]] == [
+        ("Normal", 0, 1, 0, "yes", "generation 269 of attempt 0, 20.0 min", "60.0"),
+        ("Normal", 1, 2, 1, "no", "generation 439 of attempt 1, 40.0 min", "80.0"),
+        ("Fixed arms", 0, 1, 0, "no", "never", "–")]  # fixed seed 1 has no provenance: left out
+    assert got["summary"] == [{"mode": "Normal", "text": "2 of 2 seeds' walk probe passed; 1 on the first attempt"},
+                              {"mode": "Fixed arms", "text": "0 of 1 seeds' walk probe passed; 0 on the first attempt"}]
+    assert build.attempt_rows(config, None) == {"rows": [], "summary": []}
+    # the template's section renders them: one row per run, the per-mode summary in its text
+    import jinja2
+
+    template = (Path(build.__file__).parent / "templates" / "index.html.j2").read_text()
+    block = template[template.index('<h3 id="attempts">'):template.index('<h3 id="sac-half">')]
+    html_text = jinja2.Environment(undefined=jinja2.StrictUndefined).from_string(block).render(attempts=got)
+    assert html_text.count("<tr>") == 1 + 3 and "1 on the first attempt" in html_text
+    empty = jinja2.Environment(undefined=jinja2.StrictUndefined).from_string(block).render(
+        attempts=build.attempt_rows(config, None))
+    assert "No provenance files" in empty and "<table" not in empty

@@ -185,6 +185,37 @@ def sac_rows(numbers: dict) -> dict[str, Any]:
     return {"rows": rows, "recorded": any_known, "never": any_known and total == 0}
 
 
+def attempt_rows(config: dict, policies_dir: Path | None) -> dict[str, Any]:
+    """Training attempts per run (issue 24: how many seeds walk on their first attempt), from each run's
+    ``provenance.json``: the attempts trained (``train.walk_restarts``, D-walk-23), the one returned, and
+    when the trainer's walk probe (walk-check's flat criterion on the best member) first passed, on the
+    trainer's clock with the earlier attempts' time included. Per mode: seeds whose probe passed, and of
+    them those that passed on the first attempt."""
+    from armswing.config import runs
+
+    rows, counts = [], {}
+    for mode, seed in runs(config) if policies_dir is not None else []:
+        path = policies_dir / mode / f"seed{seed}" / "provenance.json"
+        if not path.is_file():
+            continue
+        doc = json.loads(path.read_text())
+        attempts = doc.get("attempts") or [{"attempt": 0, "time_to_walk": doc.get("time_to_walk")}]
+        ttw = doc.get("time_to_walk")
+        first = attempts[0].get("time_to_walk") is not None
+        n, walked, first_walked = counts.get(mode, (0, 0, 0))
+        counts[mode] = (n + 1, walked + (ttw is not None), first_walked + first)
+        wall = doc.get("wall_s_all_attempts")
+        rows.append({"mode": MODE_LABEL[mode], "seed": seed, "attempts": len(attempts),
+                     "returned": (doc.get("returned_policy") or {}).get("attempt", 0),
+                     "first": "yes" if first else "no",
+                     "walks_at": (f"generation {ttw['generation'] + 1} of attempt {ttw.get('attempt', 0)}, "
+                                  f"{ttw['wall_s'] / 60:.1f} min" if ttw is not None else "never"),
+                     "minutes": f"{wall / 60:.1f}" if isinstance(wall, (int, float)) else "–"})
+    summary = [{"mode": MODE_LABEL[m], "text": f"{w} of {n} seeds' walk probe passed; {f} on the first attempt"}
+               for m in MODES if m in counts for n, w, f in [counts[m]]]
+    return {"rows": rows, "summary": summary}
+
+
 def table6_tests(numbers: dict, reported: dict) -> list[dict[str, str]]:
     rows = []
     for t in numbers.get("tests", []):
@@ -491,7 +522,7 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "walk": walk, "synthetic": synthetic, "claim_counts": numbers.get("claim_counts", {}),
         "claims": [{**c, "p_fmt": fmt_p(c.get("p"))} for c in numbers.get("claims", [])],
         "table6": table6_rows(numbers, reported), "table6_tests": table6_tests(numbers, reported),
-        "sac": sac_rows(numbers),
+        "sac": sac_rows(numbers), "attempts": attempt_rows(config, policies_dir),
         "table7": table7_rows(numbers, reported), "table8": table8_rows(numbers, reported),
         "stability": stability_rows(numbers), "ladder": ladder_rows(numbers),
         "ladder_min": config.get("stability", {}).get("ladder_min_walked_terrains", "–"),
