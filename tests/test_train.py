@@ -476,3 +476,28 @@ def test_the_default_agent_trains_end_to_end_on_the_real_walker(tmp_path):
     assert a.arm_mode == "anti_normal"
     obs = torch.zeros(37).numpy()
     assert (a.act(obs) == b.act(obs)).all() and a.act(obs).shape == (8,)
+
+
+def test_the_checkpoint_keeps_the_centre_at_every_checkpoint_and_changes_no_number(tmp_path):
+    from armswing.agent.checkpoint import load_checkpoint
+
+    config = tiny_config(network="linear", generations=4)
+    full = train(tmp_path, "full", config)
+    state = load_checkpoint(tmp_path / "ck_full")
+    history = state["centre_history"]
+    assert [h["generation"] for h in history] == [0, 1, 2, 3]  # checkpoint_every 1
+    from armswing.agent.trainer import Trainer
+
+    trainer = Trainer(config, "normal", 0, stub_factory)
+    trainer.load_state_dict(state)
+    assert np.array_equal(history[-1]["params"], trainer.es_centre())  # θ_c of the last generation
+    assert [h["env_steps"] for h in history] == full["env_steps"].tolist()
+    assert all(h["obs_mean"].shape == history[0]["obs_mean"].shape for h in history)
+    # resumed, the history goes on where it stopped
+    with pytest.raises(Killed):
+        train(tmp_path, "resumed", config, on_generation=kill_after_second)
+    curves_equal(full, train(tmp_path, "resumed", config))
+    resumed = load_checkpoint(tmp_path / "ck_resumed")["centre_history"]
+    assert [h["generation"] for h in resumed] == [0, 1, 2, 3]
+    for a, b in zip(history, resumed, strict=True):
+        assert np.array_equal(a["params"], b["params"]) and np.array_equal(a["obs_var"], b["obs_var"])

@@ -9,6 +9,9 @@ A checkpoint holds everything the next generation depends on:
 - ``rng``: every numpy Generator's ``bit_generator.state``, the rollout torch Generator's state and
   torch's global RNG state,
 - ``curve`` (learning-curve rows so far), ``env_steps``, ``wall_s``, ``next_generation``,
+- ``centre_history``: θ_c and its observation statistics at every checkpoint, with the generation,
+  env steps and trainer seconds (``armswing.agent.run.snapshot_centre``): what a shorter budget would
+  have held, for ``bench/perf/budget_curve.py``; it changes no number of the run,
 - ``machines``: the machines that trained it, one ``{"from_generation", "machine"}`` per change of
   machine (:func:`note_machine`; the CPU decides the last bits, D-agent-18),
 - ``config`` (resolved), ``mode``, ``seed``: a resume with different settings is refused
@@ -107,6 +110,7 @@ def trainer_state(trainer: Trainer) -> dict:
         "probe_archive": copy.deepcopy(trainer.probe_archive),
         "warm_started": trainer.warm_started, "time_to_walk": copy.deepcopy(trainer.time_to_walk),
         "machines": copy.deepcopy(getattr(trainer, "machines", [])),
+        "centre_history": copy.deepcopy(trainer.centre_history),
         "actor": trainer.actor.state_dict(),
         "learner": trainer.learner.state_dict() if trainer.learner is not None else None,
         "es": {"scale": trainer.scale.copy(), "centre": trainer.centre.copy()},
@@ -149,6 +153,7 @@ def restore_trainer(trainer: Trainer, state: dict) -> None:
     trainer.probe_archive = copy.deepcopy(state.get("probe_archive", []))
     trainer.warm_started = state["warm_started"]
     trainer.time_to_walk = copy.deepcopy(state.get("time_to_walk"))
+    trainer.centre_history = copy.deepcopy(state.get("centre_history", []))
     trainer.actor.load_state_dict(state["actor"])
     if trainer.learner is not None:
         trainer.learner.load_state_dict(state["learner"])

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from importlib import metadata
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import torch
 
@@ -118,6 +119,21 @@ def attempt_rank(attempt: dict) -> tuple:
             -info.get("reevaluation_distance_mean_m", 0.0), attempt["attempt"])
 
 
+def snapshot_centre(trainer: Trainer) -> None:
+    """Add θ_c after the last finished generation, with its observation statistics, env steps and
+    trainer seconds, to ``trainer.centre_history`` (kept in the checkpoint; read, never used by the run).
+    Copies only: no number of the run changes."""
+    g = trainer.next_generation - 1
+    if trainer.centre_history and trainer.centre_history[-1]["generation"] == g:
+        return
+    mean, var = trainer.obs_stats()
+    trainer.centre_history.append({
+        "generation": g, "env_steps": int(trainer.env_steps), "wall_s": float(trainer.wall_s),
+        "params": np.array(trainer.es_centre(), copy=True),
+        "obs_mean": None if mean is None else np.array(mean, copy=True),
+        "obs_var": None if var is None else np.array(var, copy=True)})
+
+
 def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
                    env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None,
                    abort_at: int | None = None) -> Trainer:
@@ -143,6 +159,7 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
         done_session += 1
         if (trainer.next_generation % every == 0 or trainer.next_generation == total
                 or trainer.budget_spent() or abandoned()):
+            snapshot_centre(trainer)
             save_checkpoint(checkpoint_dir, trainer.state_dict())
         log.info(_progress_line(row, total, time.perf_counter() - t_session, done_session))
         if on_generation is not None:
