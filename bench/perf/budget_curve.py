@@ -27,7 +27,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from armswing.agent.checkpoint import load_checkpoint
+from armswing.agent.checkpoint import load_checkpoint, unpack_arrays
 from armswing.agent.population import make_batch_walker
 from armswing.agent.trainer import Trainer
 from armswing.analysis.stability import flat_60s, relief_ladder
@@ -72,7 +72,9 @@ def snapshot_rows(config: dict, mode: str, seed: int, state: dict, every: int, r
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--config", required=True, help="the run's resolved config (results/config/<hash>.yaml)")
-    parser.add_argument("--checkpoint", required=True, type=Path, help="the folder holding the run's checkpoint.pt")
+    parser.add_argument("--checkpoint", required=True, type=Path,
+                        help="the folder holding the run's checkpoint.pt, or a file: a checkpoint.pt or a "
+                             "torch-saved {'centre_history': [...]} taken from one (paper/retrain/)")
     parser.add_argument("--mode", required=True)
     parser.add_argument("--seed", required=True, type=int, help="the run's seed (an attempt's: seed + 1000·k)")
     parser.add_argument("--every", type=int, default=10, help="every k-th snapshot (checkpoint_every generations apart)")
@@ -81,7 +83,12 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.every < 1:
         parser.error(f"--every must be an integer >= 1, got {args.every}")
-    state = load_checkpoint(args.checkpoint)
+    if args.checkpoint.is_file():  # a checkpoint.pt, or a file of {"centre_history": [...]} taken from one
+        import torch
+
+        state = unpack_arrays(torch.load(args.checkpoint, map_location="cpu", weights_only=False))
+    else:
+        state = load_checkpoint(args.checkpoint)
     if state is None:
         parser.error(f"--checkpoint {str(args.checkpoint)!r} holds no checkpoint.pt")
     config = load_config(args.config)
