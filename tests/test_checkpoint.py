@@ -9,7 +9,7 @@ from armswing.agent.checkpoint import (
     NDARRAY_TAG,
     checkpoint_path,
     load_checkpoint,
-    note_machine,
+    note_segment,
     pack_arrays,
     save_checkpoint,
 )
@@ -78,12 +78,16 @@ def test_another_format_is_refused(tmp_path):
         load_checkpoint(tmp_path)
 
 
-def test_note_machine_adds_a_segment_only_when_the_machine_changes():
+def test_note_segment_adds_one_only_when_the_machine_or_the_code_changes():
     a, b = {"cpu": "A"}, {"cpu": "B"}
-    assert note_machine([], 0, a) == [{"from_generation": 0, "machine": a}]
-    one = [{"from_generation": 0, "machine": a}]
-    assert note_machine(one, 40, a) == one  # resumed on the same machine
-    assert note_machine(one, 40, b) == one + [{"from_generation": 40, "machine": b}]
-    # a checkpoint from before the record: its first generations' machine is unknown
-    assert note_machine([], 120, b) == [{"from_generation": 0, "machine": None},
-                                        {"from_generation": 120, "machine": b}]
+    v1, v2 = {"sha": "111", "dirty": False}, {"sha": "222", "dirty": False}
+    one = [{"from_generation": 0, "machine": a, "git_sha": "111", "git_dirty": False}]
+    assert note_segment([], 0, a, v1) == one
+    assert note_segment(one, 40, a, v1) == one  # resumed on the same machine, same code
+    assert note_segment(one, 40, b, v1) == one + [{"from_generation": 40, "machine": b, "git_sha": "111",
+                                                   "git_dirty": False}]
+    assert note_segment(one, 40, a, v2)[-1] == {"from_generation": 40, "machine": a, "git_sha": "222",
+                                                "git_dirty": False}
+    # a checkpoint from before the record: who trained its first generations is unknown
+    assert note_segment([], 120, b, v1) == [{"from_generation": 0, "machine": None, "git_sha": None, "git_dirty": None},
+                                            {"from_generation": 120, "machine": b, "git_sha": "111", "git_dirty": False}]

@@ -107,22 +107,25 @@ def test_resume_after_kill_equals_uninterrupted(tmp_path, network):
         assert np.array_equal(v.numpy(), p_res.actor.state_dict()[k].numpy())
 
 
-def test_provenance_names_each_machine_that_trained_the_run(tmp_path, monkeypatch):
+def test_provenance_names_each_machine_and_code_that_trained_the_run(tmp_path, monkeypatch):
     import armswing.agent.run as run_mod
 
     here, there = {"cpu": "A", "cpu_flags_sha256": "1"}, {"cpu": "B", "cpu_flags_sha256": "2"}
     config = tiny_config(network="linear", generations=4)
     monkeypatch.setattr(run_mod, "machine", lambda: dict(here))
+    monkeypatch.setattr(run_mod, "git_state", lambda: {"sha": "111", "dirty": False})
     train(tmp_path, "one", config)
-    assert json.loads((tmp_path / "one" / "provenance.json").read_text())["machines"] == [
-        {"from_generation": 0, "machine": here}]
+    seg = {"from_generation": 0, "machine": here, "git_sha": "111", "git_dirty": False}
+    assert json.loads((tmp_path / "one" / "provenance.json").read_text())["segments"] == [seg]
     with pytest.raises(Killed):
         train(tmp_path, "moved", config, on_generation=kill_after_second)
-    monkeypatch.setattr(run_mod, "machine", lambda: dict(there))  # resumed on another machine
+    monkeypatch.setattr(run_mod, "machine", lambda: dict(there))  # resumed on another machine, newer code
+    states = iter([{"sha": "222", "dirty": False}, {"sha": "333", "dirty": True}])
+    monkeypatch.setattr(run_mod, "git_state", lambda: next(states))  # a checkout during the run: not read
     train(tmp_path, "moved", config)
     prov = json.loads((tmp_path / "moved" / "provenance.json").read_text())
-    assert prov["machines"] == [{"from_generation": 0, "machine": here}, {"from_generation": 2, "machine": there}]
-    assert prov["machine"] == there
+    assert prov["segments"] == [seg, {"from_generation": 2, "machine": there, "git_sha": "222", "git_dirty": False}]
+    assert prov["machine"] == there and prov["git_sha"] == "222"  # the code the process started with
 
 
 def test_resume_refuses_a_different_config(tmp_path):

@@ -66,8 +66,8 @@ def _run_record(mode: str, seed: int, run_dir: Path, elapsed_s: str | None) -> d
               "returned_attempt": (prov.get("returned_policy") or {}).get("attempt", 0),
               "trainer_wall_min": None if wall_s is None else round(wall_s / 60, 1),
               "machine": prov.get("machine")}
-    if len(prov.get("machines") or []) > 1:  # trained on more than one machine (resumed elsewhere)
-        record["machines"] = prov["machines"]
+    if len(prov.get("segments") or []) > 1:  # resumed on another machine or with other code
+        record["segments"] = prov["segments"]
     if elapsed_s:  # Snakemake's benchmark of the train job
         record["elapsed_min"] = round(float(elapsed_s) / 60, 1)
     return record

@@ -12,8 +12,9 @@ A checkpoint holds everything the next generation depends on:
 - ``centre_history``: θ_c and its observation statistics at every checkpoint, with the generation,
   env steps and trainer seconds (``armswing.agent.run.snapshot_centre``): what a shorter budget would
   have held, for ``bench/perf/budget_curve.py``; it changes no number of the run,
-- ``machines``: the machines that trained it, one ``{"from_generation", "machine"}`` per change of
-  machine (:func:`note_machine`; the CPU decides the last bits, D-agent-18),
+- ``segments``: the machines and code that trained it, one ``{"from_generation", "machine", "git_sha",
+  "git_dirty"}`` per change of either (:func:`note_segment`; the CPU decides the last bits, D-agent-18,
+  and a run resumed in a later session may run newer code),
 - ``config`` (resolved), ``mode``, ``seed``: a resume with different settings is refused
   (``train.device`` excepted: tensors are saved on the CPU and loaded with ``map_location="cpu"``).
 
@@ -109,7 +110,7 @@ def trainer_state(trainer: Trainer) -> dict:
         "curve": copy.deepcopy(trainer.curve), "hall_of_fame": copy.deepcopy(trainer.hall_of_fame),
         "probe_archive": copy.deepcopy(trainer.probe_archive),
         "warm_started": trainer.warm_started, "time_to_walk": copy.deepcopy(trainer.time_to_walk),
-        "machines": copy.deepcopy(getattr(trainer, "machines", [])),
+        "segments": copy.deepcopy(getattr(trainer, "segments", [])),
         "centre_history": copy.deepcopy(trainer.centre_history),
         "actor": trainer.actor.state_dict(),
         "learner": trainer.learner.state_dict() if trainer.learner is not None else None,
@@ -123,16 +124,18 @@ def trainer_state(trainer: Trainer) -> dict:
         },
     })
 
-def note_machine(machines: list[dict], from_generation: int, this: dict) -> list[dict]:
-    """``machines`` (a run's machine segments so far) with ``this`` machine added from ``from_generation``
-    unless it is the last one's. A run resumed from a checkpoint that predates the record starts with
-    ``{"from_generation": 0, "machine": None}`` (not recorded)."""
-    segments = [dict(m) for m in machines]
-    if not segments and from_generation > 0:
-        segments.append({"from_generation": 0, "machine": None})
-    if not segments or segments[-1]["machine"] != this:
-        segments.append({"from_generation": int(from_generation), "machine": dict(this)})
-    return segments
+def note_segment(segments: list[dict], from_generation: int, machine: dict, git: dict) -> list[dict]:
+    """``segments`` (who trained a run so far) with this process's ``machine`` and ``git`` state
+    (:func:`armswing.provenance.git_state`) added from ``from_generation``, unless they are the last
+    segment's. A run resumed from a checkpoint that predates the record starts with a segment from
+    generation 0 whose machine and code are None (not recorded)."""
+    out = [dict(s) for s in segments]
+    this = {"machine": dict(machine), "git_sha": git.get("sha"), "git_dirty": git.get("dirty")}
+    if not out and from_generation > 0:
+        out.append({"from_generation": 0, "machine": None, "git_sha": None, "git_dirty": None})
+    if not out or {k: out[-1].get(k) for k in this} != this:
+        out.append({"from_generation": int(from_generation), **this})
+    return out
 
 
 def restore_trainer(trainer: Trainer, state: dict) -> None:

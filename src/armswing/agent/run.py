@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from armswing.agent.checkpoint import load_checkpoint, note_machine, save_checkpoint
+from armswing.agent.checkpoint import load_checkpoint, note_segment, save_checkpoint
 from armswing.agent.policy import save_policy
 from armswing.agent.population import EnvFactory, make_batch_walker
 from armswing.agent.trainer import ALGORITHMS, CURVE_COLUMNS, MODES, Trainer
@@ -28,16 +28,17 @@ from armswing.provenance import git_state, machine
 log = logging.getLogger("armswing.train")
 
 
-def provenance(config: dict, command: list[str]) -> dict:
-    """git SHA, dirty flag, package versions, the resolved config, the command and the machine (its CPU
-    decides the last bits, D-agent-18)."""
+def provenance(config: dict, command: list[str], git: dict | None = None) -> dict:
+    """git SHA, dirty flag (``git``: the state the process started from, read then, because a later
+    checkout does not change the code it runs; default: now), package versions, the resolved config,
+    the command and the machine (its CPU decides the last bits, D-agent-18)."""
     versions = {}
     for pkg in ("armswing", "torch", "numpy", "mujoco", "gymnasium", "pandas", "pyarrow"):
         try:
             versions[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
             versions[pkg] = None
-    git = git_state()
+    git = git if git is not None else git_state()
     return {
         "git_sha": git["sha"], "git_dirty": git["dirty"],
         "python": platform.python_version(), "packages": versions, "config": config, "command": command,
@@ -136,7 +137,7 @@ def snapshot_centre(trainer: Trainer) -> None:
 
 def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
                    env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None,
-                   abort_at: int | None = None) -> Trainer:
+                   abort_at: int | None = None, code: dict | None = None) -> Trainer:
     """Run (or resume) one training to ``train.generations``, or to ``abort_at`` if no walk probe
     has passed by then; return the trainer."""
     trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
@@ -144,8 +145,8 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
     if state is not None:
         trainer.load_state_dict(state)
         log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
-    trainer.machines = note_machine(state.get("machines", []) if state is not None else [],
-                                    trainer.next_generation, machine())
+    trainer.segments = note_segment(state.get("segments", []) if state is not None else [],
+                                    trainer.next_generation, machine(), code if code is not None else git_state())
     if not trainer.warm_started:
         trainer.warm_start()
     every, total = config["train"]["checkpoint_every"], trainer.generations
@@ -205,6 +206,7 @@ def run_training(
     out_dir = Path(out_dir)
     checkpoint_dir = Path(checkpoint_dir or Path("results/checkpoints") / mode / f"seed{seed}")
     torch.set_num_threads(config["train"]["torch_threads"])
+    code = git_state()  # the code this process runs: a checkout during the run does not change it
     handlers = _setup_logging(log_path, progress)
     try:
         restarts = walk_restarts(config)
@@ -214,7 +216,7 @@ def run_training(
                 log.info(f"attempt {k} of {restarts} more: no walk probe of attempt {k - 1} met the flat criterion; "
                          f"training afresh with seed {attempt_seed(seed, k)} in {attempt_dir(checkpoint_dir, k)}")
             trainer = _train_attempt(config, mode, attempt_seed(seed, k), attempt_dir(checkpoint_dir, k),
-                                     env_factory, on_generation, walk_abort_generation(config, k, restarts))
+                                     env_factory, on_generation, walk_abort_generation(config, k, restarts), code)
             actor, info = trainer.select_returned_policy()
             score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
                      f"rollouts, survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
@@ -227,7 +229,7 @@ def run_training(
             record = {"attempt": k, "seed": attempt_seed(seed, k), "checkpoint_dir": str(attempt_dir(checkpoint_dir, k)),
                       "generations": trainer.next_generation, "wall_s": trainer.wall_s, "env_steps": trainer.env_steps,
                       "probe_passes": int(sum(r.get("probe_walks") == 1.0 for r in trainer.curve)),
-                      "machines": trainer.machines,
+                      "segments": trainer.segments,
                       "time_to_walk": ttw, "returned_policy": {key: v for key, v in info.items() if key != "candidates"}}
             results.append({"record": record, "actor": actor, "info": info, "curve": curve_frame(trainer.curve),
                             "obs_stats": trainer.returned_obs_stats})
@@ -249,10 +251,10 @@ def run_training(
         obs_mean, obs_var = chosen["obs_stats"]
         save_policy(out_dir / "policy.pt", actor, obs_mean, obs_var, mode, seed, config["env"], info)
         atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
-        prov = provenance(config, command or ["run_training", mode, str(seed)])
+        prov = provenance(config, command or ["run_training", mode, str(seed)], code)
         prov["returned_policy"] = info
         prov["time_to_walk"] = chosen["record"]["time_to_walk"]
-        prov["machines"] = chosen["record"]["machines"]  # who trained the returned attempt, from which generation
+        prov["segments"] = chosen["record"]["segments"]  # who trained the returned attempt, from which generation
         if restarts:
             prov["attempts"] = [r["record"] for r in results]
             prov["wall_s_all_attempts"] = spent_s
