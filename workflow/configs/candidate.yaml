@@ -9,8 +9,7 @@ env:
 es:
   sac_member_deterministic: true         # the SAC member enters θ_c (D-walk-26)
 train:
-  push_max_impulse_ns: 10.0              # ~0.24 m/s of the 42.5 kg robot, one push per 2 s (D-walk-25)
-  push_interval_s: 2.0
+  push_max_impulse_ns: 10.0              # ~0.24 m/s of the 42.5 kg robot, one push per train.push_interval_s (2 s, D-walk-25)
   common_random_numbers: true            # every member's episode from the same start state (D-walk-25)
   max_tilt_rad: 0.35                     # 20° in training against the evaluation's 30° (D-walk-25)
   reset_noise_scale: 0.03                # training starts 3x the evaluation's reset noise (D-walk-25)
