@@ -504,3 +504,15 @@ def test_the_checkpoint_keeps_the_centre_at_every_checkpoint_and_changes_no_numb
     assert [h["generation"] for h in resumed] == [0, 1, 2, 3]
     for a, b in zip(history, resumed, strict=True):
         assert np.array_equal(a["params"], b["params"]) and np.array_equal(a["obs_var"], b["obs_var"])
+
+
+def test_eta_at_the_recent_pace_doubles_with_the_late_episode_cap():
+    from armswing.agent.run import ETA_WINDOW, eta_s
+
+    train = {"max_episode_steps": 400, "late_episode_steps": 800, "late_episode_from_generation": 700}
+    # 10 s a generation now (base cap): 150 more at 10 s to generation 700, then 150 at 20 s
+    assert eta_s(550, 850, [10.0] * 5, train) == 150 * 10.0 + 150 * 20.0
+    assert eta_s(750, 850, [20.0] * 5, train) == 100 * 20.0  # already at the late cap
+    assert eta_s(0, 10, [], train) == 0.0
+    # only the last ETA_WINDOW generations set the pace
+    assert eta_s(0, 1, [100.0] + [1.0] * ETA_WINDOW, {**train, "late_episode_steps": 0}) == 1.0

@@ -67,8 +67,29 @@ def _setup_logging(log_path: Path | None, progress: bool) -> list[logging.Handle
     return handlers
 
 
-def _progress_line(row: dict, generations: int, wall_session: float, done_session: int) -> str:
-    eta = (generations - row["generation"] - 1) * wall_session / max(done_session, 1)
+#: generations whose wall times set the progress line's pace
+ETA_WINDOW = 20
+
+
+def eta_s(next_generation: int, total: int, recent_s: list[float], train: dict) -> float:
+    """Seconds left at the recent pace: the mean of the last :data:`ETA_WINDOW` generations' wall times
+    for each generation to come, scaled by the episode cap it trains with (``train.late_episode_steps``
+    from ``train.late_episode_from_generation`` on, D-walk-21), since a generation's time follows its
+    episodes' length. A guess: a run whose gait is not yet found has short episodes, so this is low."""
+    if not recent_s:
+        return 0.0
+    pace = sum(recent_s[-ETA_WINDOW:]) / len(recent_s[-ETA_WINDOW:])
+    base, late, late_from = train["max_episode_steps"], train.get("late_episode_steps") or 0, train.get(
+        "late_episode_from_generation") or 0
+    now = late if late and next_generation > late_from else base
+    left = 0.0
+    for g in range(next_generation, total):
+        cap = late if late and g >= late_from else base
+        left += pace * cap / now
+    return left
+
+
+def _progress_line(row: dict, generations: int, eta: float) -> str:
     return (f"gen {row['generation'] + 1}/{generations} | pop mean {row['pop_return_mean']:.3f} "
             f"max {row['pop_return_max']:.3f} | sac {row['sac_return']:.3f} | sigma {row['sigma']:.4f} | "
             f"steps {row['env_steps']} | ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}")
@@ -150,19 +171,20 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
     if not trainer.warm_started:
         trainer.warm_start()
     every, total = config["train"]["checkpoint_every"], trainer.generations
-    t_session, done_session = time.perf_counter(), 0
+    recent: list[float] = []
 
     def abandoned() -> bool:
         return abort_at is not None and trainer.next_generation >= abort_at and trainer.time_to_walk is None
 
     while trainer.next_generation < total and not trainer.budget_spent() and not abandoned():
+        started = time.perf_counter()
         row = trainer.run_generation()
-        done_session += 1
         if (trainer.next_generation % every == 0 or trainer.next_generation == total
                 or trainer.budget_spent() or abandoned()):
             snapshot_centre(trainer)
             save_checkpoint(checkpoint_dir, trainer.state_dict())
-        log.info(_progress_line(row, total, time.perf_counter() - t_session, done_session))
+        recent = [*recent[-(ETA_WINDOW - 1):], time.perf_counter() - started]
+        log.info(_progress_line(row, total, eta_s(trainer.next_generation, total, recent, config["train"])))
         if on_generation is not None:
             on_generation(row)
     if abandoned() and trainer.next_generation < total:
