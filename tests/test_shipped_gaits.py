@@ -5,7 +5,8 @@ start states each walks (``walk_check/summary.json``). The guard is the seed tha
 of them (ties: the lower seed), so a CPU whose last bits differ is least likely to tip it over. Its
 shipped ``policy.pt`` is rolled out on flat ground for walk-check's 20 s with today's ``config.yaml`` and
 code, and must meet walk-check's criterion. Where the set ships the seed's flat evaluation Parquet and
-this CPU is the one the set was evaluated on, the rollout must also be bit-identical to it. A mode none
+the rollout must also be bit-identical to it: on the CPU type the set was evaluated on, or on another
+that gives the same bits (the 2026-12-18 machines do); where another CPU type's bits differ it skips, saying so. A mode none
 of whose shipped seeds walked is guarded by that evaluation alone (its walk test skips, saying so).
 A change that breaks a gait fails here, naming the mode and the seed.
 """
@@ -94,13 +95,16 @@ def test_shipped_flat_evaluation_is_bit_identical(shipped, mode, tmp_path):
     if rel not in shipped["files"]:
         pytest.skip(f"the set does not ship {rel} (over release_max_mb)")
     here, there = machine(), shipped["header"]["release_machine"]
-    if (here["cpu"], here["cpu_flags_sha256"]) != (there["cpu"], there["cpu_flags_sha256"]):
-        pytest.skip(f"evaluated on {there['cpu']} (flags {there['cpu_flags_sha256']}), this is {here['cpu']} "
-                    f"(flags {here['cpu_flags_sha256']}): last bits may differ across CPU types (D-agent-18)")
+    same_cpu = (here["cpu"], here["cpu_flags_sha256"]) == (there["cpu"], there["cpu_flags_sha256"])
     config = shipped["config"]
     policy = load_policy(RELEASE / "train" / mode / f"seed{seed}" / "policy.pt")
     out = evaluate(config, policy, mode, "flat", tmp_path / "flat.parquet", seed)
     ours, theirs = pd.read_parquet(out), pd.read_parquet(RELEASE / rel)
+    equal = len(ours) == len(theirs) and ours.equals(theirs)
+    if not equal and not same_cpu:  # another CPU type may differ in the last bits (D-agent-18)
+        pytest.skip(f"evaluated on {there['cpu']} (flags {there['cpu_flags_sha256']}), this is {here['cpu']} "
+                    f"(flags {here['cpu_flags_sha256']}) and the bits differ: a CPU difference or a change of the "
+                    "dynamics (bench/perf/reference_hash.py tells which)")
     assert len(ours) == len(theirs), f"shipped policy {mode} seed {seed}: {len(ours)} steps, shipped {len(theirs)}"
     pd.testing.assert_frame_equal(ours, theirs, check_exact=True,
                                   obj=f"flat evaluation of shipped policy {mode} seed {seed}")
