@@ -110,7 +110,7 @@ def trainer_state(trainer: Trainer) -> dict:
         "curve": copy.deepcopy(trainer.curve), "hall_of_fame": copy.deepcopy(trainer.hall_of_fame),
         "probe_archive": copy.deepcopy(trainer.probe_archive),
         "warm_started": trainer.warm_started, "time_to_walk": copy.deepcopy(trainer.time_to_walk),
-        "segments": copy.deepcopy(getattr(trainer, "segments", [])),
+        "segments": copy.deepcopy(trainer.segments),
         "centre_history": copy.deepcopy(trainer.centre_history),
         "actor": trainer.actor.state_dict(),
         "learner": trainer.learner.state_dict() if trainer.learner is not None else None,
@@ -157,6 +157,7 @@ def restore_trainer(trainer: Trainer, state: dict) -> None:
     trainer.warm_started = state["warm_started"]
     trainer.time_to_walk = copy.deepcopy(state.get("time_to_walk"))
     trainer.centre_history = copy.deepcopy(state.get("centre_history", []))
+    trainer.segments = copy.deepcopy(state.get("segments", []))
     trainer.actor.load_state_dict(state["actor"])
     if trainer.learner is not None:
         trainer.learner.load_state_dict(state["learner"])

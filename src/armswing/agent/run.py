@@ -21,6 +21,7 @@ import torch
 from armswing.agent.checkpoint import load_checkpoint, note_segment, save_checkpoint
 from armswing.agent.policy import save_policy
 from armswing.agent.population import EnvFactory, make_batch_walker
+from armswing.agent.schedules import episode_cap_at
 from armswing.agent.trainer import ALGORITHMS, CURVE_COLUMNS, MODES, Trainer
 from armswing.io import atomic_write
 from armswing.provenance import git_state, machine
@@ -28,17 +29,16 @@ from armswing.provenance import git_state, machine
 log = logging.getLogger("armswing.train")
 
 
-def provenance(config: dict, command: list[str], git: dict | None = None) -> dict:
+def provenance(config: dict, command: list[str], git: dict) -> dict:
     """git SHA, dirty flag (``git``: the state the process started from, read then, because a later
-    checkout does not change the code it runs; default: now), package versions, the resolved config,
-    the command and the machine (its CPU decides the last bits, D-agent-18)."""
+    checkout does not change the code it runs), package versions, the resolved config, the command
+    and the machine (its CPU decides the last bits, D-agent-18)."""
     versions = {}
     for pkg in ("armswing", "torch", "numpy", "mujoco", "gymnasium", "pandas", "pyarrow"):
         try:
             versions[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
             versions[pkg] = None
-    git = git if git is not None else git_state()
     return {
         "git_sha": git["sha"], "git_dirty": git["dirty"],
         "python": platform.python_version(), "packages": versions, "config": config, "command": command,
@@ -79,14 +79,10 @@ def eta_s(next_generation: int, total: int, recent_s: list[float], train: dict) 
     if not recent_s:
         return 0.0
     pace = sum(recent_s[-ETA_WINDOW:]) / len(recent_s[-ETA_WINDOW:])
-    base, late, late_from = train["max_episode_steps"], train.get("late_episode_steps") or 0, train.get(
-        "late_episode_from_generation") or 0
-    now = late if late and next_generation > late_from else base
-    left = 0.0
-    for g in range(next_generation, total):
-        cap = late if late and g >= late_from else base
-        left += pace * cap / now
-    return left
+    caps = (train["max_episode_steps"], train.get("late_episode_steps") or 0,
+            train.get("late_episode_from_generation") or 0)
+    now = episode_cap_at(next_generation - 1, *caps)  # the cap the recent generations trained with
+    return sum(pace * episode_cap_at(g, *caps) / now for g in range(next_generation, total))
 
 
 def _progress_line(row: dict, generations: int, eta: float) -> str:
@@ -158,7 +154,7 @@ def snapshot_centre(trainer: Trainer) -> None:
 
 def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
                    env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None,
-                   abort_at: int | None = None, code: dict | None = None) -> Trainer:
+                   abort_at: int | None, code: dict) -> Trainer:
     """Run (or resume) one training to ``train.generations``, or to ``abort_at`` if no walk probe
     has passed by then; return the trainer."""
     trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
@@ -166,8 +162,7 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
     if state is not None:
         trainer.load_state_dict(state)
         log.info(f"resumed from {checkpoint_dir} at generation {trainer.next_generation}")
-    trainer.segments = note_segment(state.get("segments", []) if state is not None else [],
-                                    trainer.next_generation, machine(), code if code is not None else git_state())
+    trainer.segments = note_segment(trainer.segments, trainer.next_generation, machine(), code)
     if not trainer.warm_started:
         trainer.warm_start()
     every, total = config["train"]["checkpoint_every"], trainer.generations

@@ -150,6 +150,7 @@ class Trainer:
         self.warm_started = False
         self.time_to_walk: dict | None = None  # first generation whose walk probe met the flat criterion
         self.centre_history: list[dict] = []  # θ_c at every checkpoint (armswing.agent.run.snapshot_centre)
+        self.segments: list[dict] = []  # the machines and code that trained the run (checkpoint.note_segment)
 
     def _new_actor(self) -> Actor:
         """A fresh actor on the CPU (the trainer moves its own SAC actor to ``train.device``)."""
