@@ -107,6 +107,23 @@ def test_resume_after_kill_equals_uninterrupted(tmp_path, network):
         assert np.array_equal(v.numpy(), p_res.actor.state_dict()[k].numpy())
 
 
+def test_a_resumed_run_logs_its_earlier_lines_first(tmp_path, capsys):
+    """The train rule starts its log afresh (``> {log}``): a resumed run writes its earlier lines first,
+    from the run's own log in its checkpoint folder, so the rule's log holds the whole run."""
+    config = tiny_config(network="linear", generations=4)
+    with pytest.raises(Killed):
+        run_training(config, "normal", 0, tmp_path / "out", tmp_path / "ck", env_factory=stub_factory,
+                     on_generation=kill_after_second)
+    first = capsys.readouterr().err
+    assert "gen 2/4" in first and "resumed" not in first and "earlier lines" not in first
+    run_training(config, "normal", 0, tmp_path / "out", tmp_path / "ck", env_factory=stub_factory)
+    second = capsys.readouterr().err
+    earlier, _, this = second.partition("--- this process ---\n")
+    assert earlier == f"--- the earlier lines of this run, from {tmp_path / 'ck' / 'train.log'} ---\n{first}"
+    assert "resumed from" in this and "gen 4/4" in this and "gen 2/4" not in this
+    assert (tmp_path / "ck" / "train.log").read_text() == first + this  # the run's log: both processes
+
+
 def test_provenance_names_each_machine_and_code_that_trained_the_run(tmp_path, monkeypatch):
     import armswing.agent.run as run_mod
 

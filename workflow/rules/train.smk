@@ -3,7 +3,8 @@
 # provenance.json (git SHA, dirty flag, versions, resolved config) instead. Checkpoints live in
 # results/checkpoints/, outside the declared outputs, so Snakemake never deletes them: a killed
 # job restarted with --rerun-incomplete resumes. Their directory is keyed by a hash of the
-# training sections, so a changed reward weight starts afresh instead of resuming a stale run.
+# training sections, so a changed reward weight starts afresh instead of resuming a stale run. The run
+# also logs to train.log there; a resumed run replays it first, so {log} holds the whole run.
 
 
 rule train:

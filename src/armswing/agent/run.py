@@ -52,13 +52,25 @@ def curve_frame(rows: list[dict]) -> pd.DataFrame:
     return df.astype({"generation": "int64", "env_steps": "int64"})
 
 
-def _setup_logging(log_path: Path | None, progress: bool) -> list[logging.Handler]:
+#: the run's own log, in its checkpoint folder: every line of every process that trained the run
+RUN_LOG_NAME = "train.log"
+
+
+def _setup_logging(log_path: Path | None, progress: bool, run_log: Path) -> list[logging.Handler]:
+    """Log to stderr (``progress``), to ``log_path`` and to ``run_log``, the run's log in its checkpoint
+    folder. A resumed run first writes ``run_log``'s earlier lines to stderr, so that a log that the
+    caller starts afresh (the train rule's ``> {log}``) still holds the whole run."""
     handlers: list[logging.Handler] = []
     if progress:
+        if run_log.is_file() and run_log.stat().st_size:
+            sys.stderr.write(f"--- the earlier lines of this run, from {run_log} ---\n{run_log.read_text()}"
+                             "--- this process ---\n")
         handlers.append(logging.StreamHandler(sys.stderr))
     if log_path is not None:
         Path(log_path).parent.mkdir(parents=True, exist_ok=True)
         handlers.append(logging.FileHandler(log_path))
+    run_log.parent.mkdir(parents=True, exist_ok=True)
+    handlers.append(logging.FileHandler(run_log))
     for h in handlers:
         h.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
         log.addHandler(h)
@@ -224,7 +236,7 @@ def run_training(
     checkpoint_dir = Path(checkpoint_dir or Path("results/checkpoints") / mode / f"seed{seed}")
     torch.set_num_threads(config["train"]["torch_threads"])
     code = git_state()  # the code this process runs: a checkout during the run does not change it
-    handlers = _setup_logging(log_path, progress)
+    handlers = _setup_logging(log_path, progress, checkpoint_dir / RUN_LOG_NAME)
     try:
         restarts = walk_restarts(config)
         results, spent_s = [], 0.0
