@@ -87,6 +87,7 @@ train:
   walk_probe_every: 10                   # not in paper (D-walk-4)
   walk_restarts: 1                       # not in paper (D-walk-23)
   walk_abort_generation: 0               # not in paper: 0 = off (D-walk-30)
+  return_abort: {generation: 0, min_return: 0.0}  # not in paper: generation 0 = off (D-walk-31)
   push_max_impulse_ns: 0.0               # not in paper: 0 = no training pushes (D-walk-25)
   push_interval_s: 2.0                   # not in paper (D-walk-25)
   randomize_friction: 0.0                # not in paper: 0 = off (D-walk-29)

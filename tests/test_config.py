@@ -211,7 +211,8 @@ def test_levers_at_their_old_value_are_left_out_of_every_rerun_trigger():
     for (section, key), value in LEVER_DEFAULTS.items():
         assert config[section][key] == value  # the default is the old behaviour
         assert key not in without_default_levers({section: config[section]})[section]
-        changed = (not value) if isinstance(value, bool) else (0.3 if value is None else value + 0.5)
+        changed = ((not value) if isinstance(value, bool) else 0.3 if value is None
+                   else {**value, "generation": 200} if isinstance(value, dict) else value + 0.5)
         on = {section: {**config[section], key: changed}}
         assert without_default_levers(on)[section][key] == changed
     assert without_default_levers({"stats": config["stats"]}) == {"stats": config["stats"]}

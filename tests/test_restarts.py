@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -156,3 +157,46 @@ def test_an_attempt_that_walked_before_the_abort_generation_is_the_attempt_witho
     cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
     pd.testing.assert_frame_equal(with_abort[cols], without[cols])
     assert [a["generations"] for a in prov["attempts"]] == [6]
+
+
+def test_early_return_is_the_mean_best_return_of_the_ten_generations_before():
+    curve = [{"generation": g, "pop_return_max": float(g)} for g in range(12)]
+    assert trainer_mod.early_return(curve, 12) == pytest.approx(np.mean(range(2, 12)))  # 6.5
+    assert trainer_mod.early_return(curve, 10) == pytest.approx(4.5)
+    assert trainer_mod.early_return(curve, 9) is None  # fewer than 10 generations before it
+
+
+def test_an_attempt_whose_best_return_is_low_at_the_return_abort_generation_ends_there(tmp_path, monkeypatch):
+    """`train.return_abort` (D-walk-31): below min_return at G without a probe pass, attempt 0 ends at G;
+    the last attempt trains the whole schedule; a rerun over the checkpoints trains nothing more."""
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=()))
+    low = config(1, generations=12, return_abort={"generation": 10, "min_return": 1e9})
+    _, prov = train(tmp_path, low)
+    assert [a["generations"] for a in prov["attempts"]] == [10, 12]
+    assert trainer_mod.return_abort(low, 0, 1) == (10, 1e9) and trainer_mod.return_abort(low, 1, 1) is None
+    _, again = train(tmp_path, low)
+    assert [a["generations"] for a in again["attempts"]] == [10, 12]
+    # keying: a rerun trigger when on, never a checkpoint's key; at its default neither (LEVER_DEFAULTS)
+    plain = config(1, generations=12)
+    assert checkpoint_settings(low, "normal") == checkpoint_settings(plain, "normal")
+    assert training_settings(low, "normal")["train"]["return_abort"] == {"generation": 10, "min_return": 1e9}
+    assert "return_abort" not in training_settings(plain, "normal")["train"]
+
+
+@pytest.mark.parametrize("walks", [False, True])
+def test_an_attempt_that_walked_or_whose_return_is_high_is_the_attempt_without_the_return_abort(tmp_path, monkeypatch,
+                                                                                                walks):
+    monkeypatch.setattr(Trainer, "walk_probe", probe_passing_for(seeds=(3,) if walks else (), generations=(1,)))
+    rule = {"generation": 10, "min_return": 1e9 if walks else -1e9}  # walked: the rule never fires
+    with_rule, prov = train(tmp_path, config(1, generations=12, return_abort=rule), name="with")
+    without, prov_without = train(tmp_path, config(1, generations=12), name="without")
+    cols = [c for c in CURVE_COLUMNS if c != "wall_s"]
+    pd.testing.assert_frame_equal(with_rule[cols], without[cols])
+    assert [a["generations"] for a in prov["attempts"]] == [a["generations"] for a in prov_without["attempts"]]
+
+
+def test_a_return_abort_with_an_unknown_field_is_named():
+    from armswing.config import ConfigError
+
+    with pytest.raises(ConfigError, match="return_abort"):
+        config(1, return_abort={"generation": 10, "min_retrun": 3.0})

@@ -124,8 +124,8 @@ LEVER_DEFAULTS = {
     # dynamics randomisation (D-walk-29)
     ("train", "randomize_friction"): 0.0, ("train", "randomize_mass"): 0.0,
     ("train", "randomize_actuator_gain"): 0.0, ("train", "obs_noise_std"): 0.0,
-    # an attempt that has not walked ends early (D-walk-30)
-    ("train", "walk_abort_generation"): 0,
+    # an attempt that has not walked ends early (D-walk-30), or whose best return is low early (D-walk-31)
+    ("train", "walk_abort_generation"): 0, ("train", "return_abort"): {"generation": 0, "min_return": 0.0},
 }
 #: ``env`` keys that shape the rough evaluation ground only: training, its walk probe and the returned
 #: policy's choice are on flat ground (§4), so no training run depends on them or is keyed by them
@@ -200,14 +200,14 @@ def checkpoint_settings(config: dict[str, Any], mode: str | None = None) -> dict
     """The settings a training checkpoint must match to be resumed (they key its folder too).
 
     :func:`training_settings` of ``config`` for ``mode``, minus ``train.device`` (a checkpoint
-    resumes on another device), ``train.walk_restarts`` and ``train.walk_abort_generation`` (they
-    decide which attempts train and where one ends, not what a generation does) and, when :func:`horizon_free`, minus ``train.generations`` (raising
+    resumes on another device), ``train.walk_restarts``, ``train.walk_abort_generation`` and
+    ``train.return_abort`` (they decide which attempts train and where one ends, not what a generation does) and, when :func:`horizon_free`, minus ``train.generations`` (raising
     it extends the run). Other sections
     (stats, walk_check, ...) do not change what a generation does, so editing them never invalidates
     a checkpoint; the walk probe's readings are taken with the ``walk_check`` criteria in force at
     the time.
     """
-    drop = {"device", "walk_restarts", "walk_abort_generation"} | ({"generations"} if horizon_free(config) else set())
+    drop = {"device", "walk_restarts", "walk_abort_generation", "return_abort"} | ({"generations"} if horizon_free(config) else set())
     out = training_settings(config, mode)
     out["train"] = {k: v for k, v in out["train"].items() if k not in drop}
     return out

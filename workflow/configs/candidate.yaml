@@ -18,7 +18,8 @@ train:
   randomize_actuator_gain: 0.1           # actuator gain and bias × U(0.9, 1.1) (D-walk-29)
   obs_noise_std: 0.05                    # observation noise, running-std units (D-walk-29)
   walk_abort_generation: 600             # an attempt without a walk probe pass by 600 makes way for its restart (D-walk-30)
-  walk_restarts: 3                       # up to 4 attempts: under these levers an attempt walks in 7 of 16 (D-walk-23)
+  walk_restarts: 7                       # up to 8 attempts: under these levers 4 of 21 attempts walked here (D-walk-23)
+  return_abort: {generation: 200, min_return: 300.0}  # a failing attempt ends at 200, not 600 (D-walk-31)
 select:
   batched: true                          # every candidate × start state in one batch (D-walk-26)
   push_max_impulse_ns: 10.0              # the returned policy is chosen under pushes too (D-walk-25)

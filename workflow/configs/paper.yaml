@@ -101,6 +101,7 @@ train:
   arm_phase_guide_fade_generations: 100
   walk_restarts: 0                       # paper: each of the five seeds is trained once
   walk_abort_generation: 0               # paper: each attempt (the only one) trains all generations
+  return_abort: {generation: 0, min_return: 0.0}  # paper: likewise
   push_max_impulse_ns: 0.0               # paper: one unperturbed flat episode per member (§4)
   push_interval_s: 2.0                   # not in paper: unused without pushes (D-walk-25)
   randomize_friction: 0.0                # paper: one nominal model (D-walk-29)

@@ -56,6 +56,14 @@ def curve_frame(rows: list[dict]) -> pd.DataFrame:
 RUN_LOG_NAME = "train.log"
 
 
+class _RunLogHandler(logging.FileHandler):
+    """A FileHandler that makes its folder when it first writes."""
+
+    def _open(self):
+        Path(self.baseFilename).parent.mkdir(parents=True, exist_ok=True)
+        return super()._open()
+
+
 def _setup_logging(log_path: Path | None, progress: bool, run_log: Path) -> list[logging.Handler]:
     """Log to stderr (``progress``), to ``log_path`` and to ``run_log``, the run's log in its checkpoint
     folder. A resumed run first writes ``run_log``'s earlier lines to stderr, so that a log that the
@@ -69,8 +77,7 @@ def _setup_logging(log_path: Path | None, progress: bool, run_log: Path) -> list
     if log_path is not None:
         Path(log_path).parent.mkdir(parents=True, exist_ok=True)
         handlers.append(logging.FileHandler(log_path))
-    run_log.parent.mkdir(parents=True, exist_ok=True)
-    handlers.append(logging.FileHandler(run_log))
+    handlers.append(_RunLogHandler(run_log, delay=True))  # no folder, no file until the run logs a line
     for h in handlers:
         h.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
         log.addHandler(h)
@@ -141,6 +148,25 @@ def walk_abort_generation(config: dict, attempt: int, restarts: int) -> int | No
     return g if g and attempt < restarts else None
 
 
+#: generations before ``train.return_abort``'s generation whose best returns it averages (D-walk-31)
+RETURN_ABORT_WINDOW = 10
+
+
+def return_abort(config: dict, attempt: int, restarts: int) -> tuple[int, float] | None:
+    """(generation, min_return) of ``train.return_abort`` (D-walk-31) for attempt ``attempt``: only an
+    attempt that a restart follows; None = off (generation 0, or the last attempt)."""
+    rule = config["train"].get("return_abort") or {}
+    g = int(rule.get("generation", 0) or 0)
+    return (g, float(rule.get("min_return", 0.0))) if g and attempt < restarts else None
+
+
+def early_return(curve: list[dict], generation: int) -> float | None:
+    """The mean of ``pop_return_max`` over the :data:`RETURN_ABORT_WINDOW` generations before
+    ``generation``; None until the curve holds all of them."""
+    rows = [r["pop_return_max"] for r in curve if generation - RETURN_ABORT_WINDOW <= r["generation"] < generation]
+    return float(np.mean(rows)) if len(rows) == RETURN_ABORT_WINDOW else None
+
+
 def attempt_rank(attempt: dict) -> tuple:
     """Best first among attempts none of whose walk probes passed: the returned policy's walk-select
     score (episodes that walk, then survive, then mean distance)."""
@@ -166,9 +192,10 @@ def snapshot_centre(trainer: Trainer) -> None:
 
 def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
                    env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None,
-                   abort_at: int | None, code: dict) -> Trainer:
+                   abort_at: int | None, code: dict, low_return: tuple[int, float] | None = None) -> Trainer:
     """Run (or resume) one training to ``train.generations``, or to ``abort_at`` if no walk probe
-    has passed by then; return the trainer."""
+    has passed by then, or to ``low_return``'s generation G if no probe has passed and the best return
+    before G is below its min_return (:func:`early_return`); return the trainer."""
     trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
     state = load_checkpoint(checkpoint_dir)
     if state is not None:
@@ -180,8 +207,14 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
     every, total = config["train"]["checkpoint_every"], trainer.generations
     recent: list[float] = []
 
+    def low() -> bool:
+        if low_return is None or trainer.next_generation < low_return[0] or trainer.time_to_walk is not None:
+            return False
+        best = early_return(trainer.curve, low_return[0])
+        return best is not None and best < low_return[1]
+
     def abandoned() -> bool:
-        return abort_at is not None and trainer.next_generation >= abort_at and trainer.time_to_walk is None
+        return (abort_at is not None and trainer.next_generation >= abort_at and trainer.time_to_walk is None) or low()
 
     while trainer.next_generation < total and not trainer.budget_spent() and not abandoned():
         started = time.perf_counter()
@@ -194,7 +227,11 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
         log.info(_progress_line(row, total, eta_s(trainer.next_generation, total, recent, config["train"])))
         if on_generation is not None:
             on_generation(row)
-    if abandoned() and trainer.next_generation < total:
+    if low() and trainer.next_generation < total:
+        log.info(f"ended at generation {trainer.next_generation}: no walk probe passed and the best return before "
+                 f"generation {low_return[0]} averaged {early_return(trainer.curve, low_return[0]):.1f}, below "
+                 f"train.return_abort.min_return ({low_return[1]:g})")
+    elif abandoned() and trainer.next_generation < total:
         log.info(f"ended at generation {trainer.next_generation}: no walk probe passed by "
                  f"train.walk_abort_generation ({abort_at})")
     if trainer.budget_spent() and trainer.next_generation < total:
@@ -245,7 +282,8 @@ def run_training(
                 log.info(f"attempt {k} of {restarts} more: no walk probe of attempt {k - 1} met the flat criterion; "
                          f"training afresh with seed {attempt_seed(seed, k)} in {attempt_dir(checkpoint_dir, k)}")
             trainer = _train_attempt(config, mode, attempt_seed(seed, k), attempt_dir(checkpoint_dir, k),
-                                     env_factory, on_generation, walk_abort_generation(config, k, restarts), code)
+                                     env_factory, on_generation, walk_abort_generation(config, k, restarts), code,
+                                     return_abort(config, k, restarts))
             actor, info = trainer.select_returned_policy()
             score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
                      f"rollouts, survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"

@@ -235,6 +235,14 @@ properties:
         type: integer
         minimum: 0
         default: 0
+      return_abort:
+        description: "not in paper (DEVIATIONS D-walk-31): an attempt that a restart follows (train.walk_restarts) ends at `generation` if none of its walk probes has met the flat criterion and its best population return (pop_return_max), averaged over the 10 generations before `generation`, is below `min_return`; the next attempt starts. Return units depend on the reward weights and episode cap: re-set it when they change. generation 0 = off"
+        type: object
+        additionalProperties: false
+        properties:
+          generation: {type: integer, minimum: 0, default: 0}
+          min_return: {type: number, default: 0.0}
+        default: {generation: 0, min_return: 0.0}
       push_max_impulse_ns:
         description: "fitness under perturbation (not in paper, DEVIATIONS D-walk-25): the largest torso push (N·s, uniform horizontal direction and magnitude in [0, this]) in each train.push_interval_s window of every training episode after the first, drawn afresh every generation and shared by every member (armswing.agent.perturb). 0 = off"
         type: number
