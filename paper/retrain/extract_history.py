@@ -1,8 +1,12 @@
 """Take the returned attempt's centre_history out of a finished run's checkpoint into DST (a torch file)."""
-import json, sys
+import json
+import sys
 from pathlib import Path
+
 import torch
+
 from armswing.agent.checkpoint import load_checkpoint, pack_arrays
+
 run_root, prov_path, dst = Path(sys.argv[1]), Path(sys.argv[2]), Path(sys.argv[3])
 prov = json.loads(prov_path.read_text())
 k = (prov.get("returned_policy") or {}).get("attempt", 0)
