@@ -200,3 +200,18 @@ def test_a_return_abort_with_an_unknown_field_is_named():
 
     with pytest.raises(ConfigError, match="return_abort"):
         config(1, return_abort={"generation": 10, "min_retrun": 3.0})
+
+
+def test_attempt_rank_by_hand():
+    """Walks (with the arm bar), then walk-check's criterion alone, then survival, then distance; an old
+    record without the walk-check fraction counts its walk fraction for it."""
+    def rec(k, walk, check, survived, dist):
+        info = {"reevaluation_walk_fraction": walk, "reevaluation_survived_fraction": survived,
+                "reevaluation_distance_mean_m": dist}
+        if check is not None:
+            info["reevaluation_walk_check_fraction"] = check
+        return {"attempt": k, "returned_policy": info}
+
+    attempts = [rec(0, 0.0, 0.0, 1.0, 40.0), rec(1, 0.0, 0.5, 0.5, 20.0), rec(2, 0.0, 0.5, 0.75, 10.0)]
+    assert [a["attempt"] for a in sorted(attempts, key=attempt_rank)] == [2, 1, 0]
+    assert min([rec(0, 0.25, None, 0.5, 1.0), rec(1, 0.0, 0.5, 1.0, 50.0)], key=attempt_rank)["attempt"] == 0

@@ -96,6 +96,9 @@ def test_select_best_with_walked_by_hand():
     assert select_best(distance, [1.0, 0.75, 1.0, 0.75], [0.25, 0.5, 0.0, 0.5]) == 3
     # equal walked: the survival fraction decides before the distance
     assert select_best(distance, [0.5, 1.0, 0.5, 0.5], [0.5, 0.5, 0.5, 0.5]) == 1
+    # none walked with the arm bar: walk-check's criterion alone decides before survival (D-walk-27)
+    assert select_best(distance, [1.0, 0.75, 1.0, 1.0], [0.0] * 4, [0.0, 0.5, 0.25, 0.0]) == 1
+    assert select_best(distance, [1.0, 0.75, 1.0, 1.0], [0.0, 0.0, 0.25, 0.0], [0.0, 0.5, 0.25, 0.0]) == 2
 
 
 def _rollout(duration_s, vy, fell=False, contra=0.5):
@@ -205,6 +208,18 @@ def test_min_arm_phase_corr_counts_only_episodes_in_the_modes_phase(monkeypatch)
     _, info = trainer.select_returned_policy()
     assert [c["walk_fraction"] for c in info["candidates"]] == [0.0, 1.0]
     assert info["chosen"] == "final_centre"
+    assert [c["walk_check_fraction"] for c in info["candidates"]] == [1.0, 1.0]
+    # a bar neither meets: walk-check's criterion ranks next, so the arms in the mode's phase at all win
+    # over the fast one whose arms are out of phase, though it goes farther
+    script[:] = [_rollout(20.0, 1.6, contra=-0.2), _rollout(20.0, 1.6, contra=-0.2),
+                 _rollout(20.0, 1.1, contra=0.3), _rollout(20.0, 1.1, contra=0.3)]
+    calls.clear()
+    _, info = trainer.select_returned_policy()
+    assert [c["walk_fraction"] for c in info["candidates"]] == [0.0, 0.0]
+    assert [c["walk_check_fraction"] for c in info["candidates"]] == [0.0, 1.0]
+    assert info["chosen"] == "final_centre" and info["reevaluation_walk_check_fraction"] == 1.0
+    script[:] = [_rollout(20.0, 1.6, contra=0.2), _rollout(20.0, 1.6, contra=0.2),
+                 _rollout(20.0, 1.1, contra=0.7), _rollout(20.0, 1.1, contra=0.7)]
     # off (the default): both walk, and the longer distance wins
     config["select"]["min_arm_phase_corr"] = 0.0
     calls.clear()

@@ -169,10 +169,12 @@ def early_return(curve: list[dict], generation: int) -> float | None:
 
 def attempt_rank(attempt: dict) -> tuple:
     """Best first among attempts none of whose walk probes passed: the returned policy's walk-select
-    score (episodes that walk, then survive, then mean distance)."""
+    score (episodes that walk, then walk by walk-check's criterion alone, then survive, then mean distance)."""
     info = attempt["returned_policy"]
-    return (-info.get("reevaluation_walk_fraction", 0.0), -info.get("reevaluation_survived_fraction", 0.0),
-            -info.get("reevaluation_distance_mean_m", 0.0), attempt["attempt"])
+    walked = info.get("reevaluation_walk_fraction", 0.0)
+    return (-walked, -info.get("reevaluation_walk_check_fraction", walked),
+            -info.get("reevaluation_survived_fraction", 0.0), -info.get("reevaluation_distance_mean_m", 0.0),
+            attempt["attempt"])
 
 
 def snapshot_centre(trainer: Trainer) -> None:
@@ -286,7 +288,8 @@ def run_training(
                                      return_abort(config, k, restarts))
             actor, info = trainer.select_returned_policy()
             score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
-                     f"rollouts, survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
+                     f"rollouts ({info['reevaluation_walk_check_fraction']:.0%} by walk-check's criterion alone), "
+                     f"survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
                      else f"re-evaluated mean return {info['reevaluation_return_mean']:.3f}")
             log.info(f"returned policy{f' of attempt {k}' if restarts else ''}: {info['chosen']} "
                      f"(generation {info['generation']}), {score}")

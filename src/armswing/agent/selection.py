@@ -40,12 +40,15 @@ def probe_archive_rank(candidate: dict) -> tuple:
     return (-candidate["probe_walks"], -(distance if np.isfinite(distance) else -np.inf), candidate["generation"])
 
 
-def select_best(returns: np.ndarray, survived: np.ndarray | None = None, walked: np.ndarray | None = None) -> int:
+def select_best(returns: np.ndarray, survived: np.ndarray | None = None, walked: np.ndarray | None = None,
+                walked_check: np.ndarray | None = None) -> int:
     """Index of the returned policy: the highest mean return (``returns``: any score, higher is
     better); with ``survived`` (fraction of the re-evaluation episodes that reached the horizon) the
-    most survived first; with ``walked`` (fraction that met walk-check's flat criterion) the most
-    walked before that. A remaining tie goes to the first candidate."""
-    keys = [np.asarray(k, float) for k in (walked, survived) if k is not None] + [np.asarray(returns, float)]
+    most survived first; with ``walked_check`` (fraction that met walk-check's flat criterion) the most
+    of those before that, and with ``walked`` (fraction that met it with ``select.min_arm_phase_corr``'s
+    arm bar too) the most of those first. A remaining tie goes to the first candidate."""
+    keys = ([np.asarray(k, float) for k in (walked, walked_check, survived) if k is not None]
+            + [np.asarray(returns, float)])
     top = np.arange(len(keys[-1]))
     for key in keys:
         top = top[key[top] == key[top].max()]
@@ -176,18 +179,21 @@ def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
     reset-noise draws (seeds ≥ WALK_SELECT_MIN_RESET_SEED, never walk-check's or the evaluation's),
     ``select.horizon_s`` on flat ground, the rollout walk-check does; the most episodes that meet
     walk-check's flat criterion wins, then the most that reach the horizon, then the longest mean
-    distance."""
+    distance. With ``select.min_arm_phase_corr`` > 0 an episode walks only when the arms reach it too;
+    among candidates equal on that, walk-check's own criterion (arms in the mode's phase at all) ranks
+    next, so a candidate of the mode still wins over one that only survives (D-walk-27)."""
     sel = trainer.config["select"]
     crit = {**trainer.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
     resets = [int(r) for r in trainer.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
-    walked, survived, distance = [], [], []
+    walked, walked_check, survived, distance = [], [], [], []
     per_candidate = (_batched_walk_rollouts(trainer, cands, resets) if sel["batched"]
                      else [_walk_rollouts(trainer, c, resets) for c in cands])
     for rolls in per_candidate:
         walked.append(float(np.mean([gait.flat_passes(r, crit, sel["min_arm_phase_corr"]) for r in rolls])))
+        walked_check.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
         survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
         distance.append(float(np.mean([r.distance_m for r in rolls])))
-    best = select_best(distance, survived, walked)
+    best = select_best(distance, survived, walked, walked_check)
     chosen = cands[best]
     actor = trainer._new_actor()
     set_flat_params(actor, torch.from_numpy(chosen["params"]))
@@ -195,12 +201,13 @@ def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
         "method": "walk", "chosen": chosen["source"],
         "generation": int(chosen["generation"]), "member": int(chosen["member"]),
         "training_fitness": chosen["fitness"], "reevaluation_walk_fraction": walked[best],
+        "reevaluation_walk_check_fraction": walked_check[best],
         "reevaluation_survived_fraction": survived[best], "reevaluation_distance_mean_m": distance[best],
         "reevaluation_episodes": len(resets), "reevaluation_steps": int(round(sel["horizon_s"] / trainer.config["env"]["control_dt_s"])),
         "reevaluation_reset_seeds": resets,
         "candidates": [{"source": c["source"], "generation": int(c["generation"]), "walk_fraction": w,
-                        "survived_fraction": sv, "distance_mean_m": d}
-                       for c, w, sv, d in zip(cands, walked, survived, distance, strict=True)],
+                        "walk_check_fraction": wc, "survived_fraction": sv, "distance_mean_m": d}
+                       for c, w, wc, sv, d in zip(cands, walked, walked_check, survived, distance, strict=True)],
     }
     trainer.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
     return actor, info
