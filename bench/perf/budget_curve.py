@@ -56,13 +56,17 @@ def snapshot_rows(config: dict, mode: str, seed: int, state: dict, every: int, r
         ladder = relief_ladder(policy, mode, seed, ladder_config, log=quiet)
         row = {"generation": h["generation"], "env_steps": h["env_steps"], "trainer_min": h["wall_s"] / 60,
                "walk_check_pass": flat_passes(r, crit), "walk_check_vy_mps": r.mean_vy_mps,
+               # walk-check's other clauses, so that a failure names its cause (an arm clause is > 0 on both sides)
+               "walk_check_fell": r.fell, "walk_check_alternation": r.alternation,
+               "walk_check_arm_phase_r": r.arm_phase_corr_right, "walk_check_arm_phase_l": r.arm_phase_corr_left,
                "flat_60s_walked": int(flat["survives"].sum()), "flat_60s_starts": len(flat)}
         for level, g in ladder.groupby("rms_m"):
             row[f"covers_{level * 1000:g}mm"] = int(g["covers"].sum())
             row[f"median_m_{level * 1000:g}mm"] = float(g["distance_m"].median())
         rows.append(row)
         log(f"generation {h['generation'] + 1:4d} | {h['env_steps'] / 1e6:5.1f} M steps | {row['trainer_min']:5.1f} min"
-            f" | walk-check {'pass' if row['walk_check_pass'] else 'fail'} ({r.mean_vy_mps:.2f} m/s)"
+            f" | walk-check {'pass' if row['walk_check_pass'] else 'fail'} ({r.mean_vy_mps:.2f} m/s, "
+            f"arms {r.arm_phase_corr_right:+.2f} / {r.arm_phase_corr_left:+.2f})"
             f" | 60 s flat {row['flat_60s_walked']}/{row['flat_60s_starts']}"
             + "".join(f" | {k}: {v}" for k, v in row.items() if k.startswith("covers_"))
             + f" [{time.perf_counter() - t0:.0f} s]")

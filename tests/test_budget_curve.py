@@ -1,0 +1,56 @@
+"""bench/perf/budget_curve.py and bench/diag/attempt_returns.py on a tiny real run's checkpoint."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from armswing.agent.checkpoint import load_checkpoint
+from armswing.agent.run import early_return, run_training
+from tiny_config import tiny_config
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _load(rel: str):
+    spec = importlib.util.spec_from_file_location(Path(rel).stem, REPO / rel)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("budget")
+    config = tiny_config({"checkpoint_every": 2, "walk_restarts": 0}, generations=4, max_episode_steps=10)
+    config["stability"]["flat_start_states"] = 2
+    config["terrain_seeds"] = [0]
+    run_training(config, "normal", 0, root / "train" / "normal" / "seed0",
+                 root / "checkpoints" / "normal" / "seed0" / "key", progress=False)
+    return config, root
+
+
+def test_budget_curve_rolls_out_every_kth_snapshot_and_names_walk_checks_clauses(tiny_run):
+    config, root = tiny_run
+    state = load_checkpoint(root / "checkpoints" / "normal" / "seed0" / "key")
+    assert [h["generation"] for h in state["centre_history"]] == [1, 3]  # a snapshot per checkpoint
+    budget = _load("bench/perf/budget_curve.py")
+    lines = []
+    df = budget.snapshot_rows(config, "normal", 0, state, every=2, rms=[0.01], log=lines.append)
+    assert list(df["generation"]) == [3]  # every 2nd snapshot, and always the last
+    row = df.iloc[0]
+    assert row["flat_60s_starts"] == 2 and 0 <= row["flat_60s_walked"] <= 2
+    assert 0 <= row["covers_10mm"] <= 1  # one terrain seed
+    assert not row["walk_check_pass"] and row["walk_check_fell"]  # 4 generations do not walk
+    assert {"walk_check_arm_phase_r", "walk_check_arm_phase_l", "walk_check_alternation"} <= set(df.columns)
+    assert lines[0].startswith("generation    4 |") and "arms" in lines[0]
+
+
+def test_attempt_returns_reads_each_attempts_early_best_return(tiny_run, capsys):
+    _, root = tiny_run
+    diag = _load("bench/diag/attempt_returns.py")
+    assert diag.main(["--checkpoints", str(root / "checkpoints"), "--at", "2", "4"]) == 0
+    out = capsys.readouterr().out
+    curve = load_checkpoint(root / "checkpoints" / "normal" / "seed0" / "key")["curve"]
+    assert early_return(curve, 4) is None  # fewer than 10 generations: the rule cannot fire yet
+    assert "normal/seed0/key" in out and "best_return_before_4" in out
