@@ -215,3 +215,9 @@ def test_attempt_rank_by_hand():
     attempts = [rec(0, 0.0, 0.0, 1.0, 40.0), rec(1, 0.0, 0.5, 0.5, 20.0), rec(2, 0.0, 0.5, 0.75, 10.0)]
     assert [a["attempt"] for a in sorted(attempts, key=attempt_rank)] == [2, 1, 0]
     assert min([rec(0, 0.25, None, 0.5, 1.0), rec(1, 0.0, 0.5, 1.0, 50.0)], key=attempt_rank)["attempt"] == 0
+
+
+def test_a_return_abort_generation_below_its_window_is_refused_before_any_work(tmp_path):
+    with pytest.raises(ValueError, match=r"train\.return_abort\.generation \(5\).*allowed 0 \(off\) or at least 10"):
+        train(tmp_path, config(1, return_abort={"generation": 5, "min_return": 300.0}))
+    assert not (tmp_path / "run").exists() and not (tmp_path / "ck_run").exists()

@@ -157,6 +157,9 @@ def return_abort(config: dict, attempt: int, restarts: int) -> tuple[int, float]
     attempt that a restart follows; None = off (generation 0, or the last attempt)."""
     rule = config["train"].get("return_abort") or {}
     g = int(rule.get("generation", 0) or 0)
+    if 0 < g < RETURN_ABORT_WINDOW:
+        raise ValueError(f"train.return_abort.generation ({g}) averages the {RETURN_ABORT_WINDOW} generations before "
+                         f"it: allowed 0 (off) or at least {RETURN_ABORT_WINDOW}")
     return (g, float(rule.get("min_return", 0.0))) if g and attempt < restarts else None
 
 
