@@ -20,10 +20,10 @@ from armswing.agent.run import early_return
 
 
 def attempt_row(path: Path, root: Path, at: list[int]) -> dict:
-    curve = load_checkpoint(path.parent)["curve"]
-    passes = [r["generation"] for r in curve if r.get("probe_walks") == 1.0]
+    state = load_checkpoint(path.parent)
+    curve = state["curve"]
     row = {"attempt": str(path.parent.relative_to(root)), "generations": len(curve),
-           "first_walk_probe_pass": passes[0] if passes else None}
+           "first_walk_probe_pass": (state.get("time_to_walk") or {}).get("generation")}
     row.update({f"best_return_before_{g}": early_return(curve, g) for g in at})
     return row
 
@@ -34,8 +34,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--at", type=int, nargs="+", default=[100, 200, 300], help="generations G of the measure")
     parser.add_argument("--out", type=Path, default=None, help="CSV, one row per attempt")
     args = parser.parse_args(argv)
-    paths = sorted(args.checkpoints.glob(f"*/seed*/*/{CHECKPOINT_NAME}")) + sorted(
-        args.checkpoints.glob(f"*/seed*/*/attempt*/{CHECKPOINT_NAME}"))
+    paths = [*args.checkpoints.glob(f"*/seed*/*/{CHECKPOINT_NAME}"),
+             *args.checkpoints.glob(f"*/seed*/*/attempt*/{CHECKPOINT_NAME}")]
     if not paths:
         parser.error(f"--checkpoints {args.checkpoints}: no {{mode}}/seed{{s}}/{{key}}/{CHECKPOINT_NAME} under it")
     df = pd.DataFrame([attempt_row(p, args.checkpoints, args.at) for p in sorted(paths)])

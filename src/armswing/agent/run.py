@@ -197,7 +197,7 @@ def snapshot_centre(trainer: Trainer) -> None:
 
 def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
                    env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None,
-                   abort_at: int | None, code: dict, low_return: tuple[int, float] | None = None) -> Trainer:
+                   abort_at: int | None, code: dict, low_return: tuple[int, float] | None) -> Trainer:
     """Run (or resume) one training to ``train.generations``, or to ``abort_at`` if no walk probe
     has passed by then, or to ``low_return``'s generation G if no probe has passed and the best return
     before G is below its min_return (:func:`early_return`); return the trainer."""
@@ -212,33 +212,34 @@ def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
     every, total = config["train"]["checkpoint_every"], trainer.generations
     recent: list[float] = []
 
-    def low() -> bool:
-        if low_return is None or trainer.next_generation < low_return[0] or trainer.time_to_walk is not None:
-            return False
-        best = early_return(trainer.curve, low_return[0])
-        return best is not None and best < low_return[1]
+    def ends_early() -> str | None:
+        """Why the attempt ends here, before ``total``, when no walk probe has passed; None: it trains on."""
+        if trainer.time_to_walk is not None:
+            return None
+        g = trainer.next_generation
+        if low_return is not None and g >= low_return[0]:
+            best = early_return(trainer.curve, low_return[0])
+            if best is not None and best < low_return[1]:
+                return (f"no walk probe passed and the best return before generation {low_return[0]} averaged "
+                        f"{best:.1f}, below train.return_abort.min_return ({low_return[1]:g})")
+        if abort_at is not None and g >= abort_at:
+            return f"no walk probe passed by train.walk_abort_generation ({abort_at})"
+        return None
 
-    def abandoned() -> bool:
-        return (abort_at is not None and trainer.next_generation >= abort_at and trainer.time_to_walk is None) or low()
-
-    while trainer.next_generation < total and not trainer.budget_spent() and not abandoned():
+    while trainer.next_generation < total and not trainer.budget_spent() and not ends_early():
         started = time.perf_counter()
         row = trainer.run_generation()
         if (trainer.next_generation % every == 0 or trainer.next_generation == total
-                or trainer.budget_spent() or abandoned()):
+                or trainer.budget_spent() or ends_early()):
             snapshot_centre(trainer)
             save_checkpoint(checkpoint_dir, trainer.state_dict())
         recent = [*recent[-(ETA_WINDOW - 1):], time.perf_counter() - started]
         log.info(_progress_line(row, total, eta_s(trainer.next_generation, total, recent, config["train"])))
         if on_generation is not None:
             on_generation(row)
-    if low() and trainer.next_generation < total:
-        log.info(f"ended at generation {trainer.next_generation}: no walk probe passed and the best return before "
-                 f"generation {low_return[0]} averaged {early_return(trainer.curve, low_return[0]):.1f}, below "
-                 f"train.return_abort.min_return ({low_return[1]:g})")
-    elif abandoned() and trainer.next_generation < total:
-        log.info(f"ended at generation {trainer.next_generation}: no walk probe passed by "
-                 f"train.walk_abort_generation ({abort_at})")
+    reason = ends_early()
+    if reason and trainer.next_generation < total:
+        log.info(f"ended at generation {trainer.next_generation}: {reason}")
     if trainer.budget_spent() and trainer.next_generation < total:
         log.info(f"stopped at generation {trainer.next_generation}: train.max_env_steps "
                  f"({config['train']['max_env_steps']}) reached")
