@@ -7,7 +7,21 @@ Observation = [x, v, x·v, padding zeros] (``obs_dim`` long). Same API as BatchW
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
+
+from armswing.config import LEVER_DEFAULTS
+
+
+def stub_levers_off(config: dict) -> dict:
+    """``config`` (a partial config) with every :data:`~armswing.config.LEVER_DEFAULTS` lever at its old
+    value unless the config sets it: the point masses have no MuJoCo model to push or randomise, no
+    shoulders and no 37-long observation. A test of a lever sets the lever."""
+    out = copy.deepcopy(config)
+    for (section, key), value in LEVER_DEFAULTS.items():
+        out.setdefault(section, {}).setdefault(key, copy.deepcopy(value))
+    return out
 
 
 class PointMassBatchEnv:

@@ -233,17 +233,3 @@ def test_the_rough_ground_keys_never_key_a_training_run():
         assert training_settings(rougher, mode) == training_settings(config, mode)
         assert checkpoint_settings(rougher, mode) == checkpoint_settings(config, mode)
         assert not set(TERRAIN_ENV_KEYS) & set(training_settings(config, mode)["env"])
-
-
-def test_the_candidate_is_a_value_swap_of_training_keys():
-    """workflow/configs/candidate.yaml (the next default, on trial) sets only keys config.yaml already has,
-    in the training sections and the returned-policy choice, each to another value: the flip moves values,
-    it adds and removes no key, and no evaluation key changes with it."""
-    top = yaml.safe_load((REPO / "config.yaml").read_text())
-    candidate = yaml.safe_load((REPO / "workflow/configs/candidate.yaml").read_text())
-    assert set(candidate) <= {"env", "agent", "es", "train", "select"}
-    for section, keys in candidate.items():
-        for key, value in keys.items():
-            assert key in top[section], f"candidate.yaml sets {section}.{key}, which config.yaml does not have"
-            assert value != top[section][key], f"candidate.yaml restates {section}.{key}'s default"
-    load_config(REPO / "workflow/configs/candidate.yaml")  # merged over the defaults, it validates

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from agent_stub_env import stub_factory
+from agent_stub_env import stub_factory, stub_levers_off
 from armswing.agent import run as trainer_mod
 from armswing.agent.checkpoint import load_checkpoint
 from armswing.agent.run import attempt_dir, attempt_rank, attempt_seed, run_training, walk_restarts
@@ -15,7 +15,7 @@ from armswing.config import checkpoint_settings, training_settings, validate_con
 
 
 def config(restarts, generations=4, **train):
-    return validate_config({
+    return validate_config(stub_levers_off({
         "agent": {"network": "mlp", "hidden_size": 8, "lstm_hidden_size": 8, "sequence_length": 4, "burn_in": 2,
                   "batch_size": 16, "warm_start_steps": 32, "replay_size": 5000},
         "es": {"population_size": 4, "train_epochs": 2},
@@ -24,7 +24,7 @@ def config(restarts, generations=4, **train):
                   "walk_restarts": restarts, **train},
         # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
         "select": {"method": "training_return"},
-    })
+    }))
 
 
 def probe_passing_for(seeds, generations=(3,)):

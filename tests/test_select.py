@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from agent_stub_env import stub_factory
+from agent_stub_env import stub_factory, stub_levers_off
 from armswing.agent.run import run_training
 from armswing.agent.selection import candidate, probe_archive_rank, select_best
 from armswing.agent.trainer import Trainer
@@ -36,14 +36,14 @@ def test_probe_archive_rank_by_hand():
 
 
 def tiny(select, generations=3):
-    return validate_config({
+    return validate_config(stub_levers_off({
         "agent": {"network": "mlp", "hidden_size": 8, "lstm_hidden_size": 8, "batch_size": 16,
                   "warm_start_steps": 32, "replay_size": 5000},
         "es": {"population_size": 4, "train_epochs": 1},
         "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1,
                   "walk_restarts": 0},  # one attempt: test_restarts.py tests the restarts
         "select": select,
-    })
+    }))
 
 
 def test_probe_archive_keeps_the_best_probes_only(monkeypatch):
@@ -160,29 +160,32 @@ def _real_trainer(select):
     return Trainer(config, "normal", 0, make_batch_walker(config, "normal"))
 
 
-def test_batched_walk_rollouts_match_one_robot_at_a_time():
-    """select.batched: every candidate × reset in one BatchWalker gives walk-check's rollouts (equal up
-    to the batched actor's float rounding over 1 s), and pushes change them."""
-    from armswing.agent.selection import _batched_walk_rollouts, _walk_rollouts
+def test_batched_walk_rollouts_match_walk_checks_one_robot_rollouts():
+    """The choice's rollouts: every candidate × reset in one BatchWalker gives walk-check's one-robot
+    rollouts (equal up to the batched actor's float rounding over 1 s), and pushes change them."""
+    from armswing import gait
+    from armswing.agent.selection import _batched_walk_rollouts
 
-    trainer = _real_trainer({"batched": True})
+    def one_robot(trainer, cand, resets):
+        policy = trainer.candidate_policy(cand["params"], cand["obs_mean"], cand["obs_var"])
+        return [gait.rollout_policy(policy, trainer.mode, r, "flat", 0, trainer.config["env"], 1.0,
+                                    contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])[0]
+                for r in resets]
+
+    trainer = _real_trainer({"push_max_impulse_ns": 0.0})
     centre = trainer.es_centre()
     cands = [candidate(centre + 0.05 * k, 1.0, k, 0, None, None) for k in (1, 2)]
     resets = [1001, 1002]
     batched = _batched_walk_rollouts(trainer, cands, resets)
     for cand, rolls in zip(cands, batched, strict=True):
-        for one, many in zip(_walk_rollouts(trainer, cand, resets), rolls, strict=True):
+        for one, many in zip(one_robot(trainer, cand, resets), rolls, strict=True):
             assert (one.seed, one.steps, one.fell) == (many.seed, many.steps, many.fell)
             assert many.distance_m == pytest.approx(one.distance_m, abs=1e-4)
-    pushed = _real_trainer({"batched": True, "push_max_impulse_ns": 40.0, "push_interval_s": 0.05})
+    pushed = _real_trainer({"push_max_impulse_ns": 40.0, "push_interval_s": 0.05})
     kicked = _batched_walk_rollouts(pushed, cands, resets)
     assert any(abs(a.mean_abs_x_m - b.mean_abs_x_m) > 1e-3
                for ra, rb in zip(batched, kicked, strict=True) for a, b in zip(ra, rb, strict=True))
 
-
-def test_selection_pushes_need_the_batched_path():
-    with pytest.raises(ConfigError, match=r"select\.push_max_impulse_ns.*select\.batched"):
-        validate_config({"select": {"push_max_impulse_ns": 5.0}})
 
 def test_min_arm_phase_corr_counts_only_episodes_in_the_modes_phase(monkeypatch):
     """select.min_arm_phase_corr (D-walk-27): the same rollouts, but walking now needs the weaker

@@ -9,7 +9,7 @@ import pytest
 import torch
 import yaml
 
-from agent_stub_env import stub_factory
+from agent_stub_env import stub_factory, stub_levers_off
 from armswing.agent.device import resolve_device
 from armswing.agent.policy import load_policy
 from armswing.agent.run import main, run_training
@@ -18,7 +18,7 @@ from armswing.config import ConfigError, validate_config
 
 
 def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides):
-    return validate_config({
+    return validate_config(stub_levers_off({
         "agent": {"algorithm": algorithm, "network": network, "hidden_size": 8, "lstm_hidden_size": 8,
                   "sequence_length": 4, "burn_in": 2, "batch_size": 16, "warm_start_steps": 32,
                   "replay_size": 5000},
@@ -31,7 +31,7 @@ def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides
                   "late_episode_steps": 0, "late_episode_from_generation": 0, "walk_restarts": 0},
         # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
         "select": {"method": "training_return"},
-    })
+    }))
 
 
 def train(tmp_path, name, config, seed=0, **kw):

@@ -63,9 +63,6 @@ def validate_config(config: dict[str, Any]) -> dict[str, Any]:
     errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError("; ".join(_describe(e) for e in errors))
-    if config["select"]["push_max_impulse_ns"] > 0 and not config["select"]["batched"]:
-        raise ConfigError("select.push_max_impulse_ns > 0 needs select.batched: true (pushes act on the "
-                          "batched rollouts only); allowed: push_max_impulse_ns 0, or batched true")
     return config
 
 
@@ -116,11 +113,11 @@ ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generation
 #: checkpoints and shipped runs of before the lever still match
 LEVER_DEFAULTS = {
     ("env", "shoulder_damping_nms_per_rad"): 6.0, ("select", "min_arm_phase_corr"): 0.0,
-    # fitness under perturbation (D-walk-25) and the SAC member / batched choice (D-walk-26)
+    # fitness under perturbation (D-walk-25) and the SAC member (D-walk-26)
     ("train", "push_max_impulse_ns"): 0.0, ("train", "push_interval_s"): 2.0,
     ("train", "common_random_numbers"): False, ("train", "max_tilt_rad"): None,
     ("train", "reset_noise_scale"): None, ("es", "sac_member_deterministic"): False,
-    ("select", "batched"): False, ("select", "push_max_impulse_ns"): 0.0, ("select", "push_interval_s"): 2.0,
+    ("select", "push_max_impulse_ns"): 0.0, ("select", "push_interval_s"): 2.0,
     # dynamics randomisation (D-walk-29)
     ("train", "randomize_friction"): 0.0, ("train", "randomize_mass"): 0.0,
     ("train", "randomize_actuator_gain"): 0.0, ("train", "obs_noise_std"): 0.0,

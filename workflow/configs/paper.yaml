@@ -120,7 +120,6 @@ select:
   probe_candidates: 8                    # not in paper: unused by training_return (D-walk-20)
   episodes: 16                           # not in paper: unused by training_return (D-walk-20)
   horizon_s: 20.0                        # not in paper: unused by training_return (D-walk-20)
-  batched: false                         # not in paper: unused by training_return (D-walk-26)
   push_max_impulse_ns: 0.0               # not in paper: unused by training_return (D-walk-25)
   push_interval_s: 2.0                   # not in paper: unused by training_return (D-walk-25)
   min_arm_phase_corr: 0.0                # not in paper: unused by training_return (D-walk-27)

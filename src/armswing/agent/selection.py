@@ -139,15 +139,6 @@ def select_returned_policy(trainer: Trainer) -> tuple[Actor, dict]:
     trainer.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
     return actor, info
 
-def _walk_rollouts(trainer: Trainer, cand: dict, resets: list[int]) -> list[gait.Rollout]:
-    """One candidate's walk-check rollouts from ``resets``, one robot at a time (``select.batched`` off)."""
-    sel = trainer.config["select"]
-    policy = trainer.candidate_policy(cand["params"], cand["obs_mean"], cand["obs_var"])
-    return [gait.rollout_policy(policy, trainer.mode, r, "flat", 0, trainer.config["env"], sel["horizon_s"],
-                                contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])[0]
-            for r in resets]
-
-
 def _batched_walk_rollouts(trainer: Trainer, cands: list[dict], resets: list[int]) -> list[list[gait.Rollout]]:
     """Every candidate × reset in one lockstep batch (``gait.rollout_batch``), under pushes drawn once
     and shared by every candidate (``select.push_max_impulse_ns``, D-walk-25): row c·E + e is candidate
@@ -186,9 +177,7 @@ def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
     crit = {**trainer.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
     resets = [int(r) for r in trainer.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
     walked, walked_check, survived, distance = [], [], [], []
-    per_candidate = (_batched_walk_rollouts(trainer, cands, resets) if sel["batched"]
-                     else [_walk_rollouts(trainer, c, resets) for c in cands])
-    for rolls in per_candidate:
+    for rolls in _batched_walk_rollouts(trainer, cands, resets):
         walked.append(float(np.mean([gait.flat_passes(r, crit, sel["min_arm_phase_corr"]) for r in rolls])))
         walked_check.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
         survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))

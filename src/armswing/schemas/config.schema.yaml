@@ -94,7 +94,7 @@ properties:
     default: {}
     properties:
       control_dt_s: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.025}
-      physics_dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.005}
+      physics_dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.008333333333333333}
       action_mode: {type: string, enum: [torque, setpoint], default: setpoint}
       torque_limit_nm: {$ref: "#/$defs/pos_number", default: 100.0}
       setpoint_stiffness_nm_per_rad: {$ref: "#/$defs/nonneg_number", default: 150.0}
@@ -195,7 +195,7 @@ properties:
       sac_member_deterministic:
         description: "es_sac: the SAC actor's member acts with its mean action, as every ES member does, so that injection compares like with like (not in paper, D-walk-26); false = it samples its actions (the paper's exploration)"
         type: boolean
-        default: false
+        default: true
 
   train:
     description: training budget and bookkeeping
@@ -229,25 +229,25 @@ properties:
         description: "not in paper (DEVIATIONS D-walk-23): a run none of whose walk probes met the flat criterion is followed by a fresh attempt with seed + 1000·k (k = 1 … walk_restarts), until one's probe passes; that attempt is returned, else the attempt whose returned policy walks and survives most. Needs walk_probe_every > 0; off (0) under train.max_env_steps (the ablation). 0 = off"
         type: integer
         minimum: 0
-        default: 1
+        default: 7
       walk_abort_generation:
         description: "not in paper (DEVIATIONS D-walk-30): an attempt that a restart follows (train.walk_restarts) ends at this generation if none of its walk probes has met the flat criterion by then, and the next attempt starts; the last attempt trains the whole schedule. 0 = off (every attempt trains train.generations)"
         type: integer
         minimum: 0
-        default: 0
+        default: 600
       return_abort:
         description: "not in paper (DEVIATIONS D-walk-31): an attempt that a restart follows (train.walk_restarts) ends at `generation` if none of its walk probes has met the flat criterion and its best population return (pop_return_max), averaged over the 10 generations before `generation`, is below `min_return`; the next attempt starts. Return units depend on the reward weights and episode cap: re-set it when they change. generation 0 = off"
         type: object
         additionalProperties: false
         properties:
-          generation: {type: integer, minimum: 0, default: 0}
-          min_return: {type: number, default: 0.0}
-        default: {generation: 0, min_return: 0.0}
+          generation: {type: integer, minimum: 0, default: 200}
+          min_return: {type: number, default: 300.0}
+        default: {generation: 200, min_return: 300.0}
       push_max_impulse_ns:
         description: "fitness under perturbation (not in paper, DEVIATIONS D-walk-25): the largest torso push (N·s, uniform horizontal direction and magnitude in [0, this]) in each train.push_interval_s window of every training episode after the first, drawn afresh every generation and shared by every member (armswing.agent.perturb). 0 = off"
         type: number
         minimum: 0
-        default: 0.0
+        default: 10.0
       push_interval_s:
         description: "one training push per window of this length, at a uniform time inside it (not in paper, D-walk-25)"
         type: number
@@ -258,38 +258,38 @@ properties:
         type: number
         minimum: 0
         exclusiveMaximum: 1
-        default: 0.0
+        default: 0.3
       randomize_mass:
         description: "dynamics randomisation (D-walk-29): every generation each body's mass and inertia are scaled by a draw of its own, uniform in [1 − this, 1 + this], shared by every member; 0 = off"
         type: number
         minimum: 0
         exclusiveMaximum: 1
-        default: 0.0
+        default: 0.1
       randomize_actuator_gain:
         description: "dynamics randomisation (D-walk-29): every generation the actuators' gain and bias (set-point stiffness and damping) are scaled by one draw uniform in [1 − this, 1 + this], shared by every member; 0 = off"
         type: number
         minimum: 0
         exclusiveMaximum: 1
-        default: 0.0
+        default: 0.1
       obs_noise_std:
         description: "dynamics randomisation (D-walk-29): Gaussian noise of this standard deviation (in units of the running observation std) added to every observation the population's policies see, the same draws for every member, fresh every generation; 0 = off"
         type: number
         minimum: 0
-        default: 0.0
+        default: 0.05
       common_random_numbers:
         description: "every member's k-th training episode starts from the same reset-noise draw (not in paper, D-walk-25); false = a draw of its own per member"
         type: boolean
-        default: false
+        default: true
       max_tilt_rad:
         description: "the training env's tilt limit in place of env.max_tilt_rad, a pitch margin (not in paper, D-walk-25); null = the env's (evaluation keeps env.max_tilt_rad)"
         type: [number, "null"]
         exclusiveMinimum: 0
-        default: null
+        default: 0.35
       reset_noise_scale:
         description: "the training env's reset noise in place of env.reset_noise_scale (not in paper, D-walk-25); null = the env's"
         type: [number, "null"]
         minimum: 0
-        default: null
+        default: 0.03
       arm_reward_warmup_generations:
         description: "arm-reward curriculum (not in paper, DEVIATIONS D-walk-12): generations at the start of training with the arm terms w_a1, w_a2 switched off (0 = the paper's reward from the start); no effect in fixed mode"
         type: integer
@@ -345,15 +345,11 @@ properties:
         description: "walk only: rollout length in seconds (control steps = horizon_s / env.control_dt_s)"
         $ref: "#/$defs/pos_number"
         default: 20.0
-      batched:
-        description: "walk only: every candidate × episode in one lockstep BatchWalker (gait.rollout_batch; not in paper, D-walk-26) instead of one robot at a time; needed for select.push_max_impulse_ns"
-        type: boolean
-        default: false
       push_max_impulse_ns:
-        description: "walk only, batched: torso pushes during the choice's rollouts, one per select.push_interval_s window after the first, the same for every candidate (armswing.agent.perturb, D-walk-25); 0 = none"
+        description: "walk only: torso pushes during the choice's rollouts, one per select.push_interval_s window after the first, the same for every candidate (armswing.agent.perturb, D-walk-25); 0 = none"
         type: number
         minimum: 0
-        default: 0.0
+        default: 10.0
       push_interval_s:
         description: "walk only: one push per window of this length (D-walk-25)"
         type: number
@@ -364,7 +360,7 @@ properties:
         type: number
         minimum: 0
         maximum: 1
-        default: 0.0
+        default: 0.5
 
   evaluate:
     description: evaluation rollouts of the returned policies
