@@ -204,13 +204,13 @@ def test_a_dynamics_lever_at_its_old_value_keys_no_run_and_leaves_fixed_mode_alo
 
 def test_levers_at_their_old_value_are_left_out_of_every_rerun_trigger():
     """The workflow's `sections()` triggers drop every lever at its old value (select.min_arm_phase_corr 0,
-    env.shoulder_damping 6, the perturbation keys off, …) and keep it at any other value."""
+    env.shoulder_damping 6, the perturbation keys off, …) and keep it at any other value (the defaults)."""
     from armswing.config import LEVER_DEFAULTS, load_config, without_default_levers
 
     config = load_config(REPO / "config.yaml")
     for (section, key), value in LEVER_DEFAULTS.items():
-        assert config[section][key] == value  # the default is the old behaviour
-        assert key not in without_default_levers({section: config[section]})[section]
+        old = {section: {**config[section], key: value}}  # a config that sets the old behaviour (paper.yaml)
+        assert key not in without_default_levers(old)[section]
         changed = ((not value) if isinstance(value, bool) else 0.3 if value is None
                    else {**value, "generation": 200} if isinstance(value, dict) else value + 0.5)
         on = {section: {**config[section], key: changed}}

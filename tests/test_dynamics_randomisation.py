@@ -70,9 +70,11 @@ def test_randomised_training_is_repeatable_differs_from_nominal_and_leaves_the_m
 
 
 def test_off_keys_no_run():
-    off, on = tiny({}), tiny({"randomize_mass": 0.1})
-    older = tiny({})
-    for key in ("randomize_friction", "randomize_mass", "randomize_actuator_gain", "obs_noise_std"):
+    keys = ("randomize_friction", "randomize_mass", "randomize_actuator_gain", "obs_noise_std")
+    off = tiny(dict.fromkeys(keys, 0.0))
+    on = tiny({**dict.fromkeys(keys, 0.0), "randomize_mass": 0.1})
+    older = tiny(dict.fromkeys(keys, 0.0))  # a config of before the keys
+    for key in keys:
         del older["train"][key]
     assert checkpoint_settings(older, "normal") == checkpoint_settings(off, "normal")
     assert checkpoint_settings(on, "normal") != checkpoint_settings(off, "normal")

@@ -111,7 +111,7 @@ def _rollout(duration_s, vy, fell=False, contra=0.5):
 
 
 def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walked(monkeypatch):
-    import armswing.gait as wc
+    from armswing.agent import selection
 
     config = tiny({"method": "walk", "episodes": 3, "horizon_s": 20.0})
     trainer = Trainer(config, "normal", 0, stub_factory)
@@ -133,14 +133,14 @@ def test_walk_rolls_every_candidate_from_the_same_resets_and_picks_the_most_walk
     ]
     calls = []
 
-    def fake(policy, mode, reset_seed, terrain, terrain_seed, env_kwargs, horizon_s, **kw):
-        calls.append((reset_seed, terrain, horizon_s))
-        return script[len(calls) - 1], None
+    def fake(trainer, cands, resets):  # the choice's rollouts, candidate by candidate
+        calls.extend(resets for _ in cands)
+        return [script[c * len(resets):(c + 1) * len(resets)] for c in range(len(cands))]
 
-    monkeypatch.setattr(wc, "rollout_policy", fake)
+    monkeypatch.setattr(selection, "_batched_walk_rollouts", fake)
     _, info = trainer.select_returned_policy()
-    assert len(calls) == 12 and {c[1:] for c in calls} == {("flat", 20.0)}
-    resets = [c[0] for c in calls]
+    assert len(calls) == 4
+    resets = [r for rs in calls for r in rs]
     assert resets[0:3] == resets[3:6] == resets[6:9] == resets[9:12] == info["reevaluation_reset_seeds"]
     assert min(resets) >= 1000  # never walk-check's (policy seed) or the evaluation's (0) start state
     assert info["method"] == "walk" and info["chosen"] == "probe_archive" and info["generation"] == 3
@@ -190,7 +190,7 @@ def test_batched_walk_rollouts_match_walk_checks_one_robot_rollouts():
 def test_min_arm_phase_corr_counts_only_episodes_in_the_modes_phase(monkeypatch):
     """select.min_arm_phase_corr (D-walk-27): the same rollouts, but walking now needs the weaker
     shoulder's phase correlation ≥ 0.5: the candidate whose arms follow their hips wins."""
-    import armswing.gait as wc
+    from armswing.agent import selection
 
     config = tiny({"method": "walk", "episodes": 2, "horizon_s": 20.0, "min_arm_phase_corr": 0.5})
     trainer = Trainer(config, "normal", 0, stub_factory)
@@ -203,11 +203,11 @@ def test_min_arm_phase_corr_counts_only_episodes_in_the_modes_phase(monkeypatch)
     ]
     calls = []
 
-    def fake(policy, mode, reset_seed, terrain, terrain_seed, env_kwargs, horizon_s, **kw):
-        calls.append(reset_seed)
-        return script[len(calls) - 1], None
+    def fake(trainer, cands, resets):
+        calls.append(resets)
+        return [script[c * len(resets):(c + 1) * len(resets)] for c in range(len(cands))]
 
-    monkeypatch.setattr(wc, "rollout_policy", fake)
+    monkeypatch.setattr(selection, "_batched_walk_rollouts", fake)
     _, info = trainer.select_returned_policy()
     assert [c["walk_fraction"] for c in info["candidates"]] == [0.0, 1.0]
     assert info["chosen"] == "final_centre"
@@ -223,7 +223,7 @@ def test_min_arm_phase_corr_counts_only_episodes_in_the_modes_phase(monkeypatch)
     assert info["chosen"] == "final_centre" and info["reevaluation_walk_check_fraction"] == 1.0
     script[:] = [_rollout(20.0, 1.6, contra=0.2), _rollout(20.0, 1.6, contra=0.2),
                  _rollout(20.0, 1.1, contra=0.7), _rollout(20.0, 1.1, contra=0.7)]
-    # off (the default): both walk, and the longer distance wins
+    # off (paper.yaml's 0): both walk, and the longer distance wins
     config["select"]["min_arm_phase_corr"] = 0.0
     calls.clear()
     _, info = trainer.select_returned_policy()

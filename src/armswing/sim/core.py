@@ -45,7 +45,7 @@ class EnvParams:
     """Every tunable of the walker (= config.yaml ``env:``); ``WalkerEnv`` documents each field."""
 
     control_dt_s: float = 0.025
-    physics_dt_s: float = 0.005
+    physics_dt_s: float = 0.008333333333333333  # 3 substeps a control step (D-sim-5)
     action_mode: str = "setpoint"
     torque_limit_nm: float = 100.0
     setpoint_stiffness_nm_per_rad: float = 150.0
