@@ -115,8 +115,10 @@ def test_skipping_the_analysis_leaves_the_dynamics_bit_identical():
 
 
 def test_push_adds_its_impulse_to_the_momentum_once():
-    """A lateral push of J N·s over one control step changes the robot's total x momentum by ≈ J
-    (the feet's friction takes little in 25 ms), and is cleared after that step."""
+    """A lateral push of J N·s over one control step changes the robot's total x momentum by ≈ J within
+    two control steps, and is cleared after the first. The soft foot contacts hold part of it back during
+    the push step and give it back in the next (of 20 N·s: 16.5 then 19.3 at 5 physics substeps, 13.7 then
+    19.5 at 3), so the first step's gain is at most J and the second's within 10 % of J."""
     import mujoco
 
     def x_momentum(env):
@@ -131,10 +133,9 @@ def test_push_adds_its_impulse_to_the_momentum_once():
     b.push([0], np.array([[20.0, 0.0, 0.0]]))
     a.step(zero), b.step(zero)
     gain = x_momentum(b) - x_momentum(a)
-    assert 14.0 < gain < 20.5
+    assert 0.0 < gain < 20.5
     assert not b.core.push_force.any()
-    before = x_momentum(b) - x_momentum(a)
     a.step(zero), b.step(zero)
-    assert abs((x_momentum(b) - x_momentum(a)) - before) < 0.5 * abs(before)
+    assert 18.0 < x_momentum(b) - x_momentum(a) < 20.5
     with pytest.raises(ValueError, match="impulse_ns"):
         b.push([0], np.array([[np.nan, 0.0, 0.0]]))
