@@ -8,7 +8,7 @@
 
 policies: trained                        # not in paper: trained (results/train) | shipped (release_dir/train), D-pipeline-6
 release_dir: paper/results               # not in paper: the released result set, D-pipeline-6
-release_max_mb: 20                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6
+release_max_mb: 25                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6
 
 env:                                     # the rough evaluation ground (§4, Table 8); no training run depends on it
   terrain_rms_height_m: 0.02             # not in paper (D-sim-12)

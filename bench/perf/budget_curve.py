@@ -78,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--config", required=True, help="the run's resolved config (results/config/<hash>.yaml)")
     parser.add_argument("--checkpoint", required=True, type=Path,
                         help="the folder holding the run's checkpoint.pt, or a file: a checkpoint.pt or a "
-                             "torch-saved {'centre_history': [...]} taken from one (paper/retrain/)")
+                             "torch-saved {'centre_history': [...]} taken from one (`git show 3c97f4c:paper/retrain/<mode>/seed<n>/centre_history.pt`)")
     parser.add_argument("--mode", required=True)
     parser.add_argument("--seed", required=True, type=int, help="the run's seed (an attempt's: seed + 1000·k)")
     parser.add_argument("--every", type=int, default=10, help="every k-th snapshot (checkpoint_every generations apart)")

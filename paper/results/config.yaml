@@ -50,13 +50,14 @@ env:
   min_dz_m: -0.5
   no_progress_min_m: 0.5
   no_progress_window_s: 2.0
-  physics_dt_s: 0.005
+  physics_dt_s: 0.008333333333333333
   power_penalty: signed
   power_penalty_weight: -0.0005
   reset_noise_scale: 0.01
   setpoint_center: initial_pose
   setpoint_damping_nms_per_rad: 10.0
   setpoint_stiffness_nm_per_rad: 150.0
+  shoulder_damping_nms_per_rad: 6.0
   terrain_correlation_length_m: 1.0
   terrain_feature_density_per_m2: 0.2
   terrain_feature_height_m: 0.03
@@ -73,6 +74,7 @@ es:
   evaluations_per_individual: 1
   population_size: 65
   population_update: antithetic
+  sac_member_deterministic: true
   sigma_final: 0.5
   sigma_init: 0.5
   sigma_scale: relative
@@ -84,6 +86,11 @@ es:
 evaluate:
   deterministic: true
   horizon_s: 20.0
+  relief_ladder_m:
+  - 0.0025
+  - 0.005
+  - 0.01
+  - 0.02
 metrics:
   contact_debounce_s: 0.05
   gait_cycle_points: 101
@@ -95,25 +102,46 @@ modes:
 - fixed
 policies: trained
 release_dir: paper/results
-release_max_mb: 20
+release_max_mb: 25
 seeds:
 - 0
 - 1
 - 2
 - 3
 - 4
-seeds_by_mode:
-  anti_normal:
-  - 1
-  fixed:
-  - 4
-  normal:
-  - 4
+seeds_by_mode: {}
 select:
   episodes: 16
   horizon_s: 20.0
   method: walk
+  min_arm_phase_corr: 0.5
   probe_candidates: 8
+  push_interval_s: 2.0
+  push_max_impulse_ns: 10.0
+stability:
+  bisection_iterations: 8
+  contact_height_m: 0.005
+  flat_horizon_s: 60.0
+  flat_start_states: 16
+  ladder_min_walked_terrains: 3
+  phases:
+  - 0.0
+  - 0.25
+  - 0.5
+  - 0.75
+  push_directions:
+  - lateral
+  - sagittal
+  push_max_impulse_ns: 60.0
+  settle_s: 5.0
+  step_directions:
+  - down
+  - up
+  step_max_height_m: 0.2
+  step_max_s: 30.0
+  step_pass_m: 2.0
+  step_y_m: 5.0
+  survive_s: 5.0
 stats:
   alpha: 0.05
   bootstrap_resamples: 2000
@@ -134,15 +162,28 @@ train:
   arm_reward_ramp_generations: 50
   arm_reward_warmup_generations: 200
   checkpoint_every: 10
+  common_random_numbers: true
   device: cpu
   generations: 850
   late_episode_from_generation: 700
   late_episode_steps: 800
   max_env_steps: 0
   max_episode_steps: 400
+  max_tilt_rad: 0.35
+  obs_noise_std: 0.05
+  push_interval_s: 2.0
+  push_max_impulse_ns: 10.0
+  randomize_actuator_gain: 0.1
+  randomize_friction: 0.3
+  randomize_mass: 0.1
+  reset_noise_scale: 0.03
+  return_abort:
+    generation: 200
+    min_return: 300.0
   torch_threads: 1
+  walk_abort_generation: 600
   walk_probe_every: 10
-  walk_restarts: 0
+  walk_restarts: 7
 tune:
   actor_lr:
   - 1.0e-05

@@ -78,7 +78,7 @@ properties:
   release_max_mb:
     description: the released set's size cap in MB (not in paper, D-pipeline-6); per-rollout evaluation files ship only within it
     $ref: "#/$defs/pos_number"
-    default: 20
+    default: 25
   terrain_seeds:
     description: rough-terrain realisations, evaluated as rough0..rough{n-1} (§4, Table 8)
     type: array
