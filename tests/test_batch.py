@@ -118,7 +118,7 @@ def test_push_adds_its_impulse_to_the_momentum_once():
     """A lateral push of J N·s over one control step changes the robot's total x momentum by ≈ J within
     two control steps, and is cleared after the first. The soft foot contacts hold part of it back during
     the push step and give it back in the next (of 20 N·s: 16.5 then 19.3 at 5 physics substeps, 13.7 then
-    19.5 at 3), so the first step's gain is at most J and the second's within 10 % of J."""
+    19.5 at 3), so the first step's gain is most of J and the second's within 10 % of J."""
     import mujoco
 
     def x_momentum(env):
@@ -133,7 +133,7 @@ def test_push_adds_its_impulse_to_the_momentum_once():
     b.push([0], np.array([[20.0, 0.0, 0.0]]))
     a.step(zero), b.step(zero)
     gain = x_momentum(b) - x_momentum(a)
-    assert 0.0 < gain < 20.5
+    assert 12.0 < gain < 20.5
     assert not b.core.push_force.any()
     a.step(zero), b.step(zero)
     assert 18.0 < x_momentum(b) - x_momentum(a) < 20.5
