@@ -54,3 +54,15 @@ def test_attempt_returns_reads_each_attempts_early_best_return(tiny_run, capsys)
     curve = load_checkpoint(root / "checkpoints" / "normal" / "seed0" / "key")["curve"]
     assert early_return(curve, 4) is None  # fewer than 10 generations: the rule cannot fire yet
     assert "normal/seed0/key" in out and "best_return_before_4" in out
+
+
+def test_budget_tradeoff_schedule_estimate_is_minutes_to_l_plus_late_generations():
+    """--schedule G:L: the curve's minutes before generation L + (G − L) × its median late s/gen."""
+    import pandas as pd
+
+    tradeoff = _load("bench/perf/budget_tradeoff.py")
+    # generations 0–5 take 1, 1, 1, 2 s, then 4 and 6 s from the curve's own late switch at 4
+    curve = pd.DataFrame({"generation": range(6), "wall_s": [1.0, 2.0, 3.0, 5.0, 9.0, 15.0]})
+    # 10 generations, late from 3: (1 + 1 + 1) + 7 × median(4, 6) = 3 + 35 = 38 s
+    assert tradeoff.schedule_minutes(curve, 10, 3, 4) == pytest.approx(38.0 / 60.0)
+    assert tradeoff.schedule_minutes(curve.iloc[:4], 10, 3, 4) != tradeoff.schedule_minutes(curve.iloc[:4], 10, 3, 4)  # NaN

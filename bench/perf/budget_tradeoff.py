@@ -8,8 +8,12 @@ by then: what a run stopped at G would have cost, and whether it had found a gai
 not the same run as training for G with the late-episode schedule moved, so the table bounds the
 choice, it does not make it. One row per run gives its total minutes and its time-to-walk (of the
 returned attempt's curve), and the attempts trained with their minutes in all (provenance.json).
+``--schedule G:L`` adds, per run, an estimate of a G-generation schedule whose late episodes start at L:
+the curve's minutes to generation L plus (G − L) × its median seconds a generation at the late cap
+(generation ≥ ``--late-from``, the curve's own switch), i.e. the walking attempt's clock under that schedule.
 
-    .venv/bin/python bench/perf/budget_tradeoff.py --train-dir results/train [--budgets 300,400,500,600,700,850]
+    .venv/bin/python bench/perf/budget_tradeoff.py --train-dir results/train [--budgets 300,400,500,600,700,850] \
+        [--schedule 500:400]
 """
 
 from __future__ import annotations
@@ -62,23 +66,44 @@ def table(curves: dict[str, pd.DataFrame], budgets: list[int]) -> list[dict]:
     return rows
 
 
+def schedule_minutes(curve: pd.DataFrame, generations: int, late_from: int, curve_late_from: int) -> float:
+    """Trainer minutes of a ``generations``-long schedule with late episodes from ``late_from``, estimated
+    from ``curve`` (whose own late episodes start at ``curve_late_from``); NaN if the curve has none."""
+    dt = curve["wall_s"].diff().fillna(curve["wall_s"].iloc[0])
+    late = dt[curve["generation"] >= curve_late_from]
+    if late.empty:
+        return float("nan")
+    return (float(dt[curve["generation"] < late_from].sum()) + (generations - late_from) * float(late.median())) / 60.0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--train-dir", type=Path, default=Path("results/train"))
     ap.add_argument("--budgets", default="300,400,500,600,700,850")
+    ap.add_argument("--schedule", default=None, help="G:L, a G-generation schedule with late episodes from L")
+    ap.add_argument("--late-from", type=int, default=700, help="the curves' own late-episode switch (train.late_episode_from_generation)")
     args = ap.parse_args()
+    sched = None
+    if args.schedule:
+        try:
+            sched = tuple(int(v) for v in args.schedule.split(":"))
+            assert len(sched) == 2 and 0 < sched[1] <= sched[0]
+        except (ValueError, AssertionError):
+            raise SystemExit(f"--schedule must be G:L with 0 < L <= G, got {args.schedule!r}") from None
     curves = runs(args.train_dir)
     if not curves:
         raise SystemExit(f"--train-dir: no */seed*/learning_curve.parquet under {args.train_dir}")
-    print("| run | generations | trainer min | env steps (M) | probe first walks: generation | at min | attempts | min, all attempts |")
-    print("|---|---|---|---|---|---|---|---|")
+    extra = f" est. min, {sched[0]} gen, late from {sched[1]} |" if sched else ""
+    print("| run | generations | trainer min | env steps (M) | probe first walks: generation | at min | attempts | min, all attempts |" + extra)
+    print("|---|---|---|---|---|---|---|---|" + ("---|" if sched else ""))
     for name, curve in curves.items():
         w = first_walk(curve)
         at = ("never", "–") if w is None else (str(int(w["generation"]) + 1), f"{w['wall_s'] / 60:.1f}")
         k, total = attempts(args.train_dir, name)
         print(f"| {name} | {int(curve['generation'].max()) + 1} | {curve['wall_s'].iloc[-1] / 60:.1f} | "
               f"{curve['env_steps'].iloc[-1] / 1e6:.2f} | {at[0]} | {at[1]} | {k} | "
-              f"{'–' if total is None else f'{total:.1f}'} |")
+              f"{'–' if total is None else f'{total:.1f}'} |"
+              + (f" {schedule_minutes(curve, sched[0], sched[1], args.late_from):.1f} |" if sched else ""))
     print()
     print("| budget (generations) | runs | trainer min by then: median | max | runs whose probe had walked |")
     print("|---|---|---|---|---|")
