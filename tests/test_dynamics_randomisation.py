@@ -78,3 +78,89 @@ def test_off_keys_no_run():
         del older["train"][key]
     assert checkpoint_settings(older, "normal") == checkpoint_settings(off, "normal")
     assert checkpoint_settings(on, "normal") != checkpoint_settings(off, "normal")
+
+
+def test_contact_softness_and_delay_draws_by_hand_and_off_leaves_the_stream_alone():
+    args = (5, 10, 3, 0.2, 0.1, 0.3, 0.05)
+    old = perturb.draw_dynamics(np.random.default_rng(1), *args)
+    off = perturb.draw_dynamics(np.random.default_rng(1), *args, 0.0, 0)
+    assert (off.timeconst_scale, off.delay_substeps) == (1.0, 0)
+    assert off.friction_scale == old.friction_scale and np.array_equal(off.obs_noise, old.obs_noise)
+    rng = np.random.default_rng(2)
+    d = perturb.draw_dynamics(rng, 5, 10, 3, 0.0, 0.0, 0.0, 0.0, 0.5, 2)
+    ref = np.random.default_rng(2)
+    ref.uniform(1.0, 1.0, 1), ref.uniform(1.0, 1.0, 5), ref.uniform(1.0, 1.0)  # the three scales, drawn at 0
+    assert d.timeconst_scale == ref.uniform(1.0, 1.5)
+    assert d.delay_substeps == ref.integers(0, 3)
+    assert 1.0 <= d.timeconst_scale <= 1.5 and d.delay_substeps in (0, 1, 2)
+
+
+def test_set_dynamics_softens_the_contacts_and_restores_them():
+    env = BatchWalker(1, "normal", seed=0)
+    m = env.model
+    geom, pair = m.geom_solref.copy(), m.pair_solref.copy()
+    env.set_dynamics(timeconst_scale=1.5, delay_substeps=2)
+    assert np.allclose(m.geom_solref[:, 0], 1.5 * geom[:, 0]) and np.array_equal(m.geom_solref[:, 1], geom[:, 1])
+    assert np.allclose(m.pair_solref[:, 0], 1.5 * pair[:, 0]) and env.core.delay_substeps == 2
+    env.set_dynamics()
+    assert np.array_equal(m.geom_solref, geom) and np.array_equal(m.pair_solref, pair) and env.core.delay_substeps == 0
+    with pytest.raises(ValueError, match=r"substeps must be an integer in \[0, 3\]"):
+        env.set_dynamics(delay_substeps=4)
+    with pytest.raises(ValueError, match="timeconst_scale must be a finite number > 0"):
+        env.set_dynamics(timeconst_scale=0.0)
+
+
+def test_a_full_control_step_of_delay_is_the_undelayed_walker_one_action_late():
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-0.5, 0.5, (30, 1, 8))
+    delayed, late = BatchWalker(1, "normal", seed=3), BatchWalker(1, "normal", seed=3)
+    delayed.set_dynamics(delay_substeps=delayed.params.frame_skip)  # before the reset: its ctrl holds a = 0
+    obs_d, obs_l = delayed.reset(), late.reset()
+    previous = np.zeros((1, 8))  # a = 0: the start pose's set-points, what the delayed walker holds first
+    for a in actions:
+        obs_d = delayed.step(a)[0]
+        obs_l = late.step(previous)[0]
+        previous = a
+        assert np.array_equal(delayed.datas[0].qpos, late.datas[0].qpos)
+        assert np.array_equal(obs_d, obs_l)
+    prompt = BatchWalker(1, "normal", seed=3)
+    prompt.reset()
+    for a in actions:
+        prompt.step(a)
+    assert not np.array_equal(delayed.datas[0].qpos, prompt.datas[0].qpos)  # the delay is not nothing
+
+
+def test_softness_and_delay_in_training_are_repeatable_change_the_curve_and_end_nominal():
+    from armswing.agent.population import make_batch_walker
+    from armswing.agent.trainer import Trainer
+
+    def curve(train):
+        config = tiny(train)
+        trainer = Trainer(config, "normal", 0, make_batch_walker(config, "normal"))
+        rows = [trainer.run_generation()["pop_return_mean"] for _ in range(3)]
+        return rows, trainer.env.model.geom_solref.copy(), trainer.env.core.delay_substeps
+
+    on = {"randomize_contact_softness": 0.5, "actuator_delay_max_substeps": 2}
+    nominal, solref0, _ = curve({})
+    first, solref1, delay = curve(on)
+    assert curve(on)[0] == first and first != nominal
+    assert np.array_equal(solref0, solref1) and delay == 0
+    assert checkpoint_settings(tiny(on), "normal") != checkpoint_settings(tiny({}), "normal")
+
+
+def test_a_one_substep_delay_runs_one_physics_step_on_the_old_set_points_then_the_rest_on_the_new():
+    import mujoco
+
+    rng = np.random.default_rng(1)
+    delayed, manual = BatchWalker(1, "normal", seed=4), BatchWalker(1, "normal", seed=4)
+    delayed.set_dynamics(delay_substeps=1)
+    delayed.reset(), manual.reset()
+    core, d = manual.core, manual.datas[0]
+    d.ctrl[:] = core.action_to_ctrl(np.zeros(8))
+    for _ in range(20):
+        a = rng.uniform(-0.5, 0.5, (1, 8))
+        delayed.step(a)
+        mujoco.mj_step(manual.model, d, nstep=1)
+        d.ctrl[:] = core.action_to_ctrl(a[0])
+        mujoco.mj_step(manual.model, d, nstep=manual.params.frame_skip - 1)
+        assert np.array_equal(delayed.datas[0].qpos, d.qpos) and np.array_equal(delayed.datas[0].qvel, d.qvel)

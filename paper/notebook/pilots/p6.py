@@ -1,10 +1,11 @@
 """Pilot P6 (paper/notebook/stability.md): continue a shipped normal policy for 100 generations from
 generation 850 under one arm's levers; the returned policy by the default walk selection.
 
-    .venv/bin/python paper/notebook/pilots/p6.py ARM SEED OUT_DIR      (ARM: C, M or L; from the repo root)
+    .venv/bin/python paper/notebook/pilots/p6.py ARM SEED OUT_DIR      (ARM: C, M, L or D; from the repo root)
 
 C: the default; M: ``agent.network: residual`` (the shipped linear map is its prefix, the residual's
-output layer 0); L: ``train.late_episode_steps: 2400`` (60 s episodes). Training seed 7000 + SEED; θ_c
+output layer 0); L: ``train.late_episode_steps: 2400`` (60 s episodes); D: contact softness and actuator
+delay randomisation (time constant × U[1, 1.5], delay 0–2 of 3 physics steps). Training seed 7000 + SEED; θ_c
 and the observation statistics (count 1e7, so they barely move) from the shipped policy.pt; no random
 warm start. Writes OUT_DIR/policy.pt.
 """
@@ -25,7 +26,8 @@ from armswing.agent.trainer import Trainer
 from armswing.config import load_config, validate_config
 
 SHIPPED = Path("paper/results")
-ARMS = {"C": {}, "M": {("agent", "network"): "residual"}, "L": {("train", "late_episode_steps"): 2400}}
+ARMS = {"C": {}, "M": {("agent", "network"): "residual"}, "L": {("train", "late_episode_steps"): 2400},
+        "D": {("train", "randomize_contact_softness"): 0.5, ("train", "actuator_delay_max_substeps"): 2}}
 
 
 def main() -> None:
