@@ -1,8 +1,6 @@
-# armswing: what is trained (robot, reward, agent, budget, the returned-policy choice) for `snakemake --cores 2`.
-# How it is measured, the rough evaluation ground and the result set: workflow/analysis.yaml. Each comment gives
-# the paper's value and section, or "not in paper" and its record in paper/DEVIATIONS.md. Paper's setting:
-# workflow/configs/paper.yaml; schema: src/armswing/schemas/config.schema.yaml.
-
+# armswing: what is trained, for `snakemake --cores 2` (how it is measured: workflow/analysis.yaml; schema:
+# src/armswing/schemas/config.schema.yaml). Comments: the paper's value and section, or "not in paper" and its
+# record in paper/DEVIATIONS.md. The paper's own setting: workflow/configs/paper.yaml.
 modes: [normal, anti_normal, fixed]      # §4, Table 5
 seeds: [0, 1, 2, 3, 4]                   # §3.5: five seeds per condition
 terrain_seeds: [0, 1, 2, 3, 4]           # §4, Table 8: five terrains
