@@ -36,7 +36,6 @@ env:                                     # armswing/Walker-v0's keywords (src/ar
 agent:
   algorithm: es_sac                      # §3: ES–SAC
   network: linear                        # §3.3: lstm; not in paper: linear (D-walk-9)
-  residual_hidden_size: 32               # not in paper: network residual's width (D-agent-3)
   hidden_size: 256                       # §3.3: FC256
   lstm_hidden_size: 256                  # §3.3: LSTM256
   sequence_length: 8                     # not in paper (D-agent-4)

@@ -6,7 +6,7 @@ import torch
 from armswing.agent.networks import Actor, PopulationActor, TwinCritic, get_flat_params, set_flat_params
 
 
-@pytest.mark.parametrize("network", ["mlp", "lstm", "linear", "residual"])
+@pytest.mark.parametrize("network", ["mlp", "lstm", "linear"])
 def test_shapes_and_log_std_bounds(network):
     torch.manual_seed(0)
     actor, critic = Actor(5, 3, 16, 8, network, -5.0, 2.0), TwinCritic(5, 3, 16, 8, network)
@@ -32,7 +32,7 @@ def test_flat_params_round_trip():
         set_flat_params(other, flat[:-1])
 
 
-@pytest.mark.parametrize("network", ["mlp", "lstm", "linear", "residual"])
+@pytest.mark.parametrize("network", ["mlp", "lstm", "linear"])
 def test_population_actor_equals_separate_forwards(network):
     torch.manual_seed(1)
     template = Actor(5, 3, 16, 8, network)
@@ -62,24 +62,3 @@ def test_linear_actor_is_two_affine_heads_and_keeps_mlp_critics():
     torch.testing.assert_close(mean, obs @ actor.mean_head.weight.T + actor.mean_head.bias)
     critic = TwinCritic(5, 3, 16, 16, "linear")
     assert critic.q1.network == "mlp" and critic.q1.fc.in_features == 32
-
-
-def test_residual_actor_extends_the_linear_map():
-    """network: residual (issue 24's policy class): mean = W·obs + b + W2·ReLU(W1·obs + b1) + b2, the
-    linear actor's parameters first, so a linear flat vector is its prefix; a zero output layer is the
-    linear map itself."""
-    torch.manual_seed(0)
-    linear = Actor(5, 3, 16, 16, "linear")
-    res = Actor(5, 3, 16, 16, "residual", residual_hidden_size=4)
-    names = [n for n, _ in res.named_parameters()]
-    assert names[:4] == [n for n, _ in linear.named_parameters()]
-    assert names[4:] == ["res_fc.weight", "res_fc.bias", "res_out.weight", "res_out.bias"]
-    obs = torch.randn(2, 1, 5)
-    h = torch.relu(obs @ res.res_fc.weight.T + res.res_fc.bias)
-    expected = obs @ res.mean_head.weight.T + res.mean_head.bias + h @ res.res_out.weight.T + res.res_out.bias
-    torch.testing.assert_close(res(obs)[0], expected)
-    flat = get_flat_params(res)
-    flat[: get_flat_params(linear).numel()] = get_flat_params(linear)
-    flat[-(4 * 3 + 3):] = 0.0  # res_out
-    set_flat_params(res, flat)
-    torch.testing.assert_close(res(obs)[0], linear(obs)[0])

@@ -38,15 +38,3 @@ def test_policy_file_holds_cpu_tensors(tmp_path):
     data = torch.load(tmp_path / "policy.pt", map_location="cpu", weights_only=False)
     assert {v.device.type for v in data["actor_state_dict"].values()} == {"cpu"}
     assert data["obs_mean"] is None and load_policy(tmp_path / "policy.pt").meta["arm_mode"] == "fixed"
-
-
-def test_residual_policy_round_trip(tmp_path):
-    """A residual actor's width travels in policy.pt: the loaded policy acts as the saved actor."""
-    torch.manual_seed(0)
-    actor = Actor(4, 2, 8, 6, "residual", residual_hidden_size=5)
-    save_policy(tmp_path / "policy.pt", actor, None, None, "normal", 0, {})
-    policy = load_policy(tmp_path / "policy.pt")
-    assert policy.actor.res_fc.out_features == 5
-    obs = np.random.default_rng(1).normal(size=(3, 4)).astype(np.float32)
-    expected = torch.tanh(actor(torch.from_numpy(obs).unsqueeze(1))[0][:, 0]).detach().numpy()
-    assert np.allclose(policy.act(obs), expected, atol=1e-6)

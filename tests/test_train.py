@@ -44,7 +44,7 @@ def curves_equal(a, b):
     pd.testing.assert_frame_equal(a[cols], b[cols])
 
 
-@pytest.mark.parametrize("network", ["mlp", "lstm", "linear", "residual"])
+@pytest.mark.parametrize("network", ["mlp", "lstm", "linear"])
 @pytest.mark.parametrize("algorithm", ["es_sac", "sac", "es"])
 def test_two_generations_each_algorithm_and_network(tmp_path, algorithm, network):
     curve = train(tmp_path, "run", tiny_config(algorithm, network))
@@ -65,19 +65,6 @@ def test_two_generations_each_algorithm_and_network(tmp_path, algorithm, network
     prov = json.loads((out / "provenance.json").read_text())
     assert {"git_sha", "git_dirty", "packages", "config", "command"} <= set(prov)
     assert prov["config"]["agent"]["algorithm"] == algorithm
-
-
-def test_a_residual_actor_starts_as_its_linear_map():
-    """agent.network residual: the output layer of the residual is 0 at generation 0 (θ_c is a linear
-    map), while ES still explores it (its noise scale is the layer's init spread, not 0)."""
-    from armswing.agent.trainer import Trainer
-
-    config = tiny_config("es_sac", "residual")
-    config["es"]["sigma_scale"] = "relative"
-    trainer = Trainer(config, "normal", 0, stub_factory)
-    n_out = trainer.actor.res_out.weight.numel() + trainer.actor.res_out.bias.numel()
-    assert np.all(trainer.es_centre()[-n_out:] == 0.0)
-    assert np.all(trainer.scale[-n_out:] > 0.0)
 
 
 def test_sigma_follows_schedule(tmp_path):

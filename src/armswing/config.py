@@ -124,8 +124,6 @@ LEVER_DEFAULTS = {
     ("train", "randomize_contact_softness"): 0.0, ("train", "actuator_delay_max_substeps"): 0,
     # an attempt that has not walked ends early (D-walk-30), or whose best return is low early (D-walk-31)
     ("train", "walk_abort_generation"): 0, ("train", "return_abort"): {"generation": 0, "min_return": 0.0},
-    # the residual actor's width (issue 24's policy class); it shapes nothing unless agent.network is residual
-    ("agent", "residual_hidden_size"): 32,
 }
 #: ``env`` keys that shape the rough evaluation ground only: training, its walk probe and the returned
 #: policy's choice are on flat ground (§4), so no training run depends on them or is keyed by them

@@ -52,7 +52,6 @@ agent:
   network: lstm                          # paper: §3.3, Figure 1 (LSTM256 actor and critics)
   hidden_size: 256                       # §3.3: FC256
   lstm_hidden_size: 256                  # §3.3: LSTM256
-  residual_hidden_size: 32               # not in paper: used only by network residual (D-agent-3)
   sequence_length: 8                     # not in paper: recurrent replay window (DEVIATIONS)
   burn_in: 4                             # not in paper: steps that only warm the LSTM state
   gamma: 0.99                            # not in paper (MATLAB example 0.99)

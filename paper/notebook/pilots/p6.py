@@ -4,7 +4,7 @@ generation 850 under one arm's levers; the returned policy by the default walk s
     .venv/bin/python paper/notebook/pilots/p6.py ARM SEED OUT_DIR      (ARM: C, M, L or D; from the repo root)
 
 C: the default; M: ``agent.network: residual`` (the shipped linear map is its prefix, the residual's
-output layer 0); L: ``train.late_episode_steps: 2400`` (60 s episodes); D: contact softness and actuator
+output layer 0; rejected and removed: run M at the commit before the one paper/REJECTED.md names); L: ``train.late_episode_steps: 2400`` (60 s episodes); D: contact softness and actuator
 delay randomisation (time constant × U[1, 1.5], delay 0–2 of 3 physics steps). Training seed 7000 + SEED; θ_c
 and the observation statistics (count 1e7, so they barely move) from the shipped policy.pt; no random
 warm start. Writes OUT_DIR/policy.pt.

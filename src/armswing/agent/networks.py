@@ -24,7 +24,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-NETWORKS = ("lstm", "mlp", "linear", "residual")
+NETWORKS = ("lstm", "mlp", "linear")
 LOG2 = math.log(2.0)
 
 
@@ -66,16 +66,14 @@ class Actor(nn.Module):
         network: str = "lstm",
         log_std_min: float = -5.0,
         log_std_max: float = 2.0,
-        residual_hidden_size: int = 32,
     ) -> None:
         super().__init__()
         _check_network(network)
         self.obs_dim, self.act_dim, self.network = obs_dim, act_dim, network
         self.hidden_size, self.lstm_hidden_size = hidden_size, lstm_hidden_size
-        self.residual_hidden_size = residual_hidden_size
         self.log_std_min, self.log_std_max = log_std_min, log_std_max
         feat = obs_dim
-        if network not in ("linear", "residual"):
+        if network != "linear":
             self.fc1 = nn.Linear(obs_dim, hidden_size)
             self.fc2 = nn.Linear(hidden_size, hidden_size)
             feat = hidden_size
@@ -84,9 +82,6 @@ class Actor(nn.Module):
             feat = lstm_hidden_size
         self.mean_head = nn.Linear(feat, act_dim)
         self.log_std_head = nn.Linear(feat, act_dim)
-        if network == "residual":  # registered after the heads: a linear actor's flat vector is a prefix
-            self.res_fc = nn.Linear(obs_dim, residual_hidden_size)
-            self.res_out = nn.Linear(residual_hidden_size, act_dim)
 
     @property
     def recurrent(self) -> bool:
@@ -94,14 +89,11 @@ class Actor(nn.Module):
 
     def forward(self, obs: torch.Tensor, hidden=None):
         """obs (B, T, obs_dim) → mean (B, T, act_dim), log_std (B, T, act_dim), hidden (h, c) or None."""
-        x = obs if self.network in ("linear", "residual") else F.relu(self.fc2(F.relu(self.fc1(obs))))
+        x = obs if self.network == "linear" else F.relu(self.fc2(F.relu(self.fc1(obs))))
         if self.recurrent:
             x, hidden = self.lstm(x, hidden)
         log_std = bound_log_std(self.log_std_head(x), self.log_std_min, self.log_std_max)
-        mean = self.mean_head(x)
-        if self.network == "residual":
-            mean = mean + self.res_out(F.relu(self.res_fc(obs)))
-        return mean, log_std, hidden
+        return self.mean_head(x), log_std, hidden
 
 
 class Critic(nn.Module):
@@ -201,8 +193,7 @@ class PopulationActor:
             raise ValueError(f"flat_params must have shape (N, {n_params}), got {tuple(flat_params.shape)}")
         self.n = flat_params.shape[0]
         self.recurrent = template.recurrent
-        self.hidden_layers = template.network not in ("linear", "residual")
-        self.residual = template.network == "residual"
+        self.hidden_layers = template.network != "linear"
         self.lstm_hidden_size = template.lstm_hidden_size
         self.log_std_min, self.log_std_max = template.log_std_min, template.log_std_max
         sl = param_slices(template)
@@ -221,8 +212,6 @@ class PopulationActor:
         ws, bs = linear("log_std_head")
         self.heads = torch.cat([wm, ws], dim=2).contiguous(), torch.cat([bm, bs], dim=2)
         self.act_dim = wm.shape[2]
-        if self.residual:
-            self.res_fc, self.res_out = linear("res_fc"), linear("res_out")
         if self.recurrent:
             w = torch.cat([get("lstm.weight_ih_l0"), get("lstm.weight_hh_l0")], dim=2)  # (N, 4Hl, in+Hl)
             self.lstm_w = w.transpose(1, 2).contiguous()
@@ -239,7 +228,6 @@ class PopulationActor:
     def __call__(self, obs: torch.Tensor, state=None):
         """obs (N, obs_dim) → mean (N, act_dim), log_std (N, act_dim), new state."""
         x = obs.unsqueeze(1)
-        obs1 = x
         if self.hidden_layers:
             x = torch.relu(torch.baddbmm(self.fc1[1], x, self.fc1[0]))
             x = torch.relu(torch.baddbmm(self.fc2[1], x, self.fc2[0]))
@@ -252,9 +240,6 @@ class PopulationActor:
             x, state = h, (h, c)
         out = torch.baddbmm(self.heads[1], x, self.heads[0]).squeeze(1)
         mean, raw = out[:, : self.act_dim], out[:, self.act_dim :]
-        if self.residual:
-            hidden = torch.relu(torch.baddbmm(self.res_fc[1], obs1, self.res_fc[0]))
-            mean = mean + torch.baddbmm(self.res_out[1], hidden, self.res_out[0]).squeeze(1)
         return mean, bound_log_std(raw, self.log_std_min, self.log_std_max), state
 
     def reset_members(self, state, ids: torch.Tensor):

@@ -54,7 +54,6 @@ def save_policy(
             "act_dim": actor.act_dim,
             "hidden_size": actor.hidden_size,
             "lstm_hidden_size": actor.lstm_hidden_size,
-            "residual_hidden_size": actor.residual_hidden_size,
             "log_std_min": actor.log_std_min,
             "log_std_max": actor.log_std_max,
             "actor_state_dict": {k: v.detach().cpu().clone() for k, v in actor.state_dict().items()},
@@ -106,7 +105,7 @@ def load_policy(path: str | Path) -> Policy:
         raise ValueError(f"{path}: not an {POLICY_FORMAT} file")
     actor = Actor(
         data["obs_dim"], data["act_dim"], data["hidden_size"], data["lstm_hidden_size"], data["network"],
-        data.get("log_std_min", -5.0), data.get("log_std_max", 2.0), data.get("residual_hidden_size", 32),
+        data.get("log_std_min", -5.0), data.get("log_std_max", 2.0),
     )
     actor.load_state_dict(data["actor_state_dict"])
     return Policy(actor, data["obs_mean"], data["obs_var"], data)

@@ -119,9 +119,6 @@ class Trainer:
         with torch.no_grad():
             self.actor.mean_head.weight.mul_(agent["actor_output_init_scale"])
             self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
-            if agent["network"] == "residual":  # the residual starts at 0: the actor is the linear map
-                self.actor.res_out.weight.zero_()
-                self.actor.res_out.bias.zero_()
         # the shoulders' action dims (none in fixed mode): the arm-phase guide acts on them
         self.arm_dims = [j for j, name in enumerate(getattr(self.env, "joint_names", [])) if name.endswith("shoulder")]
         # θ_c under injection (``es_centre``); the other schemes read θ_c from the SAC actor
@@ -159,7 +156,7 @@ class Trainer:
         """A fresh actor on the CPU (the trainer moves its own SAC actor to ``train.device``)."""
         a = self.agent_cfg
         return Actor(self.obs_dim, self.act_dim, a["hidden_size"], a["lstm_hidden_size"], a["network"],
-                     a["log_std_min"], a["log_std_max"], a["residual_hidden_size"])
+                     a["log_std_min"], a["log_std_max"])
 
     # ------------------------------------------------------------------ pieces
     def obs_stats(self) -> tuple[np.ndarray | None, np.ndarray | None]:

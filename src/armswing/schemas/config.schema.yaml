@@ -135,8 +135,7 @@ properties:
     default: {}
     properties:
       algorithm: {type: string, enum: [es_sac, sac, es], default: es_sac}
-      network: {type: string, enum: [lstm, mlp, linear, residual], default: linear}
-      residual_hidden_size: {$ref: "#/$defs/pos_int", default: 32}
+      network: {type: string, enum: [lstm, mlp, linear], default: linear}
       hidden_size: {$ref: "#/$defs/pos_int", default: 256}
       lstm_hidden_size: {$ref: "#/$defs/pos_int", default: 256}
       sequence_length: {$ref: "#/$defs/pos_int", default: 8}
