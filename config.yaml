@@ -92,8 +92,6 @@ train:
   randomize_mass: 0.1                    # not in paper (D-walk-29)
   randomize_actuator_gain: 0.1           # not in paper (D-walk-29)
   obs_noise_std: 0.05                    # not in paper (D-walk-29)
-  randomize_contact_softness: 0.0        # not in paper (D-walk-29)
-  actuator_delay_max_substeps: 0         # not in paper (D-walk-29)
   common_random_numbers: true            # not in paper (D-walk-25)
   max_tilt_rad: 0.35                     # not in paper (D-walk-25)
   reset_noise_scale: 0.03                # not in paper (D-walk-25)

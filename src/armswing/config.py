@@ -121,7 +121,6 @@ LEVER_DEFAULTS = {
     # dynamics randomisation (D-walk-29)
     ("train", "randomize_friction"): 0.0, ("train", "randomize_mass"): 0.0,
     ("train", "randomize_actuator_gain"): 0.0, ("train", "obs_noise_std"): 0.0,
-    ("train", "randomize_contact_softness"): 0.0, ("train", "actuator_delay_max_substeps"): 0,
     # an attempt that has not walked ends early (D-walk-30), or whose best return is low early (D-walk-31)
     ("train", "walk_abort_generation"): 0, ("train", "return_abort"): {"generation": 0, "min_return": 0.0},
 }

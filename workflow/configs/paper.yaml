@@ -108,8 +108,6 @@ train:
   randomize_mass: 0.0                    # paper: one nominal model (D-walk-29)
   randomize_actuator_gain: 0.0           # paper: one nominal model (D-walk-29)
   obs_noise_std: 0.0                     # paper: no observation noise (D-walk-29)
-  randomize_contact_softness: 0.0        # paper: one nominal model (D-walk-29)
-  actuator_delay_max_substeps: 0         # paper: one nominal model (D-walk-29)
   common_random_numbers: false           # paper: silent; each member its own start state (D-walk-25)
   max_tilt_rad: null                     # paper: training and evaluation terminate alike (D-walk-25)
   reset_noise_scale: null                # paper: one reset noise (D-walk-25)

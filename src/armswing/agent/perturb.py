@@ -68,37 +68,27 @@ def draw_push_plan(rng: np.random.Generator, n_members: int, slots: int, horizon
 class DynamicsDraw:
     """One generation's dynamics randomisation (issue 24, D-walk-29), shared by every member (they share
     one MjModel): scales on the contacts' sliding friction, on every body's mass and inertia
-    (``mass_scale``, one per body, the world's included and kept at 1), on the set-point actuators'
-    stiffness and damping and on the contacts' solref time constant (``timeconst_scale`` ≥ 1: softer),
-    and an actuator delay in physics steps; ``obs_noise`` ((steps, obs_dim) float32 Gaussian draws of
-    standard deviation ``train.obs_noise_std``, the same for every member) is added to the policy's
-    normalised observation."""
+    (``mass_scale``, one per body, the world's included and kept at 1) and on the set-point actuators'
+    stiffness and damping; ``obs_noise`` ((steps, obs_dim) float32 Gaussian draws of standard deviation
+    ``train.obs_noise_std``, the same for every member) is added to the policy's normalised observation."""
 
     friction_scale: float
     mass_scale: np.ndarray
     gain_scale: float
     obs_noise: np.ndarray | None
-    timeconst_scale: float = 1.0
-    delay_substeps: int = 0
 
 
 def draw_dynamics(rng: np.random.Generator, n_bodies: int, horizon_steps: int, obs_dim: int, friction: float,
-                  mass: float, gain: float, obs_noise_std: float, softness: float = 0.0,
-                  max_delay_substeps: int = 0) -> DynamicsDraw | None:
+                  mass: float, gain: float, obs_noise_std: float) -> DynamicsDraw | None:
     """The generation's :class:`DynamicsDraw`: each scale uniform in [1 − r, 1 + r] for its fraction r
     (``train.randomize_friction``, ``…_mass``, ``…_actuator_gain``), Gaussian observation noise for
-    ``obs_noise_std`` > 0, the contact time constant × U[1, 1 + ``softness``] (``train.randomize_contact_softness``:
-    softer only, since the nominal 0.02 s sits near MuJoCo's 2 × dt floor) and a delay uniform in
-    {0, …, ``max_delay_substeps``} (``train.actuator_delay_max_substeps``), drawn in that order, the last
-    two only when on (so that with them off the stream is the one of before them). None when every lever
-    is off (no draw: the generator is never advanced and training is the unrandomised one, bit for bit)."""
-    if not (friction or mass or gain or obs_noise_std or softness or max_delay_substeps):
+    ``obs_noise_std`` > 0. None when every fraction and the noise are 0 (no draw: the generator is
+    never advanced and training is the unrandomised one, bit for bit)."""
+    if not (friction or mass or gain or obs_noise_std):
         return None
     friction_scale = float(rng.uniform(1.0 - friction, 1.0 + friction))
     mass_scale = rng.uniform(1.0 - mass, 1.0 + mass, n_bodies)
     mass_scale[0] = 1.0  # the world body
     gain_scale = float(rng.uniform(1.0 - gain, 1.0 + gain))
     noise = (obs_noise_std * rng.standard_normal((horizon_steps, obs_dim))).astype(np.float32) if obs_noise_std else None
-    timeconst_scale = float(rng.uniform(1.0, 1.0 + softness)) if softness else 1.0
-    delay = int(rng.integers(0, max_delay_substeps + 1)) if max_delay_substeps else 0
-    return DynamicsDraw(friction_scale, mass_scale, gain_scale, noise, timeconst_scale, delay)
+    return DynamicsDraw(friction_scale, mass_scale, gain_scale, noise)

@@ -219,11 +219,9 @@ class Trainer:
                                         t["push_max_impulse_ns"])
         dyn = perturb.draw_dynamics(self.perturb_rng, self.env.model.nbody, self.episode_steps, self.obs_dim,
                                     t["randomize_friction"], t["randomize_mass"], t["randomize_actuator_gain"],
-                                    t["obs_noise_std"], t["randomize_contact_softness"],
-                                    t["actuator_delay_max_substeps"]) if hasattr(self.env, "set_dynamics") else None
+                                    t["obs_noise_std"]) if hasattr(self.env, "set_dynamics") else None
         if dyn is not None:
-            self.env.set_dynamics(dyn.friction_scale, dyn.mass_scale, dyn.gain_scale, dyn.timeconst_scale,
-                                  dyn.delay_substeps)
+            self.env.set_dynamics(dyn.friction_scale, dyn.mass_scale, dyn.gain_scale)
         roll = rollout(self.env, reset_seed, self.episode_steps, self.act_dim, pop, obs_mean, obs_var,
                        np.repeat(stochastic, rep), self.rollout_gen, pushes=pushes,
                        shared_slots=rep if t["common_random_numbers"] else 0,

@@ -276,16 +276,6 @@ properties:
         type: number
         minimum: 0
         default: 0.05
-      randomize_contact_softness:
-        description: "dynamics randomisation (issue 24, not in paper): every generation the contacts' solref time constant (geoms and pairs, nominal 0.02 s) is scaled by one draw uniform in [1, 1 + this] (softer only), shared by every member; 0 = off"
-        type: number
-        minimum: 0
-        default: 0.0
-      actuator_delay_max_substeps:
-        description: "dynamics randomisation (issue 24, not in paper): every generation an actuator delay uniform in {0, …, this} physics steps is drawn, shared by every member: the first that many physics steps of each control step run on the previous set-points; at most the physics steps of one control step (env.control_dt_s / env.physics_dt_s); 0 = off"
-        type: integer
-        minimum: 0
-        default: 0
       common_random_numbers:
         description: "every member's k-th training episode starts from the same reset-noise draw (not in paper, D-walk-25); false = a draw of its own per member"
         type: boolean

@@ -155,30 +155,26 @@ class BatchWalker:
         self.core.place_step(self._ids(ids), step_y_m, step_height_m)
 
     def set_dynamics(self, friction_scale: float = 1.0, mass_scale: np.ndarray | None = None,
-                     gain_scale: float = 1.0, timeconst_scale: float = 1.0, delay_substeps: int = 0) -> None:
+                     gain_scale: float = 1.0) -> None:
         """Every member's dynamics from the next step on (they share one MjModel): the nominal model's
         sliding friction (geoms and contact pairs) × ``friction_scale``, each body's mass and inertia ×
         its ``mass_scale`` (one per body; None = 1), the actuators' gain and bias (set-point stiffness and
-        damping) × ``gain_scale`` (D-walk-29), the contacts' solref time constant (geoms and pairs) ×
-        ``timeconst_scale`` (> 1: softer contacts) and an actuator delay of ``delay_substeps`` physics
-        steps (``WalkerCore.set_delay``): training-time dynamics randomisation. All at 1 (the delay at 0)
-        restores the nominal model, bit for bit."""
+        damping) × ``gain_scale`` (training-time dynamics randomisation, D-walk-29). All at 1 restores
+        the nominal model, bit for bit."""
         m = self.model
         if not hasattr(self, "_nominal"):
             self._nominal = {k: getattr(m, k).copy() for k in
                              ("geom_friction", "pair_friction", "body_mass", "body_inertia",
-                              "actuator_gainprm", "actuator_biasprm", "geom_solref", "pair_solref")}
+                              "actuator_gainprm", "actuator_biasprm")}
         nom = self._nominal
         scales = np.ones(m.nbody) if mass_scale is None else np.asarray(mass_scale, np.float64)
         if scales.shape != (m.nbody,):
             raise ValueError(f"set_dynamics: mass_scale must have one value per body ({m.nbody}), got {scales.shape}")
-        for name, value in (("friction_scale", friction_scale), ("gain_scale", gain_scale),
-                            ("timeconst_scale", timeconst_scale)):
+        for name, value in (("friction_scale", friction_scale), ("gain_scale", gain_scale)):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"set_dynamics: {name} must be a finite number > 0, got {value!r}")
         if not (np.isfinite(scales).all() and (scales > 0).all()):
             raise ValueError("set_dynamics: mass_scale must hold finite numbers > 0")
-        self.core.set_delay(delay_substeps)
         m.geom_friction[:] = nom["geom_friction"]
         m.geom_friction[:, 0] = nom["geom_friction"][:, 0] * friction_scale
         m.pair_friction[:] = nom["pair_friction"]
@@ -188,9 +184,6 @@ class BatchWalker:
         m.actuator_gainprm[:] = nom["actuator_gainprm"]
         m.actuator_gainprm[:, 0] = nom["actuator_gainprm"][:, 0] * gain_scale
         m.actuator_biasprm[:] = nom["actuator_biasprm"] * gain_scale
-        for key in ("geom_solref", "pair_solref"):
-            getattr(m, key)[:] = nom[key]
-            getattr(m, key)[:, 0] = nom[key][:, 0] * timeconst_scale
 
     def scale_arm_reward(self, scale: float) -> None:
         """From the next step on, weight the arm terms by ``scale`` × Table 2's w_a1, w_a2 (the env's

@@ -310,8 +310,6 @@ class WalkerCore:
         self.step_count = np.zeros(self.n, dtype=np.int64)
         self.prev_torque = np.zeros((self.n, self.act_dim))
         self.push_force = np.zeros((self.n, 3))  # world force on the torso's centre of mass, next step only
-        # substeps of each control step that still run on the previous ctrl (set_delay; 0 = none)
-        self.delay_substeps = 0
         self.z0 = self.index.initial_torso_height_m
         self._layout()
 
@@ -401,8 +399,6 @@ class WalkerCore:
         self.prev_torque[i] = 0.0
         self.push_force[i] = 0.0
         self._y_ring[i, 0] = d.qpos[1]
-        if self.delay_substeps:  # the first delayed substeps hold a = 0 (the start pose), not ctrl = 0
-            d.ctrl[:] = self._ctrl_offset
 
     # --- actions --------------------------------------------------------------------------------
     def check_actions(self, actions: np.ndarray, expected_shape: tuple[int, ...]) -> np.ndarray:
@@ -449,24 +445,13 @@ class WalkerCore:
             raise ValueError("impulse_ns must be finite (N·s, one (x, y, z) row per member)")
         self.push_force[ids] = imp / self.params.control_dt_s
 
-    def set_delay(self, substeps: int) -> None:
-        """From the next control step on, the first ``substeps`` physics steps of each control step run on
-        the previous ctrl (an actuator delay of ``substeps`` × physics dt; training-time randomisation,
-        ``train.actuator_delay_max_substeps``). 0 restores the undelayed step, bit for bit."""
-        if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or not (
-                0 <= substeps <= self._frame_skip):
-            raise ValueError(f"set_delay: substeps must be an integer in [0, {self._frame_skip}] (the physics "
-                             f"steps of one control step), got {substeps!r}")
-        self.delay_substeps = int(substeps)
-
     def physics_step(self, ids: np.ndarray | int, ctrl: np.ndarray) -> None:
         """Apply ``ctrl[k]`` (and any pending push) to member ``ids[k]`` and advance it one control step;
-        one member ``ids`` (an int) takes one (act_dim,) ``ctrl``. With :meth:`set_delay`, the new ctrl
-        takes effect after the delayed substeps."""
-        nstep, delay = self._frame_skip, self.delay_substeps
+        one member ``ids`` (an int) takes one (act_dim,) ``ctrl``."""
+        nstep = self._frame_skip
         members, ctrl = (ids.tolist(), ctrl) if isinstance(ids, np.ndarray) else ([ids], (ctrl,))
         pushed = self.push_force[members].any(axis=1).tolist() if np.count_nonzero(self.push_force) else None
-        if self.tangent_planes is None and pushed is None and not delay:  # the hot path: flat, no push, no delay
+        if self.tangent_planes is None and pushed is None:  # the hot path: flat ground, no push
             model, step, views = self.model, mujoco.mj_step, self._member_views
             for k, i in enumerate(members):
                 d, ctrl_view = views[i][0], views[i][1]
@@ -476,14 +461,11 @@ class WalkerCore:
         torso = self.index.torso_body_id
         for k, i in enumerate(members):
             d = self.datas[i]
+            d.ctrl[:] = ctrl[k]
             push = pushed is not None and pushed[k]
             if push:
                 d.xfrc_applied[torso, :3] = self.push_force[i]
-            if delay:
-                self._advance(d, delay)
-            d.ctrl[:] = ctrl[k]
-            if nstep > delay:
-                self._advance(d, nstep - delay)
+            self._advance(d, nstep)
             if push:
                 d.xfrc_applied[torso, :3] = 0.0
                 self.push_force[i] = 0.0
