@@ -58,3 +58,16 @@ def test_targets_by_hand(tmp_path):
 def test_an_empty_result_set_gives_dashes_not_errors(tmp_path):
     assert {r["verdict"] for r in targets.target_rows(tmp_path)} == {"–"}
     assert targets.markdown([]).startswith("| target |")
+
+
+def test_a_released_set_is_read_from_its_gathered_files(tmp_path):
+    """paper/results/ ships the gathered stability/<measure>.parquet, not the per-run files."""
+    _write(tmp_path)
+    per_run = {(r["target"], r["mode"]): r["value"] for r in targets.target_rows(tmp_path)}
+    for measure in ("flat_60s", "relief_ladder", "step_tolerance"):
+        files = sorted((tmp_path / "stability").glob(f"*/seed*/{measure}.parquet"))
+        pd.concat([pd.read_parquet(f) for f in files]).to_parquet(tmp_path / "stability" / f"{measure}.parquet")
+        for f in files:
+            f.unlink()
+    gathered = {(r["target"], r["mode"]): r["value"] for r in targets.target_rows(tmp_path)}
+    assert gathered == per_run and gathered[("relief ladder: pairs covering 20 m at 10 mm RMS", "normal")] == "7 of 10 (70%)"

@@ -3,7 +3,7 @@
 Reads what the pipeline wrote (nothing is rolled out or trained here):
 - ``walk_check/summary.json``: the seeds that pass walk-check's flat criterion;
 - ``train/<mode>/seed<n>/provenance.json``: attempts, the returned one, minutes, time to walk;
-- ``stability/<mode>/seed<n>/{flat_60s,relief_ladder,step_tolerance}.parquet``;
+- ``stability/{flat_60s,relief_ladder,step_tolerance}.parquet`` (gathered), else ``stability/<mode>/seed<n>/…``;
 - ``stats/numbers.json``: the arm phase per seed and the range-of-motion ratio.
 
 Prints one markdown row per target and mode: the measured value, the target, and met / missed / –
@@ -37,6 +37,11 @@ TARGETS = {
 
 
 def _read_parquets(root: Path, measure: str) -> pd.DataFrame:
+    """One measure's rows: the gathered ``stability/<measure>.parquet`` (a released set's, and the
+    pipeline's after ``gather``), else the per-run files."""
+    gathered = root / "stability" / f"{measure}.parquet"
+    if gathered.is_file():
+        return pd.read_parquet(gathered)
     files = sorted(root.glob(f"stability/*/seed*/{measure}.parquet"))
     return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True) if files else pd.DataFrame()
 
