@@ -61,12 +61,21 @@ def test_an_empty_result_set_gives_dashes_not_errors(tmp_path):
 
 
 def test_a_released_set_is_read_from_its_gathered_files(tmp_path):
-    """paper/results/ ships the gathered stability/<measure>.parquet, not the per-run files."""
+    """paper/results/ ships the gathered stability/<measure>.parquet (schema-checked, as ``gather``
+    writes it), not the per-run files."""
+    from armswing.analysis.schema import write_parquet
+    from armswing.analysis.stability import SCHEMAS
+
+    fill = {"float64": 0.0, "int64": 0, "bool": False, "string": ""}
     _write(tmp_path)
     per_run = {(r["target"], r["mode"]): r["value"] for r in targets.target_rows(tmp_path)}
     for measure in ("flat_60s", "relief_ladder", "step_tolerance"):
         files = sorted((tmp_path / "stability").glob(f"*/seed*/{measure}.parquet"))
-        pd.concat([pd.read_parquet(f) for f in files]).to_parquet(tmp_path / "stability" / f"{measure}.parquet")
+        df = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+        for c in SCHEMAS[measure].columns:  # the columns the fixture leaves out, at a neutral value
+            if c.name not in df:
+                df[c.name] = fill[c.dtype]
+        write_parquet(df, tmp_path / "stability" / f"{measure}.parquet", SCHEMAS[measure], {"measure": measure})
         for f in files:
             f.unlink()
     gathered = {(r["target"], r["mode"]): r["value"] for r in targets.target_rows(tmp_path)}

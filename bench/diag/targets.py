@@ -20,6 +20,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from armswing.analysis.stability import load_stability
+
 MODES = ("normal", "anti_normal", "fixed")
 #: the issues' targets (issue 24: stable gaits; 25: arm modes; 26: faster runs)
 TARGETS = {
@@ -36,12 +38,11 @@ TARGETS = {
 }
 
 
-def _read_parquets(root: Path, measure: str) -> pd.DataFrame:
+def _read_parquets(root: Path, measure: str, gathered: dict[str, pd.DataFrame]) -> pd.DataFrame:
     """One measure's rows: the gathered ``stability/<measure>.parquet`` (a released set's, and the
-    pipeline's after ``gather``), else the per-run files."""
-    gathered = root / "stability" / f"{measure}.parquet"
-    if gathered.is_file():
-        return pd.read_parquet(gathered)
+    pipeline's after ``gather``; ``gathered`` is ``load_stability``'s), else the per-run files."""
+    if measure in gathered:
+        return gathered[measure]
     files = sorted(root.glob(f"stability/*/seed*/{measure}.parquet"))
     return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True) if files else pd.DataFrame()
 
@@ -66,7 +67,8 @@ def target_rows(root: Path) -> list[dict]:
         if "wall_s_all_attempts" not in doc and curve.is_file():  # one attempt: its curve's clock
             doc["wall_s_all_attempts"] = float(pd.read_parquet(curve, columns=["wall_s"])["wall_s"].max())
         provs[(path.parent.parent.name, int(path.parent.name.removeprefix("seed")))] = doc
-    flat60, ladder, steps = (_read_parquets(root, m) for m in ("flat_60s", "relief_ladder", "step_tolerance"))
+    gathered = load_stability(root / "stability")
+    flat60, ladder, steps = (_read_parquets(root, m, gathered) for m in ("flat_60s", "relief_ladder", "step_tolerance"))
     numbers_path = root / "stats" / "numbers.json"
     arm = json.loads(numbers_path.read_text()).get("arm_phase", {}) if numbers_path.is_file() else {}
     arm_rows = pd.DataFrame(arm.get("rows", []))
