@@ -3,23 +3,14 @@
 import numpy as np
 import pytest
 
-from armswing.analysis import metrics, stats
-from armswing.analysis.synthetic import build_fixture
 from armswing.figures import paper_figures
 
-CONFIG = "config.yaml"
+pytestmark = pytest.mark.xdist_group("synthetic_chain")  # one chain per worker, shared with test_report
 
 
-@pytest.fixture(scope="module")
-def chain(tmp_path_factory):
-    root = tmp_path_factory.mktemp("figs")
-    paths = build_fixture(root / "fx", seeds=(0, 1))
-    assert metrics.main(["--config", CONFIG, "--eval", *map(str, paths["eval"]),
-                         "--curves", *map(str, paths["curves"]), "--out-dir", str(root / "metrics")]) == 0
-    assert stats.main(["--config", CONFIG, "--metrics-dir", str(root / "metrics"), "--out-dir", str(root / "stats")]) == 0
-    assert paper_figures.main(["--config", CONFIG, "--metrics-dir", str(root / "metrics"),
-                               "--stats-dir", str(root / "stats"), "--out-dir", str(root / "figures")]) == 0
-    return root
+@pytest.fixture
+def chain(synthetic_chain):
+    return synthetic_chain
 
 
 @pytest.mark.parametrize("name", ["fig3.png", "fig3.pdf", "fig4.png", "fig4.pdf", "fig_flat_vs_rough.png"])

@@ -78,16 +78,24 @@ def test_default_config_plans_every_output_of_the_paper(tmp_path):
     assert planned(workdir=tmp_path) == FULL_RUN
 
 
-def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(tmp_path):
-    counts = planned("--configfile", str(REPO / "workflow/configs/smoke.yaml"), workdir=tmp_path)
-    # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1 and on the 4 stability measures
-    assert counts == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 24}
-
-
-def test_smoke_config_plans_the_stability_rules_and_their_outputs(tmp_path):
+@pytest.fixture(scope="module")
+def smoke_plan(tmp_path_factory):
+    """One dry run of the smoke config with its shell commands: (working directory, Snakemake's output)."""
+    workdir = tmp_path_factory.mktemp("smoke_plan")
     proc = snakemake("--dry-run", "--printshellcmds", "--configfile", str(REPO / "workflow/configs/smoke.yaml"),
-                     workdir=tmp_path)
-    out = proc.stdout + proc.stderr
+                     workdir=workdir)
+    return workdir, proc.stdout + proc.stderr
+
+
+@pytest.mark.xdist_group("smoke_plan")
+def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(smoke_plan):
+    # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1 and on the 4 stability measures
+    assert job_counts(smoke_plan[1]) == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 24}
+
+
+@pytest.mark.xdist_group("smoke_plan")
+def test_smoke_config_plans_the_stability_rules_and_their_outputs(smoke_plan):
+    out = smoke_plan[1]
     for measure in STABILITY_FILES:
         assert f"results/stability/{measure}.parquet" in out
         assert ("armswing stability --config results/config/" in out
@@ -114,12 +122,11 @@ def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs
             (run / name).write_bytes(b"")
     work = tmp_path / "work"
     work.mkdir()
-    counts = planned("--config", "policies=shipped", f"release_dir={release}", workdir=work)
-    # 2 shipped runs x (flat + 5 rough) and x 4 stability measures; nothing trains
-    assert counts == {"evaluate": 12, "stability": 8, "stability_gather": 1, "metrics": 1, "stats": 1,
-                      "figures": 1, "report": 1, "all": 1}
     proc = snakemake("--dry-run", "--printshellcmds", "--config", "policies=shipped", f"release_dir={release}",
                      workdir=work)
+    # 2 shipped runs x (flat + 5 rough) and x 4 stability measures; nothing trains
+    assert job_counts(proc.stdout + proc.stderr) == {"evaluate": 12, "stability": 8, "stability_gather": 1,
+                                                     "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
     assert f"--policy {release}/train/normal/seed4/policy.pt" in proc.stdout + proc.stderr
 
 
@@ -151,11 +158,11 @@ def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outp
     ), command
 
 
-def test_resolved_config_holds_the_merged_config(tmp_path):
+@pytest.mark.xdist_group("smoke_plan")
+def test_resolved_config_holds_the_merged_config(smoke_plan):
     import yaml
 
-    planned("--configfile", str(REPO / "workflow/configs/smoke.yaml"), workdir=tmp_path)
-    (resolved,) = (tmp_path / "results/config").glob("*.yaml")
+    (resolved,) = (smoke_plan[0] / "results/config").glob("*.yaml")
     config = yaml.safe_load(resolved.read_text())
     assert config["seeds"] == [0, 1]  # from smoke.yaml
     assert config["es"]["population_size"] == 4  # from smoke.yaml
@@ -220,21 +227,25 @@ def edited(path: Path):
     return _Edit()
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_finished_workflow_plans_nothing(finished_workflow):
     assert plan_after(finished_workflow) == {}
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_editing_the_report_template_reruns_only_the_report(finished_workflow):
     with edited(finished_workflow / "src/armswing/report/templates/index.html.j2"):
         assert plan_after(finished_workflow) == {"report": 1, "all": 1}
     assert plan_after(finished_workflow) == {}
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_editing_the_figure_code_reruns_only_figures_and_report(finished_workflow):
     with edited(finished_workflow / "src/armswing/figures/paper_figures.py"):
         assert plan_after(finished_workflow) == {"figures": 1, "report": 1, "all": 1}
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_changing_a_stats_key_reruns_only_stats_figures_report(finished_workflow, tmp_path):
     override = tmp_path / "override.yaml"
     override.write_text("stats:\n  alpha: 0.01\n")
@@ -243,24 +254,28 @@ def test_changing_a_stats_key_reruns_only_stats_figures_report(finished_workflow
     }
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_changing_a_reward_weight_reruns_training_and_everything_downstream(finished_workflow, tmp_path):
     override = tmp_path / "override.yaml"
     override.write_text("env:\n  forward_reward_weight: 3.0\n")
     assert plan_after(finished_workflow, "--configfile", str(override)) == FULL_RUN
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_restating_default_values_in_another_order_reruns_nothing(finished_workflow, tmp_path):
     override = tmp_path / "override.yaml"
     override.write_text("env:\n  terrain_resolution_m: 0.05\n  forward_reward_weight: 2.0\nstats:\n  alpha: 0.05\n")
     assert plan_after(finished_workflow, "--configfile", str(override)) == {}
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_forcerun_one_rule_reruns_it_and_its_dependents(finished_workflow):
     assert plan_after(finished_workflow, "--forcerun", "metrics") == {
         "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
     }
 
 
+@pytest.mark.xdist_group("finished_workflow")
 def test_changing_a_stability_key_reruns_only_stability_and_after(finished_workflow, tmp_path):
     override = tmp_path / "override.yaml"
     override.write_text("stability:\n  survive_s: 4.0\n")
@@ -283,8 +298,32 @@ BAD_CONFIGS = [
 ]
 
 
+def merged_over_the_defaults(text: str) -> dict:
+    """config.yaml, then workflow/analysis.yaml, then `text`, merged as Snakemake merges --configfile."""
+    import yaml
+    from snakemake.utils import update_config
+
+    config: dict = {}
+    for layer in [(REPO / "config.yaml").read_text(), (REPO / "workflow/analysis.yaml").read_text(), text]:
+        update_config(config, yaml.safe_load(layer))
+    return config
+
+
 @pytest.mark.parametrize(("text", "key", "value"), BAD_CONFIGS, ids=[b[1] for b in BAD_CONFIGS])
-def test_snakemake_rejects_a_bad_config_naming_the_key_and_leaves_nothing_behind(tmp_path, text, key, value):
+def test_the_workflow_schema_rejects_a_bad_config_naming_the_key(text, key, value):
+    """The schema the Snakefile validates with (workflow/rules/common.smk), on the merged config."""
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    with pytest.raises(WorkflowError) as excinfo:
+        validate(merged_over_the_defaults(text), schema=str(REPO / "workflow/schemas/config.schema.yaml"))
+    message = str(excinfo.value)
+    assert "Error validating config file" in message
+    assert key in message and value in message
+
+
+def test_snakemake_rejects_a_bad_config_naming_the_key_and_leaves_nothing_behind(tmp_path):
+    text, key, value = BAD_CONFIGS[0]
     bad = tmp_path / "bad.yaml"
     bad.write_text(text)
     workdir = tmp_path / "work"

@@ -7,23 +7,23 @@ from pathlib import Path
 
 import pytest
 
-from armswing.analysis import metrics, stats
-from armswing.analysis.synthetic import build_fixture
-from armswing.figures import paper_figures
+from armswing.analysis import stats
 from armswing.report import build
+from conftest import synthetic_upstream
 
 CONFIG = "config.yaml"
 TABLE_IDS = ("claims-table", "table1-table", "arm-phase-table", "table6-table", "table6-tests", "sac-table", "table7-table", "table8-table", "energy-table",
              "collins-table", "tests-table", "beyond-table", "versions-table", "benchmarks-table")
 
 
+pytestmark = pytest.mark.xdist_group("synthetic_chain")  # one chain per worker, shared with test_figures
+
+
 def _chain(root, **fixture_kwargs):
-    paths = build_fixture(root / "fx", seeds=(0, 1), **fixture_kwargs)
-    metrics.main(["--config", CONFIG, "--eval", *map(str, paths["eval"]), "--curves", *map(str, paths["curves"]),
-                  "--out-dir", str(root / "metrics")])
-    stats.main(["--config", CONFIG, "--metrics-dir", str(root / "metrics"), "--out-dir", str(root / "stats")])
-    paper_figures.main(["--config", CONFIG, "--metrics-dir", str(root / "metrics"), "--stats-dir", str(root / "stats"),
-                        "--out-dir", str(root / "figures")])
+    return _report(synthetic_upstream(root, **fixture_kwargs))
+
+
+def _report(root):
     bench = root / "benchmarks" / "metrics"
     bench.mkdir(parents=True)
     (bench / "metrics.tsv").write_text("s\th:m:s\tmax_rss\n12.5\t0:00:12\t300.1\n")
@@ -41,8 +41,8 @@ def _chain(root, **fixture_kwargs):
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    return _chain(tmp_path_factory.mktemp("report"))
+def report(synthetic_chain):
+    return _report(synthetic_chain)
 
 
 def test_report_has_every_table_and_figure(report):
