@@ -8,17 +8,12 @@ from armswing.figures import paper_figures
 pytestmark = pytest.mark.xdist_group("synthetic_chain")  # one chain per worker, shared with test_report
 
 
-@pytest.fixture
-def chain(synthetic_chain):
-    return synthetic_chain
-
-
 @pytest.mark.parametrize("name", ["fig3.png", "fig3.pdf", "fig4.png", "fig4.pdf", "fig_flat_vs_rough.png"])
-def test_figure_files_written(chain, name):
-    path = chain / "figures" / name
+def test_figure_files_written(synthetic_chain, name):
+    path = synthetic_chain / "figures" / name
     head = path.read_bytes()[:8]
     assert head.startswith(b"\x89PNG") if name.endswith("png") else head.startswith(b"%PDF")
-    assert not list((chain / "figures").glob(".*tmp*"))
+    assert not list((synthetic_chain / "figures").glob(".*tmp*"))
 
 
 def test_one_function_per_figure3_panel():
@@ -37,7 +32,7 @@ def test_density_contours_fall_back_to_scatter():
     plt.close(fig)
 
 
-def _inputs(chain):
+def _inputs(synthetic_chain):
     import json
 
     import pandas as pd
@@ -50,20 +45,20 @@ def _inputs(chain):
         read_parquet,
     )
 
-    m = chain / "metrics"
+    m = synthetic_chain / "metrics"
     curves, _ = read_parquet(m / "learning_curves.parquet", LEARNING_CURVES)
     cycle, _ = read_parquet(m / "gait_cycle.parquet", GAIT_CYCLE)
     gm, _ = read_parquet(m / "gait_metrics.parquet", GAIT_METRICS)
     portraits, _ = read_parquet(m / "phase_portraits.parquet", PHASE_PORTRAITS)
-    numbers = json.loads((chain / "stats" / "numbers.json").read_text())
+    numbers = json.loads((synthetic_chain / "stats" / "numbers.json").read_text())
     runs = pd.DataFrame(numbers.get("runs", []), columns=["mode", "seed", "average_reward", "q0"])
     return curves, cycle, gm, portraits, numbers, runs
 
 
-def test_figure3_draws_the_data_it_is_given(chain):
+def test_figure3_draws_the_data_it_is_given(synthetic_chain):
     import matplotlib.pyplot as plt
 
-    curves, cycle, gm, _, numbers, runs = _inputs(chain)
+    curves, cycle, gm, _, numbers, runs = _inputs(synthetic_chain)
     fig = paper_figures.figure3(curves, runs, cycle, gm, numbers, {"total_mass_kg": 1.0, "control_dt_s": 0.025})
     a = fig.axes
     # (a): one median line per mode over the curves' generations
@@ -85,10 +80,10 @@ def test_figure3_draws_the_data_it_is_given(chain):
     plt.close(fig)
 
 
-def test_figure4_shows_locked_shoulders_for_fixed_arms_and_densities_elsewhere(chain):
+def test_figure4_shows_locked_shoulders_for_fixed_arms_and_densities_elsewhere(synthetic_chain):
     import matplotlib.pyplot as plt
 
-    portraits = _inputs(chain)[3]
+    portraits = _inputs(synthetic_chain)[3]
     fig = paper_figures.figure4(portraits)
     axes = np.array(fig.axes).reshape(len(paper_figures.FIG4_JOINTS), len(paper_figures.MODES))
     fixed_shoulder = axes[0, paper_figures.MODES.index("fixed")]
@@ -98,11 +93,11 @@ def test_figure4_shows_locked_shoulders_for_fixed_arms_and_densities_elsewhere(c
     plt.close(fig)
 
 
-def test_flat_vs_rough_plots_one_point_per_seed_and_scope(chain):
+def test_flat_vs_rough_plots_one_point_per_seed_and_scope(synthetic_chain):
     import matplotlib.pyplot as plt
     from matplotlib.collections import PathCollection
 
-    gm = _inputs(chain)[2]
+    gm = _inputs(synthetic_chain)[2]
     fig = paper_figures.fig_flat_vs_rough(gm)
     scopes = np.where(gm["terrain"] == "flat", "flat", "rough")
     expected = len(gm.assign(scope=scopes).groupby(["mode", "seed", "scope"]))

@@ -9,9 +9,8 @@ import pytest
 
 from armswing.analysis import stats
 from armswing.report import build
-from conftest import synthetic_upstream
+from conftest import CONFIG, synthetic_upstream
 
-CONFIG = "config.yaml"
 TABLE_IDS = ("claims-table", "table1-table", "arm-phase-table", "table6-table", "table6-tests", "sac-table", "table7-table", "table8-table", "energy-table",
              "collins-table", "tests-table", "beyond-table", "versions-table", "benchmarks-table")
 
