@@ -221,3 +221,42 @@ def test_a_return_abort_generation_below_its_window_is_refused_before_any_work(t
     with pytest.raises(ValueError, match=r"train\.return_abort\.generation \(5\).*allowed 0 \(off\) or at least 10"):
         train(tmp_path, config(1, return_abort={"generation": 5, "min_return": 300.0}))
     assert not (tmp_path / "run").exists() and not (tmp_path / "ck_run").exists()
+
+
+@pytest.mark.parametrize("bar, walks", [(0.0, True), (0.5, False), (0.3, True)])
+def test_the_walk_probe_counts_a_walk_only_at_its_modes_phase_bar(monkeypatch, bar, walks):
+    """`train.walk_probe_min_arm_phase_corr` (pilot P10): the probe's rollout walks by walk-check's criterion
+    with the weaker shoulder at corr 0.3; it counts only where this mode's bar is ≤ 0.3."""
+    from armswing import gait
+    from armswing.gait import Rollout
+
+    rollout = Rollout(mode="normal", seed=0, terrain="flat", steps=800, duration_s=20.0, fell=False,
+                      termination_reason="", distance_m=24.0, mean_vy_mps=1.2, mean_abs_x_m=0.1,
+                      step_frequency_hz=1.8, alternation=1.0, arm_phase_corr_right=0.3, arm_phase_corr_left=0.9,
+                      shoulder_range_rad=0.5)
+    monkeypatch.setattr(gait, "rollout_policy", lambda *a, **kw: (rollout, None))
+    cfg = config(0, walk_probe_min_arm_phase_corr={"normal": bar, "anti_normal": 0.9})
+    trainer = Trainer(cfg, "normal", 3, stub_factory)
+    assert trainer.walk_probe(trainer.es_centre(), None, None)["probe_walks"] == float(walks)
+
+
+def test_the_probe_phase_bar_keys_only_its_own_mode_and_off_keys_nothing():
+    on = config(0, walk_probe_min_arm_phase_corr={"normal": 0.5, "anti_normal": 0.0})
+    off = config(0)
+    assert off["train"]["walk_probe_min_arm_phase_corr"] == {"normal": 0.0, "anti_normal": 0.0}  # the schema's
+    for mode in ("anti_normal", "fixed"):  # a bar of 0 (or no shoulders) leaves the run's key as it was
+        assert checkpoint_settings(on, mode) == checkpoint_settings(off, mode)
+        assert "walk_probe_min_arm_phase_corr" not in training_settings(on, mode)["train"]
+    # normal: one number in its settings, and a checkpoint of the other bar is not resumed (its probe
+    # readings and restarts differ)
+    assert training_settings(on, "normal")["train"]["walk_probe_min_arm_phase_corr"] == 0.5
+    assert checkpoint_settings(on, "normal") != checkpoint_settings(off, "normal")
+
+
+def test_a_probe_phase_bar_out_of_range_is_named():
+    from armswing.config import ConfigError
+
+    with pytest.raises(ConfigError, match="walk_probe_min_arm_phase_corr"):
+        config(0, walk_probe_min_arm_phase_corr={"normal": 1.5, "anti_normal": 0.0})
+    with pytest.raises(ConfigError, match="walk_probe_min_arm_phase_corr"):
+        config(0, walk_probe_min_arm_phase_corr={"fixed": 0.5})

@@ -106,6 +106,9 @@ ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_
 #: ``train`` keys of the arm-phase guide (D-walk-22): ``arm_phase_guide_gain`` maps each swinging mode to its
 #: gain; a run's settings hold its own mode's gain only, and neither key when that gain is 0 (off)
 ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generations")
+#: ``train`` key of the walk probe's phase bar (pilot P10, notebook arms.md), per swinging mode; a run's
+#: settings hold its own mode's value only, and no key when that value is 0 (walk-check's criterion alone)
+PROBE_PHASE_KEY = "walk_probe_min_arm_phase_corr"
 
 
 #: levers added after runs were trained, (section, key) with the value that leaves everything as it was
@@ -123,6 +126,8 @@ LEVER_DEFAULTS = {
     ("train", "randomize_actuator_gain"): 0.0, ("train", "obs_noise_std"): 0.0,
     # an attempt that has not walked ends early (D-walk-30), or whose best return is low early (D-walk-31)
     ("train", "walk_abort_generation"): 0, ("train", "return_abort"): {"generation": 0, "min_return": 0.0},
+    # the walk probe counts a walk only in the mode's phase (pilot P10)
+    ("train", PROBE_PHASE_KEY): {"normal": 0.0, "anti_normal": 0.0},
 }
 #: ``env`` keys that shape the rough evaluation ground only: training, its walk probe and the returned
 #: policy's choice are on flat ground (§4), so no training run depends on them or is keyed by them
@@ -145,13 +150,24 @@ def without_default_levers(sections: dict[str, Any]) -> dict[str, Any]:
 LATE_EPISODE_KEYS = ("late_episode_steps", "late_episode_from_generation")
 
 
+def per_mode_value(train: dict[str, Any], key: str, mode: str) -> float:
+    """``mode``'s value of a per-swinging-mode ``train`` key (a mapping mode → number, or one number in
+    a run's own settings); 0 when the key is absent: older runs, or fixed mode, which has no shoulders."""
+    value = train.get(key, 0.0)
+    if isinstance(value, dict):
+        value = value.get(mode, 0.0)
+    return float(value)
+
+
 def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
-    """``mode``'s arm-phase guide gain in a ``train`` section (0 when the key is absent: older runs, or
-    fixed mode, which has no shoulders)."""
-    gain = train.get("arm_phase_guide_gain", 0.0)
-    if isinstance(gain, dict):
-        gain = gain.get(mode, 0.0)
-    return float(gain)
+    """``mode``'s arm-phase guide gain in a ``train`` section (:func:`per_mode_value`)."""
+    return per_mode_value(train, "arm_phase_guide_gain", mode)
+
+
+def probe_min_arm_phase_corr(train: dict[str, Any], mode: str) -> float:
+    """``mode``'s phase bar in the trainer's walk probe (``train.walk_probe_min_arm_phase_corr``, pilot
+    P10; :func:`per_mode_value`): 0 = walk-check's flat criterion alone."""
+    return per_mode_value(train, PROBE_PHASE_KEY, mode)
 
 
 #: ``train`` keys that replace the ``env`` value of the same name in the training env only (null = the
@@ -188,6 +204,11 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
         if gain:
             out["train"]["arm_phase_guide_gain"] = gain
             out["train"]["arm_phase_guide_fade_generations"] = config["train"]["arm_phase_guide_fade_generations"]
+    if mode is not None and PROBE_PHASE_KEY in out["train"]:  # this mode's bar only; 0 = no key
+        bar = probe_min_arm_phase_corr(config["train"], mode)
+        out["train"] = {k: v for k, v in out["train"].items() if k != PROBE_PHASE_KEY}
+        if bar:
+            out["train"][PROBE_PHASE_KEY] = bar
     if not config["train"].get("late_episode_steps"):  # the late-episode schedule off: neither key
         out["train"] = {k: v for k, v in out["train"].items() if k not in LATE_EPISODE_KEYS}
     return out

@@ -99,6 +99,7 @@ train:
   arm_reward_ramp_generations: 0         # paper: no curriculum
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
+  walk_probe_min_arm_phase_corr: {normal: 0.0, anti_normal: 0.0}  # paper: no walk probe
   walk_restarts: 0                       # paper: each of the five seeds is trained once
   walk_abort_generation: 0               # paper: each attempt (the only one) trains all generations
   return_abort: {generation: 0, min_return: 0.0}  # paper: likewise

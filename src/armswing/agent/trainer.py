@@ -49,7 +49,7 @@ from armswing.agent.population import EnvFactory, Rollout, reset_env, rollout
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner
 from armswing.agent.schedules import arm_guide_factor_at, arm_reward_scale_at, episode_cap_at
-from armswing.config import arm_phase_guide_gain
+from armswing.config import arm_phase_guide_gain, probe_min_arm_phase_corr
 from armswing.modes import MODE_NAMES, arm_mode
 
 MODES = MODE_NAMES
@@ -274,14 +274,16 @@ class Trainer:
 
     def walk_probe(self, params: np.ndarray, obs_mean, obs_var) -> dict:
         """Issue 4's flat criterion on one parameter vector: a deterministic rollout of
-        ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does)."""
+        ``walk_check.flat_horizon_s`` on flat ground (the same rollout ``armswing walk-check`` does);
+        with ``train.walk_probe_min_arm_phase_corr`` > 0 for this mode a walk counts only with both
+        shoulders' phase correlation at that bar too (pilot P10)."""
         crit = self.config["walk_check"]
         policy = self.candidate_policy(params, obs_mean, obs_var)
         r, _ = gait.rollout_policy(policy, self.mode, 0, "flat", 0,
                               self.config["env"], crit["flat_horizon_s"],
                               contact_debounce_s=self.config["metrics"]["contact_debounce_s"])
         return {"probe_vy_mps": r.mean_vy_mps, "probe_distance_m": r.distance_m,
-                "probe_walks": float(gait.flat_passes(r, crit))}
+                "probe_walks": float(gait.flat_passes(r, crit, probe_min_arm_phase_corr(self.train_cfg, self.mode)))}
 
     def es_centre(self) -> np.ndarray:
         """θ_c: the SAC actor's parameters, except under ``update_scheme: injection`` (es_sac), where
