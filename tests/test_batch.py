@@ -52,10 +52,10 @@ def test_members_are_frozen_until_reset_and_truncate():
     for _ in range(5):
         obs, reward, terminated, truncated, _ = batch.step(np.zeros((2, 8)))
     assert truncated.all() and not terminated.any()
-    qpos = batch.datas[0].qpos.copy()
+    qpos = batch.core.qpos[0].copy()
     obs2, reward2, _, truncated2, infos = batch.step(np.ones((2, 8)))
     assert np.array_equal(obs2, obs) and np.all(reward2 == 0.0) and truncated2.all()
-    assert np.array_equal(batch.datas[0].qpos, qpos)  # not simulated
+    assert np.array_equal(batch.core.qpos[0], qpos)  # not simulated
     assert all(np.all(infos[name] == 0.0) for name in TERM_NAMES)
     batch.reset(ids=[1])
     _, _, _, truncated3, _ = batch.step(np.zeros((2, 8)))
@@ -110,8 +110,7 @@ def test_skipping_the_analysis_leaves_the_dynamics_bit_identical():
             assert np.array_equal(x, y)
         assert np.isfinite(out_full[4]["free_moment_nm"]).all()
         assert np.isnan(out_lean[4]["free_moment_nm"]).all() and np.isnan(out_lean[4]["angular_momentum_z"]).all()
-    assert all(np.array_equal(d.qpos, e.qpos) and np.array_equal(d.qvel, e.qvel)
-               for d, e in zip(full.datas, lean.datas, strict=True))
+    assert np.array_equal(full.core.qpos, lean.core.qpos) and np.array_equal(full.core.qvel, lean.core.qvel)
 
 
 def test_push_adds_its_impulse_to_the_momentum_once():
@@ -122,12 +121,12 @@ def test_push_adds_its_impulse_to_the_momentum_once():
     import mujoco
 
     def x_momentum(env):
-        m, d = env.model, env.datas[0]
+        m, d = env.model, env.data(0)
         mujoco.mj_subtreeVel(m, d)
         return float(m.body_subtreemass[1] * d.subtree_linvel[1, 0])
 
-    a = BatchWalker(1, "normal", seed=0, analysis=False)
-    b = BatchWalker(1, "normal", seed=0, analysis=False)
+    a = BatchWalker(1, "normal", seed=0)  # persistent (analysis on): data(0)'s derived fields are current
+    b = BatchWalker(1, "normal", seed=0)
     a.reset(), b.reset()
     zero = np.zeros((1, a.act_dim))
     b.push([0], np.array([[20.0, 0.0, 0.0]]))
@@ -139,3 +138,43 @@ def test_push_adds_its_impulse_to_the_momentum_once():
     assert 18.0 < x_momentum(b) - x_momentum(a) < 20.5
     with pytest.raises(ValueError, match="impulse_ns"):
         b.push([0], np.array([[np.nan, 0.0, 0.0]]))
+
+
+@pytest.mark.parametrize("terrain, persistent", [("flat", False), ("flat", True), ("rough", True)])
+def test_the_batched_physics_is_a_loop_of_mj_step_over_one_mjdata_per_member(terrain, persistent):
+    """D-sim-14: the core's one ``mujoco.batch`` call per control step gives each member the states that
+    ``mj_step(nstep=frame_skip)`` on its own MjData gives (on rough ground with the tangent planes placed
+    before every substep), bit for bit, with pushes and a frozen member in between."""
+    import mujoco
+
+    from armswing.sim.core import EnvParams, WalkerCore
+
+    core = WalkerCore(3, "normal", terrain, 1, EnvParams(), persistent=persistent)
+    core.reset_members([0, 1, 2], [np.random.default_rng(k) for k in range(3)])
+    m, spec = core.model, mujoco.mjtState.mjSTATE_INTEGRATION
+    own = [mujoco.MjData(m) for _ in range(3)]
+    for i, d in enumerate(own):
+        mujoco.mj_setState(m, d, core.batch.state[i], spec)
+        mujoco.mj_forward(m, d)
+    rng = np.random.default_rng(0)
+    torso = core.index.torso_body_id
+    for t in range(40):
+        ids = np.array([0, 2]) if t % 5 == 3 else np.arange(3)  # member 1 sits out now and then
+        ctrl = core.action_to_ctrl(rng.uniform(-0.5, 0.5, (len(ids), core.act_dim)))
+        pushed = t == 10
+        if pushed:
+            core.push(np.array([0]), np.array([[4.0, 0.0, 0.0]]))
+        core.physics_step(ids, ctrl)
+        for k, i in enumerate(ids):
+            d = own[i]
+            d.ctrl[:] = ctrl[k]
+            if pushed and i == 0:
+                d.xfrc_applied[torso, :3] = 4.0 / core.params.control_dt_s, 0.0, 0.0
+            for _ in range(core.params.frame_skip):
+                if core.tangent_planes is not None:
+                    core.tangent_planes.place(d)
+                mujoco.mj_step(m, d)
+            d.xfrc_applied[:] = 0.0
+        for i in range(3):
+            assert np.array_equal(core.qpos[i], own[i].qpos) and np.array_equal(core.qvel[i], own[i].qvel)
+    assert not core.push_force.any() and not core._xfrc.any()

@@ -103,12 +103,12 @@ def test_setpoint_mode_maps_actions_onto_the_range_and_saturates():
 def test_termination_reasons():
     env = WalkerEnv("normal", "flat", max_tilt_rad=3.0, no_progress_window_s=0.0)
     env.reset(seed=0)
-    env.data.qpos[0] = 2.0  # outside the 1.5 m half corridor
+    env.core.qpos[0, 0] = 2.0  # outside the 1.5 m half corridor
     _, _, terminated, _, info = env.step(np.zeros(8))
     assert terminated and info["termination_reason"] == "out_of_corridor" and not info["fell"]
 
     env.reset(seed=0)
-    env.data.qpos[1] = 50.5
+    env.core.qpos[0, 1] = 50.5
     _, _, terminated, _, info = env.step(np.zeros(8))
     assert terminated and info["termination_reason"] == "track_end"
 
@@ -201,9 +201,9 @@ def test_ten_thousand_random_steps_on_rough_terrain_are_stable():
         assert np.all(np.isfinite(obs)) and np.isfinite(reward)
         assert np.isfinite(info["free_moment_nm"]) and np.isfinite(info["angular_momentum_z"])
         if terminated:
-            warnings += int(env.data.warning.number.sum())
+            warnings += int(env.core.warning_counts().sum())
             env.reset()
-    warnings += int(env.data.warning.number.sum())
+    warnings += int(env.core.warning_counts().sum())
     assert warnings == 0
 
 

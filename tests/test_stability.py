@@ -76,11 +76,12 @@ def test_step_ground_height_before_and_after_the_edge(height):
     walker = BatchWalker(1, "fixed", "step", max_episode_steps=10, seed=0)
     walker.reset()
     walker.place_step([0], 2.0, height)
-    m, d = walker.model, walker.datas[0]
+    m, d = walker.model, walker.data(0)
     assert _ground_z(m, d, 0.1, 1.9) == pytest.approx(0.0, abs=1e-9)
     assert _ground_z(m, d, -0.1, 2.1) == pytest.approx(height, abs=1e-9)
     assert terrain.step_height(np.array([1.9, 2.1]), 2.0, height).tolist() == [0.0, height]
     walker.reset()  # a reset puts the edge back at the default, h = 0
+    d = walker.data(0)
     assert _ground_z(m, d, 0.0, model_mod.STEP_DEFAULT_Y_M + 0.1) == pytest.approx(0.0, abs=1e-9)
 
 

@@ -47,7 +47,7 @@ def test_outside_the_map_the_edge_holds():
 
 def test_the_planes_follow_the_height_field_mujoco_draws():
     core = WalkerCore(1, "normal", "rough", 2, EnvParams())
-    m, d = core.model, core.datas[0]
+    m, d = core.model, core.data(0)
     mujoco.mj_forward(m, d)
     rng = np.random.default_rng(0)
     geom = np.zeros(1, dtype=np.int32)
@@ -61,13 +61,14 @@ def test_the_planes_follow_the_height_field_mujoco_draws():
 
 def test_feet_touch_only_their_planes_and_the_body_the_height_field():
     core = WalkerCore(1, "normal", "rough", 0, EnvParams())
-    m, d = core.model, core.datas[0]
+    m = core.model
     core.reset_member(0, np.random.default_rng(0))
     spheres = {int(g) for ids in core.index.foot_geom_ids for g in ids}
     planes = {m.geom(M.foot_plane_name(s, i)).id for s in ("right", "left") for i in range(6)}
     seen = 0
     for _ in range(80):  # zero action: the robot settles, steps back and falls onto the ground
         core.physics_step(np.array([0]), np.zeros((1, core.act_dim)) + core._ctrl_offset)
+        d = core.data(0)  # the contacts of the last substep (a persistent core)
         for c in d.contact[: d.ncon]:
             pair = {int(c.geom1), int(c.geom2)}
             if pair & spheres:
@@ -131,8 +132,8 @@ def test_a_flat_map_is_exactly_the_plane(monkeypatch):
         a = rng.uniform(-0.3, 0.3, (1, plane.act_dim))
         for core in (plane, flat_map):
             core.physics_step(np.array([0]), core.action_to_ctrl(a))
-        np.testing.assert_array_equal(flat_map.datas[0].qpos, plane.datas[0].qpos)
-    assert plane.datas[0].qpos[2] > 1.0  # still standing: the comparison covered foot contacts only
+        np.testing.assert_array_equal(flat_map.qpos[0], plane.qpos[0])
+    assert plane.qpos[0, 2] > 1.0  # still standing: the comparison covered foot contacts only
 
 
 def test_one_height_map_per_env(monkeypatch):

@@ -158,7 +158,7 @@ def test_filmstrip_renders_saved_states(tmp_path):
     states = []
     for _ in range(12):  # a short rollout that ends before the default 2 s start of the strip
         env.step(np.zeros(6, dtype=np.float32))
-        states.append(env.unwrapped.data.qpos.copy())
+        states.append(env.unwrapped.core.qpos[0].copy())
     out = tmp_path / "filmstrip_fixed.png"
     render_filmstrip(np.array(states), "fixed", {}, out, every_s=0.05, n_frames=3)
     assert out.stat().st_size > 1000 and out.read_bytes()[:4] == b"\x89PNG"

@@ -3,9 +3,9 @@
 Run: ``OMP_NUM_THREADS=1 .venv/bin/python bench/perf/env_throughput.py [--steps N] [--terrain flat|rough]``.
 Each rate is the median of ``--repeats`` timed blocks of ``--steps`` control steps with actions drawn
 once in advance (uniform in [−1, 1], seed 0); episodes that end are reset inside the timing. The raw
-rate is the time spent inside ``mujoco.mj_step(nstep=frame_skip)`` alone (patched with a clock for the
-measurement) during the very same ``WalkerEnv`` run, so both rates see the same states, contacts and
-solver warm starts. Prints one line per measurement.
+rate is the time spent inside the core's physics call (``mujoco.batch.Batch.step``, ``nstep`` =
+frame_skip; patched with a clock for the measurement) during the very same ``WalkerEnv`` run, so both
+rates see the same states, contacts and solver warm starts. Prints one line per measurement.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ import argparse
 import time
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 
 from armswing.sim.batch import BatchWalker
@@ -32,17 +31,18 @@ def _median_rate(fn, steps: int, repeats: int) -> float:
 
 def raw_and_env_rate(env: WalkerEnv, actions: np.ndarray, steps: int, repeats: int) -> tuple[float, float]:
     """(raw, env) control steps/s on the same trajectory: ``env.step`` in a loop (resetting on
-    termination), with the time spent inside ``mujoco.mj_step`` (nstep = frame_skip per control step)
-    clocked separately; the clock's own cost falls on the env side."""
-    mj_step = mujoco.mj_step
+    termination), with the time spent inside the core's ``Batch.step`` (nstep = frame_skip per control
+    step) clocked separately; the clock's own cost falls on the env side."""
+    batch = env.core.batch
+    step = batch.step
     clock = {"physics_s": 0.0}
 
-    def timed_mj_step(m, d, nstep=1):
+    def timed_step(ids=None, nstep=1, **kw):
         start = time.perf_counter()
-        mj_step(m, d, nstep=nstep)
+        step(ids, nstep, **kw)
         clock["physics_s"] += time.perf_counter() - start
 
-    mujoco.mj_step = timed_mj_step
+    batch.step = timed_step
     raw_rates, env_rates = [], []
     try:
         for _ in range(repeats):
@@ -56,7 +56,7 @@ def raw_and_env_rate(env: WalkerEnv, actions: np.ndarray, steps: int, repeats: i
             env_rates.append(steps / (time.perf_counter() - start))
             raw_rates.append(steps / clock["physics_s"])
     finally:
-        mujoco.mj_step = mj_step
+        del batch.step  # the class's method again
     return float(np.median(raw_rates)), float(np.median(env_rates))
 
 
@@ -101,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     actions = rng.uniform(-1, 1, (1000, env.action_space.shape[0]))
     raw, ours = raw_and_env_rate(env, actions, args.steps, args.repeats)
     print(f"model: arm_mode={args.arm_mode} terrain={args.terrain} frame_skip={env.params.frame_skip}")
-    print(f"raw mj_step control steps/s      : {raw:10.0f}   (time inside mj_step, same trajectory)")
+    print(f"raw physics control steps/s      : {raw:10.0f}   (time inside Batch.step, same trajectory)")
     print(f"WalkerEnv.step steps/s           : {ours:10.0f}")
     print(f"ratio env/raw                    : {ours / raw:10.2f}")
 

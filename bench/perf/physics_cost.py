@@ -2,9 +2,11 @@
 
 A shipped policy drives ``--robots`` walkers in one ``BatchWalker`` (reset seeds 0 … n−1) for
 ``--steps`` control steps on flat ground, once per physics step in ``--physics-dt`` (ms; the control
-step stays ``env.control_dt_s``). For each it prints µs of ``mujoco.mj_step`` per robot-control-step
-(the raw physics, timed inside the same run), µs of the whole batched step + actor per
-robot-control-step, their ratio (issue 26's target: ≥ 0.9) and what happened to the robots (falls,
+step stays ``env.control_dt_s``). For each it prints, per robot-control-step: µs of raw ``mujoco.mj_step``
+(the same trajectory replayed afterwards through one MjData per robot, ``mj_step(nstep=substeps)`` in a
+loop, time inside mj_step only: the raw physics of issue 26), µs inside the core's batched physics call
+(``mujoco.batch.Batch.step``, one C call for all robots, D-sim-14) and µs of the whole batched step +
+actor; the ratio raw / whole (issue 26's target: ≥ 0.9), and what happened to the robots (falls,
 median forward distance), so that a cheaper physics setting is checked for walking, not only speed.
 Medians of ``--repeats`` runs; use one thread on a quiet machine:
 
@@ -27,22 +29,28 @@ from armswing.sim.batch import BatchWalker
 
 
 def measure(policy, config: dict, physics_dt_s: float, robots: int, steps: int) -> dict:
-    """One timed run: µs per robot-control-step inside mj_step and in total, falls, median distance."""
+    """One timed run: µs per robot-control-step inside raw mj_step (replayed), inside the batch's step
+    and in total; falls, median distance."""
     env_kwargs = {**config["env"], "physics_dt_s": physics_dt_s}
     mode = policy.arm_mode
     env = BatchWalker(robots, mode, "flat", 0, max_episode_steps=steps, analysis=False, **env_kwargs)
     env.seed_each(list(range(robots)))
     obs = env.reset()
     policy.reset()
-    clock = {"s": 0.0}
-    mj_step = mujoco.mj_step
+    core, clock, calls = env.core, {"s": 0.0}, []
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    replay = [mujoco.MjData(core.model) for _ in range(robots)]
+    for i, d in enumerate(replay):  # each robot's start, to replay its controls through plain mj_step
+        mujoco.mj_setState(core.model, d, core.batch.state[i], spec)
+    batch_step = core.batch.step
 
-    def timed(m, d, nstep=1):
+    def timed(ids=None, nstep=1, **kw):
+        calls.append((list(ids), core._ctrl[ids].copy(), nstep))
         start = time.perf_counter()
-        mj_step(m, d, nstep=nstep)
+        batch_step(ids, nstep, **kw)
         clock["s"] += time.perf_counter() - start
 
-    mujoco.mj_step = timed
+    core.batch.step = timed
     robot_steps = 0
     try:
         start = time.perf_counter()
@@ -54,9 +62,19 @@ def measure(policy, config: dict, physics_dt_s: float, robots: int, steps: int) 
                 break
         wall = time.perf_counter() - start
     finally:
-        mujoco.mj_step = mj_step
-    y = np.array([d.qpos[1] for d in env.datas])
-    return {"physics_us": 1e6 * clock["s"] / robot_steps, "total_us": 1e6 * wall / robot_steps,
+        del core.batch.step  # the class's method again
+    raw_s, model, step = 0.0, core.model, mujoco.mj_step
+    for ids, ctrl, nstep in calls:
+        for k, i in enumerate(ids):
+            d = replay[i]
+            d.ctrl[:] = ctrl[k]
+            start = time.perf_counter()
+            step(model, d, nstep=nstep)
+            raw_s += time.perf_counter() - start
+    same = all(np.array_equal(replay[i].qpos, core.qpos[i]) for i in range(robots))
+    y = core.qpos[:, 1].copy()
+    return {"raw_us": 1e6 * raw_s / robot_steps, "physics_us": 1e6 * clock["s"] / robot_steps,
+            "total_us": 1e6 * wall / robot_steps, "same": same,
             "fell": int(env.terminated.sum()), "median_y_m": float(np.median(y))}
 
 
@@ -73,13 +91,15 @@ def main() -> None:
     base = None
     for dt_ms in (float(v) for v in args.physics_dt.split(",")):
         runs = [measure(policy, config, dt_ms / 1000.0, args.robots, args.steps) for _ in range(args.repeats)]
+        raw = statistics.median(r["raw_us"] for r in runs)
         phys = statistics.median(r["physics_us"] for r in runs)
         total = statistics.median(r["total_us"] for r in runs)
-        base = base or phys
+        base = base or raw
         substeps = round(config["env"]["control_dt_s"] / (dt_ms / 1000.0))
-        print(f"physics dt {dt_ms:.3f} ms ({substeps} substeps): mj_step {phys:.1f} µs, whole step {total:.1f} µs "
-              f"per robot-control-step; ratio {phys / total:.2f} (target ≥ 0.9); physics {base / phys:.2f}× "
-              f"the first; fell {runs[0]['fell']}/{args.robots}, median y {runs[0]['median_y_m']:.2f} m")
+        print(f"physics dt {dt_ms:.3f} ms ({substeps} substeps): raw mj_step {raw:.1f} µs, Batch.step {phys:.1f} µs, "
+              f"whole step {total:.1f} µs per robot-control-step; ratio raw/whole {raw / total:.2f} (target ≥ 0.9), "
+              f"Batch.step/whole {phys / total:.2f}; raw physics {base / raw:.2f}× the first; replay bit-identical: "
+              f"{all(r['same'] for r in runs)}; fell {runs[0]['fell']}/{args.robots}, median y {runs[0]['median_y_m']:.2f} m")
 
 
 if __name__ == "__main__":

@@ -152,7 +152,7 @@ def rollout_policy(policy, mode: str, seed: int, terrain: str, terrain_seed: int
         cr.append(bool(info["foot_contact"][0]))
         cl.append(bool(info["foot_contact"][1]))
         if record_states:
-            states.append(np.array(env.unwrapped.data.qpos, dtype=float))
+            states.append(np.array(env.unwrapped.core.qpos[0], dtype=float))
         if terminated or truncated:
             fell = bool(info.get("fell", False)) or (terminated and info.get("termination_reason") != "track_end")
             reason = str(info.get("termination_reason", "")) if terminated else ""

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -29,25 +30,31 @@ def main(argv: list[str] | None = None) -> int:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    os.environ.setdefault("MUJOCO_GL", "egl")  # as WalkerEnv.render
     import mujoco
 
     from armswing.sim.env import WalkerEnv
 
     qpos = np.load(args.states)["qpos"]
     kwargs = json.loads(args.env_kwargs)
-    env = WalkerEnv(arm_mode=args.mode, terrain="flat", render_mode="rgb_array", **kwargs)
+    env = WalkerEnv(arm_mode=args.mode, terrain="flat", **kwargs)
     env.reset(seed=0)
     dt = env.dt
+    renderer = mujoco.Renderer(env.model, env.render_height, env.render_width)
+    data = mujoco.MjData(env.model)
     stride = max(1, int(round(args.every_s / dt)))
     # start at --start-s, or earlier when the rollout is too short to fill the strip (e.g. it fell)
     start = max(0, min(int(args.start_s / dt), len(qpos) - 1 - stride * (args.frames - 1)))
     idx = list(range(start, len(qpos), stride))[: args.frames] or [len(qpos) - 1]
     frames = []
     for i in idx:
-        env.data.qpos[:] = qpos[i]
-        env.data.qvel[:] = 0.0
-        mujoco.mj_forward(env.model, env.data)
-        frames.append(env.render())
+        data.qpos[:] = qpos[i]
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(env.model, data)
+        renderer.update_scene(data, camera="side")
+        frames.append(renderer.render())
+    renderer.close()
     env.close()
     fig, axes = plt.subplots(1, len(frames), figsize=(2.2 * len(frames), 3.2))
     for ax, frame, i in zip(np.atleast_1d(axes), frames, idx, strict=False):

@@ -58,12 +58,12 @@ class BatchWalker:
         self.analysis = bool(analysis)
         self.arm_guide_gain = 0.0  # the arm-phase guide's gain (guide_arms)
         self.params = EnvParams.from_kwargs(env_kwargs)
-        self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params)
+        self.core = WalkerCore(n, arm_mode, terrain, terrain_seed, self.params, persistent=self.analysis)
         self.n = self.core.n
         self.arm_mode, self.terrain, self.terrain_seed = arm_mode, terrain, self.core.terrain_seed
         self.max_episode_steps = int(max_episode_steps)
         self.model = self.core.model
-        self.datas = self.core.datas
+        self.data = self.core.data  # member i's MjData, materialised (WalkerCore.data)
         self.joint_names = list(self.core.joint_names)
         self.observation_names = list(self.core.observation_names)
         self.obs_dim, self.act_dim = self.core.obs_dim, self.core.act_dim
@@ -101,9 +101,8 @@ class BatchWalker:
     def reset(self, ids: Sequence[int] | np.ndarray | None = None) -> np.ndarray:
         """Reset members ``ids`` (all when None); returns the full (n, obs_dim) observation array."""
         idx = self._ids(ids)
-        for i in idx:
-            self.core.reset_member(int(i), self.rngs[i])
         if idx.size:
+            self.core.reset_members(idx, [self.rngs[i] for i in idx])
             self._obs[idx] = self.core.reset_obs(idx)
         self.terminated[idx] = False
         self.truncated[idx] = False
@@ -184,6 +183,7 @@ class BatchWalker:
         m.actuator_gainprm[:] = nom["actuator_gainprm"]
         m.actuator_gainprm[:, 0] = nom["actuator_gainprm"][:, 0] * gain_scale
         m.actuator_biasprm[:] = nom["actuator_biasprm"] * gain_scale
+        self.core.model_changed()
 
     def scale_arm_reward(self, scale: float) -> None:
         """From the next step on, weight the arm terms by ``scale`` × Table 2's w_a1, w_a2 (the env's

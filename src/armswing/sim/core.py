@@ -1,7 +1,10 @@
-"""Shared simulation core of ``WalkerEnv`` and ``BatchWalker``: one MjModel, n MjData, vectorised maths.
+"""Shared simulation core of ``WalkerEnv`` and ``BatchWalker``: one MjModel, n simulations, vectorised maths.
 
 Both front ends call the same ``WalkerCore`` methods, so observation, reward and termination are
-computed by the same code whether one robot or a population is simulated.
+computed by the same code whether one robot or a population is simulated. The n simulations are one
+``mujoco.batch.Batch`` on the caller's thread: a control step of every member is one C call, and the
+state is read and written through the batch's (n, ...) arrays, bit for bit the numbers of a loop over
+one MjData per member (D-sim-14).
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+from mujoco import batch as mj_batch
 
 from armswing.modes import arm_mode as arm_mode_of
 from armswing.sim import model as model_mod
@@ -264,9 +268,15 @@ _NOT_FINITE = "action must be finite (no NaN or inf); allowed values are in [-1,
 
 
 class WalkerCore:
-    """``n`` simulations of one model stepped in lockstep; numpy in, numpy out."""
+    """``n`` simulations of one model stepped in lockstep; numpy in, numpy out.
 
-    def __init__(self, n: int, arm_mode: str, terrain: str, terrain_seed: int, params: EnvParams):
+    ``persistent`` keeps one MjData per member (``mujoco.batch``'s persistent batch), which the analysis
+    extras (:meth:`analysis`) and :meth:`data`'s derived fields need; without it the members share one
+    MjData in turn, which is faster (the trainer's population, ``BatchWalker(analysis=False)``) and
+    gives the same states bit for bit."""
+
+    def __init__(self, n: int, arm_mode: str, terrain: str, terrain_seed: int, params: EnvParams,
+                 persistent: bool = True):
         model_mod.check_choice("arm_mode", arm_mode, model_mod.ARM_MODES)
         model_mod.check_choice("terrain", terrain, model_mod.TERRAINS)
         self.terrain_seed = check_terrain_seed(terrain_seed)
@@ -279,7 +289,11 @@ class WalkerCore:
         self.model = model_mod.load_model(arm_mode, terrain, self.terrain_seed, **params.model_kwargs())
         self.index = model_mod.index_model(self.model, arm_mode)
         self.tangent_planes = self._tangent_planes()
-        self.datas = [mujoco.MjData(self.model) for _ in range(self.n)]
+        self.persistent = bool(persistent)
+        # one thread (the caller's): parallel jobs get a core each (D-sim-14)
+        self.batch = mj_batch.Batch(self.model, self.n, nthread=1, persistent=self.persistent)
+        self.batch.set_models(self.model)  # run on self.model itself, so that set_dynamics reaches it
+        self._scratch = mujoco.MjData(self.model)  # data(i) materialises member i here
         self.joint_names = self.index.joint_names
         self.act_dim = len(self.joint_names)
         self.observation_names = observation_names(self.joint_names)
@@ -329,15 +343,33 @@ class WalkerCore:
                 mocap.append(int(m.body_mocapid[body]))
         return terrain_mod.TangentPlanes(heights, meta, geoms, mocap)
 
-    def _advance(self, d: mujoco.MjData, nstep: int) -> None:
-        """``nstep`` physics steps; with tangent planes, the planes follow the feet before each one."""
-        planes = self.tangent_planes
-        if planes is None:
-            mujoco.mj_step(self.model, d, nstep=nstep)
+    def _advance(self, ids: list[int], nstep: int) -> None:
+        """``nstep`` physics steps of members ``ids``; with tangent planes, the planes follow the feet
+        before each one."""
+        if self.tangent_planes is None:
+            self.batch.step(ids, nstep)
             return
         for _ in range(nstep):
-            planes.place(d)
-            mujoco.mj_step(self.model, d)
+            self._place_planes(ids)
+            self.batch.step(ids, 1)
+
+    def _place_planes(self, ids) -> None:
+        """Members ``ids``' tangent planes under their foot spheres' positions of the last kinematics."""
+        planes = self.tangent_planes
+        pos, quat = planes.placements(self._geom_xpos[ids][:, planes.geoms])
+        rows = np.asarray(ids, dtype=np.intp)[:, None]
+        self._mocap_pos[rows, planes.mocap] = pos
+        self._mocap_quat[rows, planes.mocap] = quat
+
+    def model_changed(self) -> None:
+        """Call after editing :attr:`model` in place (``BatchWalker.set_dynamics``): the batch reads it again."""
+        self.batch.set_models(self.model)
+
+    def data(self, i: int) -> mujoco.MjData:
+        """Member ``i``'s MjData, materialised in one scratch MjData that the next call overwrites: a
+        copy, so writes to it do not reach the simulation (write :attr:`qpos`, :attr:`qvel` instead).
+        Its derived fields are those of the member's last step or reset only when :attr:`persistent`."""
+        return self.batch.get_data(int(i), self._scratch)
 
     def _layout(self) -> None:
         """Columns of the per-member state row: qpos | qvel | actuator_force | touch | prev_torque."""
@@ -375,30 +407,43 @@ class WalkerCore:
             lo.copy(),
             hi.copy(),
         )
-        # every member's MjData and views of the arrays the batched step reads and writes
-        self._member_views = [
-            (d, d.ctrl, d.qpos, d.qvel, d.actuator_force, d.sensordata) for d in self.datas
-        ]
-        self._analysis_views = [(d.cfrc_ext, d.subtree_angmom) for d in self.datas]  # read by analysis
+        # the batch's (n, ...) arrays the step reads and writes: state rows (qpos, qvel, ctrl, applied
+        # forces, mocap; writes reach the simulation) and outputs of the last call (actuator force, sensors)
+        b = self.batch
+        self.qpos, self.qvel, self._ctrl = b.bind("qpos"), b.bind("qvel"), b.bind("ctrl")
+        self._force, self._sensor = b.bind("actuator_force"), b.bind("sensordata")
+        self._xfrc = b.bind("xfrc_applied")
+        if m.nmocap:
+            self._mocap_pos, self._mocap_quat = b.bind("mocap_pos"), b.bind("mocap_quat")
+        if self.tangent_planes is not None:
+            self._geom_xpos = b.bind("geom_xpos")
         self._hip_sign = arm_mode_of(self.arm_mode).hip_sign
 
     # --- reset ----------------------------------------------------------------------------------
     def reset_member(self, i: int, rng: np.random.Generator) -> None:
         """Standing pose plus uniform noise U(−s, s) on active joint angles and on all velocities."""
-        m, d, s = self.model, self.datas[i], self.params.reset_noise_scale
-        mujoco.mj_resetData(m, d)
+        self.reset_members([i], [rng])
+
+    def reset_members(self, ids, rngs) -> None:
+        """:meth:`reset_member` of each of ``ids`` with its generator ``rngs[k]`` (the model's defaults,
+        ``mj_resetData``, then the pose and noise, then ``mj_forward``), in one batch call each."""
+        ids = [int(i) for i in ids]
+        m, s, b = self.model, self.params.reset_noise_scale, self.batch
+        b.reset(ids, stage=mujoco.mjtStage.mjSTAGE_NONE)
         qpos0, qa, lo, hi = self._reset_pose
-        noisy = qpos0[qa] + rng.uniform(-s, s, self.act_dim)
-        d.qpos[:] = qpos0
-        d.qpos[qa] = np.minimum(np.maximum(noisy, lo), hi)  # = np.clip(noisy, lo, hi) for finite values
-        d.qvel[:] = rng.uniform(-s, s, m.nv)
-        mujoco.mj_forward(m, d)
+        for i, rng in zip(ids, rngs, strict=True):
+            noisy = qpos0[qa] + rng.uniform(-s, s, self.act_dim)
+            qpos = self.qpos[i]
+            qpos[:] = qpos0
+            qpos[qa] = np.minimum(np.maximum(noisy, lo), hi)  # = np.clip(noisy, lo, hi) for finite values
+            self.qvel[i] = rng.uniform(-s, s, m.nv)
+        b.forward(ids)
         if self.tangent_planes is not None:
-            self.tangent_planes.place(d)
-        self.step_count[i] = 0
-        self.prev_torque[i] = 0.0
-        self.push_force[i] = 0.0
-        self._y_ring[i, 0] = d.qpos[1]
+            self._place_planes(ids)
+        self.step_count[ids] = 0
+        self.prev_torque[ids] = 0.0
+        self.push_force[ids] = 0.0
+        self._y_ring[ids, 0] = self.qpos[ids, 1]
 
     # --- actions --------------------------------------------------------------------------------
     def check_actions(self, actions: np.ndarray, expected_shape: tuple[int, ...]) -> np.ndarray:
@@ -430,10 +475,11 @@ class WalkerCore:
         mocap = [int(self.model.body_mocapid[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)])
                  for name in model_mod.STEP_BODIES]
         for k, i in enumerate(ids):
-            d = self.datas[int(i)]
             for m, pos in zip(mocap, model_mod.step_box_positions(float(ys[k]), float(hs[k])), strict=True):
-                d.mocap_pos[m] = pos
-            mujoco.mj_kinematics(self.model, d)
+                self._mocap_pos[int(i), m] = pos
+        # the derived fields at the moved boxes (the next step computes its own: the dynamics are those
+        # of the boxes' new place either way)
+        self.batch.forward([int(i) for i in ids])
 
     # --- stepping -------------------------------------------------------------------------------
     def push(self, ids: np.ndarray, impulse_ns: np.ndarray) -> None:
@@ -448,46 +494,23 @@ class WalkerCore:
     def physics_step(self, ids: np.ndarray | int, ctrl: np.ndarray) -> None:
         """Apply ``ctrl[k]`` (and any pending push) to member ``ids[k]`` and advance it one control step;
         one member ``ids`` (an int) takes one (act_dim,) ``ctrl``."""
-        nstep = self._frame_skip
-        members, ctrl = (ids.tolist(), ctrl) if isinstance(ids, np.ndarray) else ([ids], (ctrl,))
-        pushed = self.push_force[members].any(axis=1).tolist() if np.count_nonzero(self.push_force) else None
-        if self.tangent_planes is None and pushed is None:  # the hot path: flat ground, no push
-            model, step, views = self.model, mujoco.mj_step, self._member_views
-            for k, i in enumerate(members):
-                d, ctrl_view = views[i][0], views[i][1]
-                ctrl_view[:] = ctrl[k]
-                step(model, d, nstep=nstep)
-            return
-        torso = self.index.torso_body_id
-        for k, i in enumerate(members):
-            d = self.datas[i]
-            d.ctrl[:] = ctrl[k]
-            push = pushed is not None and pushed[k]
-            if push:
-                d.xfrc_applied[torso, :3] = self.push_force[i]
-            self._advance(d, nstep)
-            if push:
-                d.xfrc_applied[torso, :3] = 0.0
-                self.push_force[i] = 0.0
+        members = ids.tolist() if isinstance(ids, np.ndarray) else [ids]
+        self._ctrl[members] = ctrl
+        pushed = None
+        if np.count_nonzero(self.push_force):
+            pushed = [i for i in members if self.push_force[i].any()]
+            torso = self.index.torso_body_id
+            self._xfrc[pushed, torso, :3] = self.push_force[pushed]
+        self._advance(members, self._frame_skip)
+        if pushed:
+            self._xfrc[pushed, torso, :3] = 0.0
+            self.push_force[pushed] = 0.0
 
     def read_state(self, ids: np.ndarray | int) -> np.ndarray:
         """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque; one member
         ``ids`` (an int) gives its (width,) row."""
-        if not isinstance(ids, np.ndarray):
-            _, _, qpos, qvel, force, sensordata = self._member_views[ids]
-            return np.concatenate((qpos, qvel, force, sensordata, self.prev_torque[ids]))
-        rows = np.empty((len(ids), self._width))
-        a, b, c, e = self._c_qvel, self._c_force, self._c_sensor, self._c_prev
-        views = self._member_views
-        for k, i in enumerate(ids.tolist()):
-            _, _, qpos, qvel, force, sensordata = views[i]
-            row = rows[k]
-            row[:a] = qpos
-            row[a:b] = qvel
-            row[b:c] = force
-            row[c:e] = sensordata
-        rows[:, e:] = self.prev_torque[ids]
-        return rows
+        parts = (self.qpos[ids], self.qvel[ids], self._force[ids], self._sensor[ids], self.prev_torque[ids])
+        return np.concatenate(parts, axis=-1)
 
     def observe(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Observation (§3.3) from (n, width) state rows or one (width,) row, and the torso Euler angles."""
@@ -577,7 +600,7 @@ class WalkerCore:
     def warning_counts(self, ids: np.ndarray | None = None) -> np.ndarray:
         """MuJoCo warning counters (summed over kinds) of each member since its last reset."""
         ids = np.arange(self.n) if ids is None else ids
-        return np.array([int(self.datas[i].warning.number.sum()) for i in ids])
+        return self.batch.warning[ids, :, 1].sum(axis=1).astype(int)  # (lastinfo, number) per kind
 
     # --- analysis extras ------------------------------------------------------------------------
     def analysis(self, ids: np.ndarray | int) -> tuple[np.ndarray, np.ndarray]:
@@ -589,13 +612,15 @@ class WalkerCore:
         (``free_moment_from_wrench``) and summed over the feet; ``mj_subtreeVel`` gives the angular
         momentum about the whole-body CoM (``subtree_angmom[torso]``, z component).
         """
+        if not self.persistent:
+            raise RuntimeError("WalkerCore.analysis needs persistent=True (one MjData per member)")
         m = self.model
         torso, feet = self.index.torso_body_id, self._foot_bodies
         if not isinstance(ids, np.ndarray):  # one member: the same formula on its floats
-            d = self.datas[ids]
+            d = self.data(ids)
             mujoco.mj_rnePostConstraint(m, d)
             mujoco.mj_subtreeVel(m, d)
-            cfrc_ext, subtree_angmom = self._analysis_views[ids]
+            cfrc_ext, subtree_angmom = d.cfrc_ext, d.subtree_angmom
             right, left = self._foot_body_ids
             free_right = free_moment(*cfrc_ext[right].tolist(), where=scalar_where)
             free_left = free_moment(*cfrc_ext[left].tolist(), where=scalar_where)
@@ -603,12 +628,11 @@ class WalkerCore:
         wrench = np.empty((len(ids), 2, 6))
         angmom = np.empty(len(ids))
         for row, i in enumerate(ids.tolist()):
-            d = self.datas[i]
+            d = self.data(i)
             mujoco.mj_rnePostConstraint(m, d)
             mujoco.mj_subtreeVel(m, d)
-            cfrc_ext, subtree_angmom = self._analysis_views[i]
-            wrench[row] = cfrc_ext[feet]
-            angmom[row] = subtree_angmom[torso, 2]
+            wrench[row] = d.cfrc_ext[feet]
+            angmom[row] = d.subtree_angmom[torso, 2]
         free = free_moment_from_wrench(wrench[..., :3], wrench[..., 3:])
         return free[:, 0] + free[:, 1], angmom
 
@@ -617,7 +641,7 @@ class WalkerCore:
 
         Per foot: T_z = Σ_c [(r_c − r_cop) × f_c]_z + τ_c,z with r_cop weighted by the vertical forces.
         """
-        m, d = self.model, self.datas[i]
+        m, d = self.model, self.data(i)
         side = np.full(m.ngeom, -1)
         for foot, geoms in enumerate(self.index.foot_geom_ids):
             side[geoms] = foot

@@ -165,7 +165,6 @@ class WalkerEnv(gym.Env):
         self.core = WalkerCore(1, arm_mode, terrain, terrain_seed, self.params)
         self.arm_mode, self.terrain, self.terrain_seed = arm_mode, terrain, self.core.terrain_seed
         self.model = self.core.model
-        self.data = self.core.datas[0]
         self.joint_names: list[str] = list(self.core.joint_names)
         self.observation_names: list[str] = list(self.core.observation_names)
         self.initial_torso_height_m = self.core.z0
@@ -199,6 +198,12 @@ class WalkerEnv(gym.Env):
             termination_reason=TERMINATION_REASONS[code],
         )
         return out["obs"], float(out["reward"]), code > 0, False, info
+
+    @property
+    def data(self):
+        """The robot's MjData, materialised from the core's batch (``WalkerCore.data``): a copy that the
+        next access overwrites; write the state through ``core.qpos`` / ``core.qvel``."""
+        return self.core.data(0)
 
     def render(self):
         """RGB array (H, W, 3) from the side camera, or None when ``render_mode`` is None."""

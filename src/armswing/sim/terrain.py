@@ -222,21 +222,29 @@ class TangentPlanes:
         hxy = self._interp(np.asarray(x, dtype=np.float64).ravel(), np.asarray(y, dtype=np.float64).ravel())
         return hxy[:, 0], hxy[:, 1], hxy[:, 2]
 
-    def place(self, data) -> None:
-        """Move ``data``'s tangent planes under the foot spheres' current positions."""
-        p = data.geom_xpos[self.geoms]
-        hxy = self._interp(p[:, 0], p[:, 1])
+    def placements(self, sphere_xpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The planes' mocap positions and quaternions, (..., spheres, 3) and (..., spheres, 4), under
+        foot spheres at ``sphere_xpos`` (..., spheres, 3): one row of ``mocap_pos`` / ``mocap_quat``
+        per sphere (``self.mocap``) for any number of robots, each value by the same operations."""
+        p = np.array(sphere_xpos, dtype=np.float64, order="C")
+        flat = p.reshape(-1, 3)  # a view of p (C order)
+        hxy = self._interp(flat[:, 0], flat[:, 1])
         hx, hy = hxy[:, 1], hxy[:, 2]
-        pos = data.mocap_pos
-        p[:, 2] = hxy[:, 0]
-        pos[self.mocap] = p
+        flat[:, 2] = hxy[:, 0]
         # Unit quaternion turning +z onto n = (−hx, −hy, 1)/|·|: (1 + n_z, −n_y, n_x, 0), normalised.
         norm = np.sqrt(1.0 + hx * hx + hy * hy)
         q = np.zeros((len(norm), 4))
         q[:, 0] = 1.0 + 1.0 / norm
         q[:, 1] = hy / norm
         q[:, 2] = -hx / norm
-        data.mocap_quat[self.mocap] = q / np.linalg.norm(q, axis=1, keepdims=True)
+        q = q / np.linalg.norm(q, axis=1, keepdims=True)
+        return p, q.reshape(*p.shape[:-1], 4)
+
+    def place(self, data) -> None:
+        """Move ``data``'s (an MjData's) tangent planes under the foot spheres' current positions."""
+        pos, quat = self.placements(data.geom_xpos[self.geoms])
+        data.mocap_pos[self.mocap] = pos
+        data.mocap_quat[self.mocap] = quat
 
 
 def step_height(y_m: np.ndarray | float, step_y_m: float, step_height_m: float) -> np.ndarray:
