@@ -1,12 +1,13 @@
 """Physics cost per control step on a walking trajectory, and the population's share of it (issue 26).
 
-A shipped policy drives ``--robots`` walkers in one ``BatchWalker`` (reset seeds 0 … n−1) for
-``--steps`` control steps on flat ground, once per physics step in ``--physics-dt`` (ms; the control
+A shipped policy, copied into every member of the trainer's ``PopulationActor``, drives ``--robots``
+walkers in one ``BatchWalker`` through the trainer's own population rollout (``population.rollout``,
+reset seed 0) for ``--steps`` control steps on flat ground, once per physics step in ``--physics-dt`` (ms; the control
 step stays ``env.control_dt_s``). For each it prints, per robot-control-step: µs of raw ``mujoco.mj_step``
 (the same trajectory replayed afterwards through one MjData per robot, ``mj_step(nstep=substeps)`` in a
 loop, time inside mj_step only: the raw physics of issue 26), µs inside the core's batched physics call
-(``mujoco.batch.Batch.step``, one C call for all robots, D-sim-14) and µs of the whole batched step +
-actor; the ratio raw / whole (issue 26's target: ≥ 0.9), and what happened to the robots (falls,
+(``mujoco.batch.Batch.step``, one C call for all robots, D-sim-14) and µs of the whole population
+rollout (actor, env step, buffers); the ratio raw / whole (issue 26's target: ≥ 0.9), and what happened to the robots (falls,
 median forward distance), so that a cheaper physics setting is checked for walking, not only speed.
 Medians of ``--repeats`` runs; use one thread on a quiet machine:
 
@@ -23,7 +24,9 @@ import time
 import mujoco
 import numpy as np
 
+from armswing.agent.networks import PopulationActor, get_flat_params
 from armswing.agent.policy import load_policy
+from armswing.agent.population import rollout
 from armswing.config import load_config
 from armswing.sim.batch import BatchWalker
 
@@ -34,14 +37,10 @@ def measure(policy, config: dict, physics_dt_s: float, robots: int, steps: int) 
     env_kwargs = {**config["env"], "physics_dt_s": physics_dt_s}
     mode = policy.arm_mode
     env = BatchWalker(robots, mode, "flat", 0, max_episode_steps=steps, analysis=False, **env_kwargs)
-    env.seed_each(list(range(robots)))
-    obs = env.reset()
-    policy.reset()
+    actor = PopulationActor(policy.actor, get_flat_params(policy.actor).repeat(robots, 1))
     core, clock, calls = env.core, {"s": 0.0}, []
     spec = mujoco.mjtState.mjSTATE_INTEGRATION
     replay = [mujoco.MjData(core.model) for _ in range(robots)]
-    for i, d in enumerate(replay):  # each robot's start, to replay its controls through plain mj_step
-        mujoco.mj_setState(core.model, d, core.batch.state[i], spec)
     batch_step = core.batch.step
 
     def timed(ids=None, nstep=1, **kw):
@@ -51,18 +50,19 @@ def measure(policy, config: dict, physics_dt_s: float, robots: int, steps: int) 
         clock["s"] += time.perf_counter() - start
 
     core.batch.step = timed
-    robot_steps = 0
     try:
         start = time.perf_counter()
-        for _ in range(steps):
-            running = int((~(env.terminated | env.truncated)).sum())
-            obs, _, terminated, truncated, _ = env.step(policy.act(obs))
-            robot_steps += running
-            if (terminated | truncated).all():
-                break
+        roll = rollout(env, 0, steps, env.act_dim, actor, policy.obs_mean, policy.obs_var)
         wall = time.perf_counter() - start
     finally:
         del core.batch.step  # the class's method again
+    robot_steps = int(roll.lengths.sum())
+    final_xy = core.qpos[:, :2].copy()
+    fell = int(env.terminated.sum())
+    env.seed(0)
+    env.reset()  # the rollout's starts again (reset_env), each copied into its robot's own MjData
+    for i, d in enumerate(replay):
+        mujoco.mj_setState(core.model, d, core.batch.state[i], spec)
     raw_s, model, step = 0.0, core.model, mujoco.mj_step
     for ids, ctrl, nstep in calls:
         for k, i in enumerate(ids):
@@ -71,11 +71,11 @@ def measure(policy, config: dict, physics_dt_s: float, robots: int, steps: int) 
             start = time.perf_counter()
             step(model, d, nstep=nstep)
             raw_s += time.perf_counter() - start
-    same = all(np.array_equal(replay[i].qpos, core.qpos[i]) for i in range(robots))
-    y = core.qpos[:, 1].copy()
+    same = bool(np.array_equal(np.array([d.qpos[:2] for d in replay]), final_xy))
+    y = final_xy[:, 1]
     return {"raw_us": 1e6 * raw_s / robot_steps, "physics_us": 1e6 * clock["s"] / robot_steps,
             "total_us": 1e6 * wall / robot_steps, "same": same,
-            "fell": int(env.terminated.sum()), "median_y_m": float(np.median(y))}
+            "fell": fell, "median_y_m": float(np.median(y))}
 
 
 def main() -> None:
