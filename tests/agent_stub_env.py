@@ -48,7 +48,7 @@ class PointMassBatchEnv:
         self.t[ids] = 0
         return self._obs()
 
-    def step(self, actions: np.ndarray):
+    def step(self, actions: np.ndarray, infos: bool = True):
         a = np.asarray(actions, np.float64)[:, 0]
         self.v = 0.9 * self.v + 0.1 * a
         self.x = self.x + 0.1 * self.v
@@ -56,7 +56,7 @@ class PointMassBatchEnv:
         reward = 1.0 - self.x**2 - 0.01 * a**2
         terminated = np.abs(self.x) > 1.5
         truncated = (self.t >= self.max_episode_steps) & ~terminated
-        return self._obs(), reward, terminated, truncated, {}
+        return self._obs(), reward, terminated, truncated, {} if infos else None
 
 
 def stub_factory(n: int, seed: int) -> PointMassBatchEnv:

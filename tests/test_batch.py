@@ -178,3 +178,19 @@ def test_the_batched_physics_is_a_loop_of_mj_step_over_one_mjdata_per_member(ter
         for i in range(3):
             assert np.array_equal(core.qpos[i], own[i].qpos) and np.array_equal(core.qvel[i], own[i].qvel)
     assert not core.push_force.any() and not core._xfrc.any()
+
+
+def test_a_step_without_infos_steps_the_same():
+    """``BatchWalker.step(infos=False)`` (the trainer's rollout) gives the observations, rewards and flags of
+    a step with them, and None for the infos."""
+    full = BatchWalker(3, "normal", max_episode_steps=30, seed=4, analysis=False)
+    lean = BatchWalker(3, "normal", max_episode_steps=30, seed=4, analysis=False)
+    full.reset(), lean.reset()
+    rng = np.random.default_rng(5)
+    for _ in range(40):
+        a = rng.uniform(-1.0, 1.0, (3, full.act_dim))
+        out_full, out_lean = full.step(a), lean.step(a, infos=False)
+        for x, y in zip(out_full[:4], out_lean[:4], strict=True):
+            assert np.array_equal(x, y)
+        assert out_lean[4] is None
+    assert full.truncated.all() or full.terminated.any()

@@ -225,8 +225,9 @@ class PopulationActor:
         return z, z.clone()
 
     @torch.no_grad()
-    def __call__(self, obs: torch.Tensor, state=None):
-        """obs (N, obs_dim) → mean (N, act_dim), log_std (N, act_dim), new state."""
+    def __call__(self, obs: torch.Tensor, state=None, log_std: bool = True):
+        """obs (N, obs_dim) → mean (N, act_dim), log_std (N, act_dim; None with ``log_std=False``, for a
+        population that only acts tanh(mean): the same mean, without the head's bounding), new state."""
         x = obs.unsqueeze(1)
         if self.hidden_layers:
             x = torch.relu(torch.baddbmm(self.fc1[1], x, self.fc1[0]))
@@ -240,7 +241,7 @@ class PopulationActor:
             x, state = h, (h, c)
         out = torch.baddbmm(self.heads[1], x, self.heads[0]).squeeze(1)
         mean, raw = out[:, : self.act_dim], out[:, self.act_dim :]
-        return mean, bound_log_std(raw, self.log_std_min, self.log_std_max), state
+        return mean, bound_log_std(raw, self.log_std_min, self.log_std_max) if log_std else None, state
 
     def reset_members(self, state, ids: torch.Tensor):
         """Zero the LSTM state of the members ``ids`` (new episodes); returns the state."""

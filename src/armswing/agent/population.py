@@ -120,7 +120,7 @@ def rollout(
             if obs_noise is not None:
                 x = x + obs_noise[t]  # float32 + float32
             x = torch.from_numpy(x).to(device)  # one transfer
-            mean, log_std, state = actor(x, state)
+            mean, log_std, state = actor(x, state, log_std=any_stochastic)
             if any_stochastic:
                 noise = torch.randn(mean.shape, generator=generator, device=device)
                 mean = torch.where(stochastic_t[:, None], mean + log_std.exp() * noise, mean)
@@ -128,7 +128,7 @@ def rollout(
         if pushes is not None:
             for rows, impulse in pushes.at(t):
                 env.push(rows, impulse)
-        next_obs, reward, terminated, truncated, _ = env.step(actions)
+        next_obs, reward, terminated, truncated, _ = env.step(actions, infos=False)  # the buffers need none
         bufs["obs"][t] = obs
         bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with the arm-phase guide: what acted
         bufs["rewards"][t] = reward

@@ -109,13 +109,15 @@ class BatchWalker:
         self.episode_steps[idx] = 0
         return self._obs.copy()
 
-    def step(self, actions: np.ndarray):
+    def step(self, actions: np.ndarray, infos: bool = True):
         """Step all running members with ``actions`` (n, act_dim) in [−1, 1].
 
         Returns ``obs (n, obs_dim), reward (n,), terminated (n,), truncated (n,), infos`` where
         ``infos`` maps each ``WalkerEnv`` info key to an array with leading dimension n
         (``termination_reason`` is an array of str; frozen members keep their last values except the
-        reward terms, which are 0).
+        reward terms, which are 0). ``infos=False`` (the trainer's population rollout, which reads
+        none) returns None for them and skips building them; the dynamics are the same, and a later
+        step's infos hold zeros for the members that froze meanwhile.
         """
         a = self.core.check_actions(actions, (self.n, self.act_dim))
         if self.arm_guide_gain:  # the arm-phase guide (train.arm_phase_guide_gain, D-walk-22)
@@ -123,16 +125,20 @@ class BatchWalker:
         self.applied_actions = a
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
+        if not infos:
+            self._last_infos = None
+            if running.size:
+                out = self.core.step(running, a[running], analysis=self.analysis)
+                self._obs[running] = out["obs"]
+                reward[running] = out["reward"]
+                self._advance_flags(running, out["terminated"])
+            return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), None
         infos = self._empty_infos()
         if running.size:
             out = self.core.step(running, a[running], analysis=self.analysis)
             self._obs[running] = out["obs"]
             reward[running] = out["reward"]
-            self.terminated[running] = out["terminated"]
-            self.episode_steps[running] += 1
-            self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~out[
-                "terminated"
-            ]
+            self._advance_flags(running, out["terminated"])
             for name, v in out["terms"].items():
                 infos[name][running] = v
             for key in self._ARRAY_KEYS:
@@ -141,6 +147,12 @@ class BatchWalker:
             infos["termination_reason"][running] = _REASONS[out["code"]]
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
+
+    def _advance_flags(self, running: np.ndarray, terminated: np.ndarray) -> None:
+        """After a step of members ``running``: their terminated flags, step counts and truncation."""
+        self.terminated[running] = terminated
+        self.episode_steps[running] += 1
+        self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~terminated
 
     def push(self, ids: Sequence[int] | np.ndarray, impulse_ns: np.ndarray) -> None:
         """A torso push on members ``ids`` during their next step: (len(ids), 3) impulses in N·s, world
