@@ -2,9 +2,14 @@
 development tracks (terrain seeds 1000–1009, never the configured 0–4) at 5, 10 and 20 mm RMS.
 
     .venv/bin/python paper/notebook/pilots/evalp.py OUT.csv LABEL:MODE:SEED:POLICY_PT ...   (from the repo root)
+
+``EVALP_ENV='{"physics_dt_s": 0.0125}'`` sets env keys for every policy (a pilot trained at other dynamics,
+pilot P11, is evaluated at its own).
 """
 
 import copy
+import json
+import os
 import sys
 
 import pandas as pd
@@ -20,6 +25,7 @@ LEVELS_M = [0.005, 0.01, 0.02]
 
 def main() -> None:
     cfg = copy.deepcopy(load_config("paper/results/config.yaml"))
+    cfg["env"].update(json.loads(os.environ.get("EVALP_ENV", "{}")))
     cfg["terrain_seeds"] = DEV_TRACKS
     cfg["evaluate"]["relief_ladder_m"] = LEVELS_M
     crit = cfg["walk_check"]
