@@ -125,20 +125,17 @@ class BatchWalker:
         self.applied_actions = a
         running = np.nonzero(~(self.terminated | self.truncated))[0]
         reward = np.zeros(self.n)
-        if not infos:
-            self._last_infos = None
-            if running.size:
-                out = self.core.step(running, a[running], analysis=self.analysis)
-                self._obs[running] = out["obs"]
-                reward[running] = out["reward"]
-                self._advance_flags(running, out["terminated"])
-            return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), None
-        infos = self._empty_infos()
+        infos = self._empty_infos() if infos else None
         if running.size:
             out = self.core.step(running, a[running], analysis=self.analysis)
             self._obs[running] = out["obs"]
             reward[running] = out["reward"]
-            self._advance_flags(running, out["terminated"])
+            self.terminated[running] = out["terminated"]
+            self.episode_steps[running] += 1
+            self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~out[
+                "terminated"
+            ]
+        if running.size and infos is not None:
             for name, v in out["terms"].items():
                 infos[name][running] = v
             for key in self._ARRAY_KEYS:
@@ -147,12 +144,6 @@ class BatchWalker:
             infos["termination_reason"][running] = _REASONS[out["code"]]
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
-
-    def _advance_flags(self, running: np.ndarray, terminated: np.ndarray) -> None:
-        """After a step of members ``running``: their terminated flags, step counts and truncation."""
-        self.terminated[running] = terminated
-        self.episode_steps[running] += 1
-        self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~terminated
 
     def push(self, ids: Sequence[int] | np.ndarray, impulse_ns: np.ndarray) -> None:
         """A torso push on members ``ids`` during their next step: (len(ids), 3) impulses in N·s, world

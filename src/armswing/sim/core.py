@@ -379,7 +379,6 @@ class WalkerCore:
         self._c_force = m.nq + m.nv
         self._c_sensor = self._c_force + m.nu
         self._c_prev = self._c_sensor + m.nsensordata
-        self._width = self._c_prev + j
         touch = self._c_sensor + self.index.touch_adr
         qa = self._c_qpos + self.index.qpos_adr
         va = self._c_qvel + self.index.dof_adr
