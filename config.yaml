@@ -99,7 +99,7 @@ train:
   arm_reward_ramp_generations: 50        # not in paper (D-walk-12)
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.75}  # not in paper (D-walk-22)
   arm_phase_guide_fade_generations: 100  # not in paper (D-walk-22)
-  walk_probe_min_arm_phase_corr: {normal: 0.0, anti_normal: 0.0}  # not in paper (D-walk-23, D-walk-27; pilot P10)
+  walk_probe_min_arm_phase_corr: {normal: 0.5, anti_normal: 0.0}  # not in paper (D-walk-32)
   device: cpu                            # not in paper (D-agent-19)
 
 select:                                  # the returned policy, §4: "highest-performing policy"

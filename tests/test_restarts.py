@@ -243,7 +243,8 @@ def test_the_walk_probe_counts_a_walk_only_at_its_modes_phase_bar(monkeypatch, b
 def test_the_probe_phase_bar_keys_only_its_own_mode_and_off_keys_nothing():
     on = config(0, walk_probe_min_arm_phase_corr={"normal": 0.5, "anti_normal": 0.0})
     off = config(0)
-    assert off["train"]["walk_probe_min_arm_phase_corr"] == {"normal": 0.0, "anti_normal": 0.0}  # the schema's
+    assert off["train"]["walk_probe_min_arm_phase_corr"] == {"normal": 0.0, "anti_normal": 0.0}  # LEVER_DEFAULTS
+    assert validate_config({})["train"]["walk_probe_min_arm_phase_corr"] == {"normal": 0.5, "anti_normal": 0.0}  # D-walk-32
     for mode in ("anti_normal", "fixed"):  # a bar of 0 (or no shoulders) leaves the run's key as it was
         assert checkpoint_settings(on, mode) == checkpoint_settings(off, mode)
         assert "walk_probe_min_arm_phase_corr" not in training_settings(on, mode)["train"]

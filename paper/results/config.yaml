@@ -183,6 +183,9 @@ train:
   torch_threads: 1
   walk_abort_generation: 600
   walk_probe_every: 10
+  walk_probe_min_arm_phase_corr:
+    anti_normal: 0.0
+    normal: 0.5
   walk_restarts: 7
 tune:
   actor_lr:

@@ -106,7 +106,7 @@ ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_
 #: ``train`` keys of the arm-phase guide (D-walk-22): ``arm_phase_guide_gain`` maps each swinging mode to its
 #: gain; a run's settings hold its own mode's gain only, and neither key when that gain is 0 (off)
 ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generations")
-#: ``train`` key of the walk probe's phase bar (pilot P10, notebook arms.md), per swinging mode; a run's
+#: ``train`` key of the walk probe's phase bar (D-walk-32), per swinging mode; a run's
 #: settings hold its own mode's value only, and no key when that value is 0 (walk-check's criterion alone)
 PROBE_PHASE_KEY = "walk_probe_min_arm_phase_corr"
 
@@ -126,7 +126,7 @@ LEVER_DEFAULTS = {
     ("train", "randomize_actuator_gain"): 0.0, ("train", "obs_noise_std"): 0.0,
     # an attempt that has not walked ends early (D-walk-30), or whose best return is low early (D-walk-31)
     ("train", "walk_abort_generation"): 0, ("train", "return_abort"): {"generation": 0, "min_return": 0.0},
-    # the walk probe counts a walk only in the mode's phase (pilot P10)
+    # the walk probe counts a walk only in the mode's phase (D-walk-32)
     ("train", PROBE_PHASE_KEY): {"normal": 0.0, "anti_normal": 0.0},
 }
 #: ``env`` keys that shape the rough evaluation ground only: training, its walk probe and the returned

@@ -309,13 +309,13 @@ properties:
           anti_normal: {type: number, minimum: 0, default: 0.75}
         default: {normal: 0.0, anti_normal: 0.75}
       walk_probe_min_arm_phase_corr:
-        description: "not in paper (notebook arms.md, pilot P10), per swinging mode: the walk probe (walk_probe_every) counts a walk only when both shoulders' phase correlation with the mode's hip (armswing.modes) is at least this too, so an attempt that walks out of phase is followed by a fresh one (walk_restarts) or ended at walk_abort_generation; the probe archive ranks by the same reading; 0 = walk-check's flat criterion alone (corr > 0); no effect in fixed mode"
+        description: "not in paper (DEVIATIONS D-walk-32; pilot P10), per swinging mode: the walk probe (walk_probe_every) counts a walk only when both shoulders' phase correlation with the mode's hip (armswing.modes) is at least this too, so an attempt that walks out of phase is followed by a fresh one (walk_restarts) or ended at walk_abort_generation; the probe archive ranks by the same reading; 0 = walk-check's flat criterion alone (corr > 0); no effect in fixed mode"
         type: object
         additionalProperties: false
         properties:
-          normal: {type: number, minimum: 0, maximum: 1, default: 0.0}
+          normal: {type: number, minimum: 0, maximum: 1, default: 0.5}
           anti_normal: {type: number, minimum: 0, maximum: 1, default: 0.0}
-        default: {normal: 0.0, anti_normal: 0.0}
+        default: {normal: 0.5, anti_normal: 0.0}
       arm_phase_guide_fade_generations:
         description: "arm-phase guide: generations after the arm-reward warm-up over which the guide falls in equal steps to 0 (its generations never enter the returned-policy candidates)"
         type: integer
