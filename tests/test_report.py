@@ -153,9 +153,9 @@ def test_arm_phase_verdict_and_the_anti_normal_finding():
     assert summary["verdict"] == "Normal yes; Anti-normal no"  # in the modes' order
     assert summary["anti_normal_missed"] is True
     assert summary["ratio_verdict"] == "–"  # no ratio measured
-    numbers["arm_phase"]["rom_ratio_anti_normal_to_normal"] = 0.54
+    numbers["arm_phase"]["rom_ratio_met"] = False  # stats.arm_phase_numbers' verdict, e.g. 0.54 < 0.6
     assert build.arm_phase_summary(numbers)["ratio_verdict"] == "missed"
-    numbers["arm_phase"]["rom_ratio_anti_normal_to_normal"] = 0.6
+    numbers["arm_phase"]["rom_ratio_met"] = True
     assert build.arm_phase_summary(numbers)["ratio_verdict"] == "met"
     numbers["arm_phase"]["phase_target_met"]["anti_normal"] = True
     assert build.arm_phase_summary(numbers)["anti_normal_missed"] is False

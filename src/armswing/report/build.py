@@ -360,8 +360,7 @@ def arm_phase_summary(numbers: dict) -> dict[str, str]:
                                     for m, v in sorted((phase.get("median_rom_rad") or {}).items(),
                                                        key=lambda kv: MODES.index(kv[0]))) or "–",
             "ratio": "–" if ratio is None else fmt(ratio, 3),
-            "ratio_verdict": ("–" if ratio is None or phase.get("target_rom_ratio") is None
-                              else "met" if ratio >= phase["target_rom_ratio"] else "missed"),
+            "ratio_verdict": {True: "met", False: "missed"}.get(phase.get("rom_ratio_met"), "–"),
             "verdict": "; ".join(f"{MODE_LABEL[m]} {'yes' if ok else 'no'}" for m, ok in
                                  sorted((phase.get("phase_target_met") or {}).items(),
                                         key=lambda kv: MODES.index(kv[0]))) or "–",

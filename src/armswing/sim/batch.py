@@ -128,20 +128,19 @@ class BatchWalker:
         infos = self._empty_infos() if infos else None
         if running.size:
             out = self.core.step(running, a[running], analysis=self.analysis)
+            terminated = out["terminated"]
             self._obs[running] = out["obs"]
             reward[running] = out["reward"]
-            self.terminated[running] = out["terminated"]
+            self.terminated[running] = terminated
             self.episode_steps[running] += 1
-            self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~out[
-                "terminated"
-            ]
-        if running.size and infos is not None:
-            for name, v in out["terms"].items():
-                infos[name][running] = v
-            for key in self._ARRAY_KEYS:
-                infos[key][running] = out[key]
-            infos["fell"][running] = out["fell"]
-            infos["termination_reason"][running] = _REASONS[out["code"]]
+            self.truncated[running] = (self.episode_steps[running] >= self.max_episode_steps) & ~terminated
+            if infos is not None:
+                for name, v in out["terms"].items():
+                    infos[name][running] = v
+                for key in self._ARRAY_KEYS:
+                    infos[key][running] = out[key]
+                infos["fell"][running] = out["fell"]
+                infos["termination_reason"][running] = _REASONS[out["code"]]
         self._last_infos = infos
         return self._obs.copy(), reward, self.terminated.copy(), self.truncated.copy(), infos
 
