@@ -101,7 +101,7 @@ TRAINING_SECTIONS = ("env", "agent", "es", "train")
 #: ``train`` keys that act only on the arm reward terms, which are exactly 0 in fixed mode: a fixed-arms
 #: run neither depends on them nor is keyed by them (changing them never retrains fixed mode)
 ARM_REWARD_CURRICULUM_KEYS = ("arm_reward_warmup_generations", "arm_reward_ramp_generations",
-                              "arm_phase_guide_gain", "arm_phase_guide_fade_generations")
+                              "arm_phase_guide_gain", "arm_phase_guide_fade_generations", "phase_penalty")
 
 #: ``train`` keys of the arm-phase guide (D-walk-22): ``arm_phase_guide_gain`` maps each swinging mode to its
 #: gain; a run's settings hold its own mode's gain only, and neither key when that gain is 0 (off)
@@ -109,6 +109,15 @@ ARM_PHASE_GUIDE_KEYS = ("arm_phase_guide_gain", "arm_phase_guide_fade_generation
 #: ``train`` key of the walk probe's phase bar (D-walk-32), per swinging mode; a run's
 #: settings hold its own mode's value only, and no key when that value is 0 (walk-check's criterion alone)
 PROBE_PHASE_KEY = "walk_probe_min_arm_phase_corr"
+#: ``train`` key of the phase penalty in the ES fitness (D-walk-33), per swinging mode ``{weight, bar}``; a
+#: run's settings hold its own mode's entry only, and no key when its weight is 0 (off)
+PHASE_PENALTY_KEY = "phase_penalty"
+#: ``train`` keys of where a run starts (D-walk-33): never a from-scratch run's key, so that a fixed parent
+#: trained under ``init: shared_legs`` is the same run as a from-scratch fixed run
+INIT_KEYS = ("init", "shared_legs")
+#: ``train.shared_legs`` keys that are the continuation's own, not a replacement of a ``train`` key
+CONTINUATION_ONLY_KEYS = ("generations", "arm_gain", "obs_prior_samples", "sigma")
+INIT_MODES = ("scratch", "shared_legs")
 
 
 #: levers added after runs were trained, (section, key) with the value that leaves everything as it was
@@ -128,6 +137,8 @@ LEVER_DEFAULTS = {
     ("train", "walk_abort_generation"): 0, ("train", "return_abort"): {"generation": 0, "min_return": 0.0},
     # the walk probe counts a walk only in the mode's phase (D-walk-32)
     ("train", PROBE_PHASE_KEY): {"normal": 0.0, "anti_normal": 0.0},
+    # the phase penalty in the ES fitness (D-walk-33)
+    ("train", PHASE_PENALTY_KEY): {"normal": {"weight": 0.0, "bar": 0.5}, "anti_normal": {"weight": 0.0, "bar": 0.5}},
 }
 #: ``env`` keys that shape the rough evaluation ground only: training, its walk probe and the returned
 #: policy's choice are on flat ground (§4), so no training run depends on them or is keyed by them
@@ -164,6 +175,47 @@ def arm_phase_guide_gain(train: dict[str, Any], mode: str) -> float:
     return per_mode_value(train, "arm_phase_guide_gain", mode)
 
 
+def phase_penalty(train: dict[str, Any], mode: str) -> tuple[float, float]:
+    """``mode``'s (weight, bar) of ``train.phase_penalty`` (D-walk-33): a mapping mode → {weight, bar}, or one
+    {weight, bar} in a run's own settings; (0, 0) when absent (off: older runs, fixed mode)."""
+    value = train.get(PHASE_PENALTY_KEY) or {}
+    if mode in value or not {"weight", "bar"} <= set(value):
+        value = value.get(mode) or {}
+    return float(value.get("weight", 0.0)), float(value.get("bar", 0.0))
+
+
+def scratch_config(config: dict[str, Any]) -> dict[str, Any]:
+    """``config`` as a from-scratch run trains it (``train.init`` scratch): the fixed parent under
+    ``init: shared_legs`` is exactly the run that ``init: scratch`` trains."""
+    out = copy.deepcopy(config)
+    out["train"]["init"] = "scratch"
+    return out
+
+
+def continuation_config(config: dict[str, Any]) -> dict[str, Any]:
+    """The config a shared-legs continuation trains with (D-walk-33): ``train`` with every
+    ``train.shared_legs`` key that names a ``train`` key in its place, ``train.generations`` =
+    ``shared_legs.generations``, a constant σ = ``shared_legs.sigma``, and ``train.init`` shared_legs.
+    ValueError unless ``agent.network`` is linear (the phase law is written into the linear map)."""
+    if config["agent"]["network"] != "linear":
+        raise ValueError(f"train.init shared_legs writes the arm law into the linear actor's weights: agent.network must "
+                         f"be linear, got {config['agent']['network']!r} (or set train.init: scratch)")
+    out = copy.deepcopy(config)
+    legs = out["train"]["shared_legs"]
+    for key, value in legs.items():
+        if key not in CONTINUATION_ONLY_KEYS:
+            out["train"][key] = copy.deepcopy(value)
+    out["train"]["generations"] = legs["generations"]
+    out["es"]["sigma_init"] = out["es"]["sigma_final"] = legs["sigma"]
+    out["train"]["init"] = "shared_legs"
+    return out
+
+
+def is_continuation(config: dict[str, Any]) -> bool:
+    """True for a config made by :func:`continuation_config` (a run that starts from a parent)."""
+    return config["train"].get("init") == "shared_legs"
+
+
 def probe_min_arm_phase_corr(train: dict[str, Any], mode: str) -> float:
     """``mode``'s phase bar in the trainer's walk probe (``train.walk_probe_min_arm_phase_corr``, pilot
     P10; :func:`per_mode_value`): 0 = walk-check's flat criterion alone."""
@@ -195,6 +247,9 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
     (training is on flat ground), and :data:`SHOULDER_ONLY_ENV_KEYS` in fixed mode."""
     out = without_default_levers({key: config[key] for key in TRAINING_SECTIONS})
     out["env"] = {k: v for k, v in out["env"].items() if k not in TERRAIN_ENV_KEYS}
+    out["train"] = {k: v for k, v in out["train"].items() if k not in INIT_KEYS}
+    if is_continuation(config):  # a continuation's own keys (its parent's hash keys its checkpoint: armswing.agent.run)
+        out["train"]["shared_legs"] = {k: config["train"]["shared_legs"][k] for k in ("arm_gain", "obs_prior_samples")}
     if mode is not None and not arm_mode(mode).shoulders_actuated:  # fixed arms: no shoulder lever keys them
         out["env"] = {k: v for k, v in out["env"].items() if k not in SHOULDER_ONLY_ENV_KEYS}
         out["train"] = {k: v for k, v in out["train"].items() if k not in ARM_REWARD_CURRICULUM_KEYS}
@@ -209,6 +264,11 @@ def training_settings(config: dict[str, Any], mode: str | None = None) -> dict[s
         out["train"] = {k: v for k, v in out["train"].items() if k != PROBE_PHASE_KEY}
         if bar:
             out["train"][PROBE_PHASE_KEY] = bar
+    if mode is not None and PHASE_PENALTY_KEY in out["train"]:  # this mode's penalty only; weight 0 = no key
+        weight, bar = phase_penalty(config["train"], mode)
+        out["train"] = {k: v for k, v in out["train"].items() if k != PHASE_PENALTY_KEY}
+        if weight:
+            out["train"][PHASE_PENALTY_KEY] = {"weight": weight, "bar": bar}
     if not config["train"].get("late_episode_steps"):  # the late-episode schedule off: neither key
         out["train"] = {k: v for k, v in out["train"].items() if k not in LATE_EPISODE_KEYS}
     return out

@@ -93,9 +93,21 @@ def arm_leg_phase_correlation(joint_angle_rad: np.ndarray, joint_names: Sequence
     if phase == "none" or "right_shoulder" not in col:
         return float("nan"), float("nan")
     q = np.asarray(joint_angle_rad, float)
-    partner = {"contralateral": ("left_hip", "right_hip"), "ipsilateral": ("right_hip", "left_hip")}[phase]
-    return tuple(_corr(q[:, col[f"{side}_shoulder"]], -q[:, col[hip]])  # type: ignore[return-value]
-                 for side, hip in zip(("right", "left"), partner, strict=True))
+    partner = partner_hips(phase)
+    return tuple(_corr(q[:, col[shoulder]], -q[:, col[partner[shoulder]]])  # type: ignore[return-value]
+                 for shoulder in SHOULDER_JOINTS)
+
+
+def partner_hips(phase: str) -> dict[str, str]:
+    """Each shoulder's partner hip in ``phase``: the hip whose forward swing the arm swings with
+    (contralateral: the opposite leg's; ipsilateral: the same side's); {} for "none"."""
+    if phase not in ARM_PHASES:
+        raise ValueError(f"phase must be one of {list(ARM_PHASES)}, got {phase!r}")
+    if phase == "none":
+        return {}
+    if phase == "contralateral":
+        return {"right_shoulder": "left_hip", "left_shoulder": "right_hip"}
+    return {"right_shoulder": "right_hip", "left_shoulder": "left_hip"}
 
 
 def weaker_side(right, left):

@@ -98,11 +98,19 @@ class Policy:
         return action[0] if single else action
 
 
-def load_policy(path: str | Path) -> Policy:
-    """Load a policy.pt written by ``save_policy``."""
+def load_policy_file(path: str | Path) -> dict:
+    """The dict a policy.pt holds (``save_policy``), checked for its format."""
+    if not Path(path).is_file():
+        raise ValueError(f"policy file {str(path)!r} does not exist")
     data = torch.load(Path(path), map_location="cpu", weights_only=False)
     if not isinstance(data, dict) or data.get("format") != POLICY_FORMAT:
         raise ValueError(f"{path}: not an {POLICY_FORMAT} file")
+    return data
+
+
+def load_policy(path: str | Path) -> Policy:
+    """Load a policy.pt written by ``save_policy``."""
+    data = load_policy_file(path)
     actor = Actor(
         data["obs_dim"], data["act_dim"], data["hidden_size"], data["lstm_hidden_size"], data["network"],
         data.get("log_std_min", -5.0), data.get("log_std_max", 2.0),

@@ -19,6 +19,7 @@ import pandas as pd
 import torch
 
 from armswing.agent.checkpoint import load_checkpoint, note_segment, save_checkpoint
+from armswing.agent.networks import get_flat_params
 from armswing.agent.policy import save_policy
 from armswing.agent.population import EnvFactory, make_batch_walker
 from armswing.agent.schedules import episode_cap_at
@@ -197,11 +198,12 @@ def snapshot_centre(trainer: Trainer) -> None:
 
 def _train_attempt(config: dict, mode: str, seed: int, checkpoint_dir: Path,
                    env_factory: EnvFactory | None, on_generation: Callable[[dict], None] | None,
-                   abort_at: int | None, code: dict, low_return: tuple[int, float] | None) -> Trainer:
+                   abort_at: int | None, code: dict, low_return: tuple[int, float] | None,
+                   parent: dict | None = None) -> Trainer:
     """Run (or resume) one training to ``train.generations``, or to ``abort_at`` if no walk probe
     has passed by then, or to ``low_return``'s generation G if no probe has passed and the best return
     before G is below its min_return (:func:`early_return`); return the trainer."""
-    trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode))
+    trainer = Trainer(config, mode, seed, env_factory or make_batch_walker(config, mode), parent)
     state = load_checkpoint(checkpoint_dir)
     if state is not None:
         trainer.load_state_dict(state)
@@ -258,6 +260,7 @@ def run_training(
     env_factory: EnvFactory | None = None,
     on_generation: Callable[[dict], None] | None = None,
     command: list[str] | None = None,
+    parent: Path | None = None,
 ) -> pd.DataFrame:
     """Train one run; write policy.pt, learning_curve.parquet, provenance.json into ``out_dir``.
 
@@ -270,13 +273,30 @@ def run_training(
     up to R of them; the first attempt whose probe passed is returned, else the attempt whose returned
     policy ranks best (:func:`attempt_rank`). Its learning curve is written, every
     attempt is listed in provenance.json, and the time-to-walk counts the earlier attempts' time.
+    With ``parent`` (a fixed-mode policy.pt, D-walk-33) the run is a shared-legs continuation: it trains
+    with :func:`armswing.config.continuation_config` from the parent's legs (``armswing.agent.shared_legs``),
+    in ``checkpoint_dir/parent-<digest of the parent's weights and statistics>``, so that a retrained
+    parent never resumes an old continuation. Without it the run is from scratch (``train.init`` does not
+    key it: a fixed parent is the from-scratch fixed run).
     Returns the learning curve (one row per generation).
     """
-    from armswing.config import validate_config
+    from armswing.agent.policy import load_policy_file
+    from armswing.agent.shared_legs import parent_digest
+    from armswing.config import continuation_config, scratch_config, validate_config
 
     config = validate_config(config)
     out_dir = Path(out_dir)
     checkpoint_dir = Path(checkpoint_dir or Path("results/checkpoints") / mode / f"seed{seed}")
+    parent_info, parent_data = {"from": "scratch"}, None
+    if parent is not None:
+        parent_data = load_policy_file(parent)
+        digest = parent_digest(parent_data)
+        config = validate_config(continuation_config(config))
+        checkpoint_dir = checkpoint_dir / f"parent-{digest}"
+        parent_info = {"from": "shared_legs", "parent": str(parent), "parent_digest": digest,
+                       "parent_seed": parent_data.get("seed")}
+    else:
+        config = scratch_config(config)
     torch.set_num_threads(config["train"]["torch_threads"])
     code = git_state()  # the code this process runs: a checkout during the run does not change it
     handlers = _setup_logging(log_path, progress, checkpoint_dir / RUN_LOG_NAME)
@@ -289,8 +309,12 @@ def run_training(
                          f"training afresh with seed {attempt_seed(seed, k)} in {attempt_dir(checkpoint_dir, k)}")
             trainer = _train_attempt(config, mode, attempt_seed(seed, k), attempt_dir(checkpoint_dir, k),
                                      env_factory, on_generation, walk_abort_generation(config, k, restarts), code,
-                                     return_abort(config, k, restarts))
+                                     return_abort(config, k, restarts), parent_data)
             actor, info = trainer.select_returned_policy()
+            start = trainer.initial_centre
+            moved = get_flat_params(actor).numpy() - start
+            info["distance_from_start_l2"] = float(np.linalg.norm(moved))  # from the written law, under shared legs
+            info["start_norm_l2"] = float(np.linalg.norm(start))
             score = (f"walked {info['reevaluation_walk_fraction']:.0%} of {info['reevaluation_episodes']} flat "
                      f"rollouts ({info['reevaluation_walk_check_fraction']:.0%} by walk-check's criterion alone), "
                      f"survived {info['reevaluation_survived_fraction']:.0%}" if info["method"] == "walk"
@@ -327,6 +351,7 @@ def run_training(
         atomic_write(out_dir / "learning_curve.parquet", lambda p: curve.to_parquet(p, index=False))
         prov = provenance(config, command or ["run_training", mode, str(seed)], code)
         prov["returned_policy"] = info
+        prov["init"] = parent_info
         prov["time_to_walk"] = chosen["record"]["time_to_walk"]
         prov["segments"] = chosen["record"]["segments"]  # who trained the returned attempt, from which generation
         if restarts:
@@ -348,6 +373,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", required=True, type=Path, help="folder for policy.pt, learning_curve.parquet, provenance.json")
     parser.add_argument("--checkpoint-dir", type=Path, default=None)
     parser.add_argument("--log", type=Path, default=None)
+    parser.add_argument("--parent", type=Path, default=None,
+                        help="a fixed-mode policy.pt: continue from its legs (train.init shared_legs, D-walk-33)")
     parser.add_argument("--algorithm", choices=ALGORITHMS, default=None,
                         help="override agent.algorithm (the ablation runs; default: the config's)")
     parser.add_argument("--max-env-steps", type=int, default=None,
@@ -368,7 +395,7 @@ def main(argv: list[str] | None = None) -> int:
                                                     late_episodes=not args.no_late_episodes))
     command = ["armswing", "train", *(sys.argv[2:] if argv is None else argv)]
     run_training(config, args.mode, args.seed, args.out, args.checkpoint_dir, args.log, progress=True,
-                 command=command)
+                 command=command, parent=args.parent)
     return 0
 
 

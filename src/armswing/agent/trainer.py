@@ -34,7 +34,7 @@ import numpy as np
 import torch
 
 from armswing import gait
-from armswing.agent import es, perturb, selection
+from armswing.agent import es, perturb, selection, shared_legs
 from armswing.agent.checkpoint import restore_trainer, trainer_state
 from armswing.agent.device import resolve_device
 from armswing.agent.networks import (
@@ -49,8 +49,8 @@ from armswing.agent.population import EnvFactory, Rollout, reset_env, rollout
 from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner
 from armswing.agent.schedules import arm_guide_factor_at, arm_reward_scale_at, episode_cap_at
-from armswing.config import arm_phase_guide_gain, probe_min_arm_phase_corr
-from armswing.modes import MODE_NAMES, arm_mode
+from armswing.config import arm_phase_guide_gain, phase_penalty, probe_min_arm_phase_corr
+from armswing.modes import MODE_NAMES, arm_mode, mode_phase_correlation
 
 MODES = MODE_NAMES
 ALGORITHMS = ("es_sac", "sac", "es")
@@ -58,7 +58,7 @@ UPDATE_SCHEMES = ("matlab", "injection")
 CURVE_COLUMNS = (
     "generation", "env_steps", "wall_s", "pop_return_mean", "pop_return_max", "elite_return_mean",
     "sac_return", "q0", "alpha", "critic_loss", "actor_loss", "sigma", "mean_episode_steps",
-    "probe_vy_mps", "probe_distance_m", "probe_walks", "sac_injected",
+    "probe_vy_mps", "probe_distance_m", "probe_walks", "sac_injected", "pop_fitness_mean",
 )
 STREAMS = ("torch_init", "env", "es_noise", "replay", "rollout_torch", "learner_torch", "perturb")
 
@@ -71,7 +71,7 @@ def _seed_int(seq: np.random.SeedSequence) -> int:
 class Trainer:
     """State of one training run (mode × seed); ``run_generation`` advances it by one generation."""
 
-    def __init__(self, config: dict, mode: str, seed: int, env_factory: EnvFactory) -> None:
+    def __init__(self, config: dict, mode: str, seed: int, env_factory: EnvFactory, parent: dict | None = None) -> None:
         arm_mode(mode)  # ValueError naming the allowed modes
         agent, es_cfg, train = config["agent"], config["es"], config["train"]
         if agent["algorithm"] not in ALGORITHMS:
@@ -121,6 +121,19 @@ class Trainer:
             self.actor.mean_head.bias.mul_(agent["actor_output_init_scale"])
         # the shoulders' action dims (none in fixed mode): the arm-phase guide acts on them
         self.arm_dims = [j for j, name in enumerate(getattr(self.env, "joint_names", [])) if name.endswith("shoulder")]
+        # shared legs (D-walk-33): the continuation's start from its fixed parent, written into the actor
+        self.fresh_dims = np.zeros(0, np.int64)  # observation entries the parent lacks: reseated from data
+        prior = None
+        if parent is not None:
+            names = list(self.env.observation_names)
+            omap = shared_legs.observation_map(names, shared_legs.parent_observation_names(parent))
+            samples = train["shared_legs"]["obs_prior_samples"]
+            mean, m2 = shared_legs.prior_stats(parent, omap, samples)
+            shared_legs.init_from_parent(self.actor, parent, mode, list(self.env.joint_names), names,
+                                         train["shared_legs"]["arm_gain"], mean, m2 / samples)
+            self.fresh_dims = np.flatnonzero(omap < 0)
+            prior = (samples, mean, m2)
+        self._fresh_moments = np.zeros((3, self.fresh_dims.size))  # count, sum, sum of squares
         # θ_c under injection (``es_centre``); the other schemes read θ_c from the SAC actor
         self.centre = get_flat_params(self.actor).numpy().copy()
         self.actor.to(self.device)  # initialised on the CPU: the same weights on every device
@@ -138,6 +151,10 @@ class Trainer:
         capacity = (agent["replay_size"] if self.learner is not None
                     else max(self.max_steps, train["late_episode_steps"]))
         self.replay = ReplayBuffer(capacity, self.obs_dim, self.act_dim)
+        if prior is not None:
+            self.replay.stats_count, self.replay.stats_mean, self.replay.stats_m2 = prior
+        #: θ_c as the run started (under shared legs the written law): the returned policy's distance from it
+        self.initial_centre = self.centre.copy()
         self.recurrent = agent["network"] == "lstm"
         self.seq_len = agent["sequence_length"] if self.recurrent else 1
         self.burn_in = agent["burn_in"] if self.recurrent else 0
@@ -168,6 +185,9 @@ class Trainer:
     def _store(self, roll: Rollout) -> None:
         for j in range(roll.lengths.size):
             ep = roll.episode(j)
+            if self.fresh_dims.size and self.next_generation == 0:  # the data the fresh entries start from
+                x = np.asarray(ep[0], np.float64)[:, self.fresh_dims]
+                self._fresh_moments += np.stack([np.full(x.shape[1], x.shape[0]), x.sum(0), (x * x).sum(0)])
             if self.learner is not None:
                 self.replay.add_episode(*ep)
             else:
@@ -185,6 +205,18 @@ class Trainer:
             self._store(roll)
             collected += int(roll.lengths.sum())
         self.warm_started = True
+        self._reseat_fresh_stats()
+
+    def _reseat_fresh_stats(self) -> None:
+        """Under shared legs: the observation entries the parent lacks take the moments of the continuation's
+        own data so far (the warm start, then generation 0 too), not the parent's prior (D-walk-33)."""
+        if not self.fresh_dims.size or not self._fresh_moments[0].any():
+            return
+        n, total, squares = self._fresh_moments
+        mean = total / n
+        var = np.maximum(squares / n - mean * mean, 0.0)
+        self.replay.stats_mean[self.fresh_dims] = mean
+        self.replay.stats_m2[self.fresh_dims] = var * self.replay.stats_count
 
     def _batch(self, obs_mean, obs_var) -> dict[str, torch.Tensor]:
         """A replay mini-batch (sampled with numpy on the CPU) as tensors on ``train.device``."""
@@ -229,6 +261,23 @@ class Trainer:
         if dyn is not None:
             self.env.set_dynamics()  # the nominal model again
         return roll, roll.returns.reshape(-1, rep).mean(1)
+
+    def phase_penalties(self, roll: Rollout) -> np.ndarray:
+        """Each member's phase penalty (``train.phase_penalty``, D-walk-33), the mean over its episodes of
+        weight × max(0, bar − c), c = :func:`armswing.modes.mode_phase_correlation` of its own rollout (an
+        undefined c, e.g. an early fall or still shoulders, counts as −1); zeros when off or in fixed mode."""
+        weight, bar = phase_penalty(self.train_cfg, self.mode)
+        n_rows = roll.lengths.size
+        if not weight or not self.arm_dims:
+            return np.zeros(n_rows // self.evals)
+        joints = list(self.env.joint_names)
+        names = list(self.env.observation_names)
+        cols = [names.index(f"angle_{j}") for j in joints]
+        pen = np.empty(n_rows)
+        for j in range(n_rows):
+            c = mode_phase_correlation(roll.obs[: roll.lengths[j], j][:, cols], joints, self.mode)
+            pen[j] = weight * max(0.0, bar - (c if np.isfinite(c) else -1.0))
+        return pen.reshape(-1, self.evals).mean(1)
 
     # ------------------------------------------------------------------ one generation
     def arm_reward_scale(self, generation: int) -> float:
@@ -337,8 +386,11 @@ class Trainer:
                 if self.injection:  # member 0: the SAC actor, refined from the last θ_c
                     params[0] = get_flat_params(self.actor).numpy()
 
-        roll, fitness = self.evaluate(params, stochastic, obs_mean, obs_var)
+        roll, returns = self.evaluate(params, stochastic, obs_mean, obs_var)
+        fitness = returns - self.phase_penalties(roll)  # what ES ranks; returns: Table 3's
         self._store(roll)
+        if g == 0:
+            self._reseat_fresh_stats()
 
         elite_idx = es.elite_indices(fitness, self.es_cfg["elite_fraction"])
         if self.algorithm != "sac":
@@ -361,9 +413,9 @@ class Trainer:
             selection.update_hall_of_fame(self.hall_of_fame, params, fitness, g, obs_mean, obs_var)
         sac_return = float("nan")
         if self.algorithm == "sac":
-            sac_return = float(fitness.mean())
+            sac_return = float(returns.mean())
         elif self.algorithm == "es_sac":
-            sac_return = float(fitness[0])
+            sac_return = float(returns[0])
         q0 = float("nan")
         if self.learner is not None and updates:
             obs0 = roll.obs[0, :: self.evals][:1]  # member 0's first episode start
@@ -374,8 +426,8 @@ class Trainer:
 
         probe = {"probe_vy_mps": float("nan"), "probe_distance_m": float("nan"), "probe_walks": float("nan")}
         every = self.train_cfg["walk_probe_every"]
-        if every and (g + 1) % every == 0:  # the generation's best member
-            best = int(np.argmax(fitness))
+        if every and (g + 1) % every == 0:  # the generation's best member by Table 3's return
+            best = int(np.argmax(returns))
             probe = self.walk_probe(params[best], obs_mean, obs_var)
             if arm_scale == 1.0 and not guided:
                 selection.update_probe_archive(self.probe_archive, self.config["select"]["probe_candidates"],
@@ -388,12 +440,12 @@ class Trainer:
                      f"({self.env_steps} env steps, V_y {probe['probe_vy_mps']:.2f} m/s)")
         row = {
             "generation": g, "env_steps": self.env_steps, "wall_s": self.wall_s,
-            "pop_return_mean": float(fitness.mean()), "pop_return_max": float(fitness.max()),
-            "elite_return_mean": float(fitness[elite_idx].mean()), "sac_return": sac_return, "q0": q0,
+            "pop_return_mean": float(returns.mean()), "pop_return_max": float(returns.max()),
+            "elite_return_mean": float(returns[elite_idx].mean()), "sac_return": sac_return, "q0": q0,
             "alpha": self.learner.alpha if self.learner is not None else float("nan"),
             "critic_loss": mean_of("critic_loss"), "actor_loss": mean_of("actor_loss"), "sigma": sigma,
             "mean_episode_steps": float(roll.lengths.mean()), **probe,
-            "sac_injected": injected,
+            "sac_injected": injected, "pop_fitness_mean": float(fitness.mean()),
         }
         self.curve.append(row)
         self.next_generation = g + 1

@@ -33,6 +33,7 @@ import pandas as pd
 
 from armswing.analysis.schema import (
     ARM_SWING,
+    CURVE_COLUMNS_ADDED,
     CYCLE_QUANTITIES,
     GAIT_CYCLE,
     GAIT_METRIC_COLUMNS,
@@ -273,7 +274,13 @@ def read_learning_curve(path: str | Path) -> pd.DataFrame:
     """One run's learning curve with ``mode`` and ``seed`` columns (from metadata or the path
     ``…/{mode}/seed{seed}/learning_curve.parquet``)."""
     path = Path(path)
-    df, meta = read_parquet(path, LEARNING_CURVE)
+    if not path.is_file():
+        raise ValueError(f"path {str(path)!r} does not exist")
+    df, meta = pd.read_parquet(path), read_metadata(path)
+    for column, equal_to in CURVE_COLUMNS_ADDED.items():  # a run trained before the column: the value it had
+        if column not in df.columns and equal_to in df.columns:
+            df[column] = df[equal_to]
+    df = validate_frame(df, LEARNING_CURVE)
     mode, seed = meta.get("mode", meta.get("arm_mode")), meta.get("seed")
     if mode is None or seed is None:
         m = _RUN_RE.search(str(path))

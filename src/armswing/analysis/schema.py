@@ -214,7 +214,11 @@ CURVE_COLUMNS: list[tuple[str, str, str, str]] = [
     ("probe_distance_m", "float64", "m", "walk probe: distance covered in the flat rollout"),
     ("probe_walks", "float64", "-", "walk probe: 1 if it met walk-check's flat criterion, 0 if not, NaN = no probe"),
     ("sac_injected", "float64", "-", "update_scheme injection: 1 if the SAC actor replaced θ_c this generation, else 0; NaN otherwise"),
+    ("pop_fitness_mean", "float64", "-", "mean ES fitness of the population: the return less train.phase_penalty (D-walk-33); "
+     "the return itself in runs without it"),
 ]
+#: curve columns a run trained before them lacks, and the column they equal there (filled on reading)
+CURVE_COLUMNS_ADDED = {"pop_fitness_mean": "pop_return_mean"}
 LEARNING_CURVE = Schema("learning_curve", tuple(Column(*c) for c in CURVE_COLUMNS))
 LEARNING_CURVES = Schema(
     "learning_curves",

@@ -321,6 +321,67 @@ properties:
         type: integer
         minimum: 0
         default: 100
+      phase_penalty:
+        description: "not in paper (DEVIATIONS D-walk-33), per swinging mode: each ES member's fitness loses weight × max(0, bar − c) per training episode, c = the weaker shoulder's correlation with its partner hip in the mode's phase (armswing.modes.mode_phase_correlation) in that member's own rollout, an undefined c counting as −1; the antithetic step, SAC's injection test and the hall of fame read the penalised fitness, the learning curve's returns, the walk probe and return_abort the Table 3 return; weight 0 = off; no effect in fixed mode"
+        type: object
+        additionalProperties: false
+        properties:
+          normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+          anti_normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+        default: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}
+      init:
+        description: "not in paper (DEVIATIONS D-walk-33): where a run starts. scratch = a fresh actor (the paper's protocol, §4); shared_legs = fixed/seed{s} is trained from scratch as the parent (fixed/seed{s}/parent/) and all three modes continue from its policy for train.shared_legs.generations, the swinging modes with the mode's phase law written into the shoulder rows. Needs agent.network linear"
+        type: string
+        enum: [scratch, shared_legs]
+        default: scratch
+      shared_legs:
+        description: "not in paper (DEVIATIONS D-walk-33): the continuation's settings under train.init shared_legs; each key named like a train key replaces it in the continuation (its generation counter restarts at 0)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          generations: {description: "generations of each continuation (the three modes alike)", $ref: "#/$defs/pos_int", default: 100}
+          arm_gain:
+            description: "g of the phase law written into the shoulder rows at the start: a = g × (forward swing of the partner hip about its start angle) / (the shoulder's set-point half-range)"
+            type: number
+            minimum: 0
+            default: 0.25
+          obs_prior_samples:
+            description: "the weight, in observations, of the parent's observation statistics in the continuation's running statistics (the parent's policy.pt stores no count); the shoulder entries start from the continuation's own data"
+            type: integer
+            minimum: 1
+            default: 26000
+          sigma: {description: "es.sigma_init and es.sigma_final of the continuation (constant σ)", type: number, exclusiveMinimum: 0, default: 0.5}
+          arm_reward_warmup_generations: {type: integer, minimum: 0, default: 0}
+          arm_reward_ramp_generations: {type: integer, minimum: 0, default: 0}
+          arm_phase_guide_gain:
+            type: object
+            additionalProperties: false
+            properties: {normal: {type: number, minimum: 0, default: 0.0}, anti_normal: {type: number, minimum: 0, default: 0.0}}
+            default: {normal: 0.0, anti_normal: 0.0}
+          walk_probe_min_arm_phase_corr:
+            type: object
+            additionalProperties: false
+            properties: {normal: {type: number, minimum: 0, maximum: 1, default: 0.5}, anti_normal: {type: number, minimum: 0, maximum: 1, default: 0.5}}
+            default: {normal: 0.5, anti_normal: 0.5}
+          late_episode_steps: {$ref: "#/$defs/nonneg_int", default: 0}
+          late_episode_from_generation: {$ref: "#/$defs/nonneg_int", default: 0}
+          walk_restarts: {type: integer, minimum: 0, default: 0}
+          walk_abort_generation: {type: integer, minimum: 0, default: 0}
+          return_abort:
+            type: object
+            additionalProperties: false
+            properties:
+              generation: {type: integer, minimum: 0, default: 0}
+              min_return: {type: number, default: 0.0}
+            default: {generation: 0, min_return: 0.0}
+          phase_penalty:
+            type: object
+            additionalProperties: false
+            properties:
+              normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+              anti_normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+            default: {normal: {weight: 2000.0, bar: 0.5}, anti_normal: {weight: 2000.0, bar: 0.5}}
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string
