@@ -100,6 +100,23 @@ train:
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.75}  # not in paper (D-walk-22)
   arm_phase_guide_fade_generations: 100  # not in paper (D-walk-22)
   walk_probe_min_arm_phase_corr: {normal: 0.5, anti_normal: 0.0}  # not in paper (D-walk-32)
+  phase_penalty: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}  # not in paper (D-walk-33)
+  init: scratch                          # §4: from scratch; not in paper: shared_legs (D-walk-33)
+  shared_legs:                           # not in paper: the continuation under init shared_legs (D-walk-33)
+    generations: 100
+    arm_gain: 0.25
+    obs_prior_samples: 26000             # one generation's samples (65 members × 400 steps)
+    sigma: 0.5
+    arm_reward_warmup_generations: 0
+    arm_reward_ramp_generations: 0
+    arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}
+    walk_probe_min_arm_phase_corr: {normal: 0.5, anti_normal: 0.5}
+    late_episode_steps: 0
+    late_episode_from_generation: 0
+    walk_restarts: 0
+    walk_abort_generation: 0
+    return_abort: {generation: 0, min_return: 0.0}
+    phase_penalty: {normal: {weight: 2000.0, bar: 0.5}, anti_normal: {weight: 2000.0, bar: 0.5}}
   device: cpu                            # not in paper (D-agent-19)
 
 select:                                  # the returned policy, §4: "highest-performing policy"

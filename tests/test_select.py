@@ -176,13 +176,13 @@ def test_batched_walk_rollouts_match_walk_checks_one_robot_rollouts():
     centre = trainer.es_centre()
     cands = [candidate(centre + 0.05 * k, 1.0, k, 0, None, None) for k in (1, 2)]
     resets = [1001, 1002]
-    batched = _batched_walk_rollouts(trainer, cands, resets)
+    batched = _batched_walk_rollouts(trainer.selection_run(), cands, resets)
     for cand, rolls in zip(cands, batched, strict=True):
         for one, many in zip(one_robot(trainer, cand, resets), rolls, strict=True):
             assert (one.seed, one.steps, one.fell) == (many.seed, many.steps, many.fell)
             assert many.distance_m == pytest.approx(one.distance_m, abs=1e-4)
     pushed = _real_trainer({"push_max_impulse_ns": 40.0, "push_interval_s": 0.05})
-    kicked = _batched_walk_rollouts(pushed, cands, resets)
+    kicked = _batched_walk_rollouts(pushed.selection_run(), cands, resets)
     assert any(abs(a.mean_abs_x_m - b.mean_abs_x_m) > 1e-3
                for ra, rb in zip(batched, kicked, strict=True) for a, b in zip(ra, rb, strict=True))
 

@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             policy_pt = args.train_dir / mode / f"seed{seed}" / "policy.pt"
             chosen = load_policy(policy_pt).meta.get("info", {}) if policy_pt.is_file() else {}
-            for i, c in enumerate(returned_policy_candidates(trainer, with_probes=True)):
+            for i, c in enumerate(returned_policy_candidates(trainer.selection_run(), with_probes=True)):
                 policy = trainer.candidate_policy(c["params"], c["obs_mean"], c["obs_var"])
                 resets = [seed] + [100 + k for k in range(args.extra_resets)]
                 passes, phase = [], None

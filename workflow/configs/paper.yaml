@@ -100,6 +100,23 @@ train:
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
   walk_probe_min_arm_phase_corr: {normal: 0.0, anti_normal: 0.0}  # paper: no walk probe
+  phase_penalty: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}  # paper: the reward alone (Table 3)
+  init: scratch                          # paper: every mode from scratch (§4)
+  shared_legs:                           # not in paper: unused under init scratch (D-walk-33)
+    generations: 100
+    arm_gain: 0.25
+    obs_prior_samples: 26000
+    sigma: 0.5
+    arm_reward_warmup_generations: 0
+    arm_reward_ramp_generations: 0
+    arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}
+    walk_probe_min_arm_phase_corr: {normal: 0.5, anti_normal: 0.5}
+    late_episode_steps: 0
+    late_episode_from_generation: 0
+    walk_restarts: 0
+    walk_abort_generation: 0
+    return_abort: {generation: 0, min_return: 0.0}
+    phase_penalty: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}  # paper: no penalty
   walk_restarts: 0                       # paper: each of the five seeds is trained once
   walk_abort_generation: 0               # paper: each attempt (the only one) trains all generations
   return_abort: {generation: 0, min_return: 0.0}  # paper: likewise

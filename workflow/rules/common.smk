@@ -23,6 +23,8 @@ import yaml
 from armswing.config import (
     TRAINING_SECTIONS,
     checkpoint_settings,
+    continuation_config,
+    scratch_config,
     runs,
     training_settings,
     without_default_levers,
@@ -175,10 +177,23 @@ def selection_settings():
             "contact_debounce_s": config["metrics"]["contact_debounce_s"]}
 
 
-def train_sections(mode=None):
+#: where a run starts (train.init, D-walk-33): scratch, or shared_legs (fixed/seed{s}/parent/ from scratch, then
+#: every mode of seed s continues from its policy)
+SHARED_LEGS = config["train"]["init"] == "shared_legs"
+if SHARED_LEGS:
+    continuation_config(config)  # ValueError naming agent.network unless it is linear, before any job
+
+
+def run_config(continuation):
+    """The config a train job trains with: a continuation's (armswing.config.continuation_config) or a
+    from-scratch run's, whose settings train.init never changes (a fixed parent is the from-scratch fixed run)."""
+    return continuation_config(config) if continuation else scratch_config(config)
+
+
+def train_sections(mode=None, continuation=False):
     """The config sections that determine a training run of `mode` (its rerun trigger):
     armswing.config.training_settings (fixed mode leaves out the arm-reward curriculum keys)."""
-    return canonical(training_settings(config, mode))
+    return canonical(training_settings(run_config(continuation), mode))
 
 
 def settings_digest(settings):
@@ -196,9 +211,12 @@ def checkpoint_digest(*keys, mode=None, chosen=None):
     return settings_digest(canonical(settings))
 
 
-def train_checkpoint_dir(wildcards):
-    digest = checkpoint_digest(*TRAINING_SECTIONS, mode=wildcards.mode)
-    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
+def train_checkpoint_dir(wildcards, continuation=False):
+    """The run's checkpoint folder, keyed by its settings; `armswing train --parent` adds a folder per parent."""
+    mode = getattr(wildcards, "mode", "fixed")  # the parent rule has no mode wildcard
+    chosen = canonical(without_default_levers({k: run_config(continuation)[k] for k in TRAINING_SECTIONS}))
+    digest = checkpoint_digest(mode=mode, chosen=chosen)
+    return f"{CHECKPOINT_DIR}/{mode}/seed{wildcards.seed}/{digest}"
 
 
 def parent_dir(path, levels=1):

@@ -38,6 +38,7 @@ def main() -> None:
         df = relief_ladder(pol, mode, int(seed), cfg, log=lambda line: None)
         df["label"], df["flat_pass"] = label, flat_passes(r, crit)
         df["arm_R"], df["arm_L"], df["flat_vy"] = r.arm_phase_corr_right, r.arm_phase_corr_left, r.mean_vy_mps
+        df["shoulder_range"] = r.shoulder_range_rad
         frames.append(df)
         print(label, mode, seed, "flat_pass", flat_passes(r, crit), f"arm R {r.arm_phase_corr_right:.2f} "
               f"L {r.arm_phase_corr_left:.2f}", "covers", df.groupby("rms_m").covers.sum().to_dict(),

@@ -1,4 +1,6 @@
-"""Resumable training checkpoints (one file, ``checkpoint.pt``, rewritten atomically).
+"""Resumable training checkpoints (one file, ``checkpoint.pt``, rewritten atomically): the file format and its
+reading and writing; what goes in is ``Trainer.state_dict`` (``armswing.agent.trainer``), and
+``Trainer.load_state_dict`` resumes from it.
 
 A checkpoint holds everything the next generation depends on:
 - ``actor`` (the SAC actor / ES centre network), ``learner`` (critics, target critics, the three
@@ -27,23 +29,13 @@ two trainings running beside it). Format v1 files (numpy inside) still load.
 
 from __future__ import annotations
 
-import copy
-import logging
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
 
 from armswing.agent.device import to_cpu
 from armswing.agent.policy import atomic_torch_save
-from armswing.agent.sac import reseed_from_state
-from armswing.config import checkpoint_settings
-
-if TYPE_CHECKING:
-    from armswing.agent.trainer import Trainer
-
-log = logging.getLogger("armswing.train")
 
 CHECKPOINT_FORMAT = "armswing-checkpoint-v2"
 #: formats load_checkpoint reads: v1 kept numpy arrays as numpy (slow to pickle)
@@ -102,28 +94,6 @@ def load_checkpoint(checkpoint_dir: Path) -> dict | None:
     return unpack_arrays(state)
 
 
-def trainer_state(trainer: Trainer) -> dict:
-    """Everything ``trainer``'s next generation depends on, with every tensor on the CPU."""
-    return to_cpu({
-        "config": trainer.config, "mode": trainer.mode, "seed": trainer.seed,
-        "next_generation": trainer.next_generation, "env_steps": trainer.env_steps, "wall_s": trainer.wall_s,
-        "curve": copy.deepcopy(trainer.curve), "hall_of_fame": copy.deepcopy(trainer.hall_of_fame),
-        "probe_archive": copy.deepcopy(trainer.probe_archive),
-        "warm_started": trainer.warm_started, "time_to_walk": copy.deepcopy(trainer.time_to_walk),
-        "segments": copy.deepcopy(trainer.segments),
-        "centre_history": copy.deepcopy(trainer.centre_history),
-        "actor": trainer.actor.state_dict(),
-        "learner": trainer.learner.state_dict() if trainer.learner is not None else None,
-        "es": {"scale": trainer.scale.copy(), "centre": trainer.centre.copy()},
-        "replay": trainer.replay.state_dict(),
-        "rng": {
-            "env": trainer.env_rng.bit_generator.state, "es_noise": trainer.es_rng.bit_generator.state,
-            "replay": trainer.replay_rng.bit_generator.state, "perturb": trainer.perturb_rng.bit_generator.state,
-            "rollout_torch": trainer.rollout_gen.get_state(),
-            "rollout_torch_device": trainer.rollout_gen.device.type, "torch_global": torch.get_rng_state(),
-        },
-    })
-
 def note_segment(segments: list[dict], from_generation: int, machine: dict, git: dict) -> list[dict]:
     """``segments`` (who trained a run so far) with this process's ``machine`` and ``git`` state
     (:func:`armswing.provenance.git_state`) added from ``from_generation``, unless they are the last
@@ -138,42 +108,3 @@ def note_segment(segments: list[dict], from_generation: int, machine: dict, git:
     return out
 
 
-def restore_trainer(trainer: Trainer, state: dict) -> None:
-    """Resume ``trainer`` from ``state``; its config must match the run's on
-    :func:`armswing.config.checkpoint_settings`, its generations must not exceed ``train.generations``."""
-    for key, mine, theirs in (("config", checkpoint_settings(trainer.config, trainer.mode),
-                               checkpoint_settings(state["config"], trainer.mode)),
-                              ("mode", trainer.mode, state["mode"]), ("seed", trainer.seed, state["seed"])):
-        if theirs != mine:
-            raise ValueError(f"the checkpoint was written with a different {key}; delete the checkpoint "
-                             "folder or pass another --checkpoint-dir")
-    if state["next_generation"] > trainer.generations:
-        raise ValueError(f"train.generations is {trainer.generations} but the checkpoint has already run "
-                         f"{state['next_generation']} generations; a run can be extended, not shortened: raise "
-                         "train.generations or pass another --checkpoint-dir")
-    trainer.next_generation, trainer.env_steps, trainer.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
-    trainer.curve, trainer.hall_of_fame = copy.deepcopy(state["curve"]), copy.deepcopy(state["hall_of_fame"])
-    trainer.probe_archive = copy.deepcopy(state.get("probe_archive", []))
-    trainer.warm_started = state["warm_started"]
-    trainer.time_to_walk = copy.deepcopy(state.get("time_to_walk"))
-    trainer.centre_history = copy.deepcopy(state.get("centre_history", []))
-    trainer.segments = copy.deepcopy(state.get("segments", []))
-    trainer.actor.load_state_dict(state["actor"])
-    if trainer.learner is not None:
-        trainer.learner.load_state_dict(state["learner"])
-    trainer.scale = state["es"]["scale"].copy()
-    trainer.centre = state["es"]["centre"].copy()
-    trainer.replay.load_state_dict(state["replay"])
-    rng = state["rng"]
-    trainer.env_rng.bit_generator.state = rng["env"]
-    trainer.es_rng.bit_generator.state = rng["es_noise"]
-    trainer.replay_rng.bit_generator.state = rng["replay"]
-    trainer.perturb_rng.bit_generator.state = rng["perturb"]
-    saved_device = rng.get("rollout_torch_device", "cpu")
-    if saved_device == trainer.rollout_gen.device.type:
-        trainer.rollout_gen.set_state(rng["rollout_torch"])
-    else:  # CPU and CUDA Generator states differ: continue on a stream derived from the saved one
-        trainer.rollout_gen.manual_seed(reseed_from_state(rng["rollout_torch"]))
-        log.warning(f"checkpoint written on {saved_device}, resuming on {trainer.device}: torch noise streams "
-                    "re-seeded, so the run continues but not bit-identically to an uninterrupted one")
-    torch.set_rng_state(rng["torch_global"])

@@ -107,7 +107,7 @@ def eta_s(next_generation: int, total: int, recent_s: list[float], train: dict) 
 
 def _progress_line(row: dict, generations: int, eta: float) -> str:
     return (f"gen {row['generation'] + 1}/{generations} | pop mean {row['pop_return_mean']:.3f} "
-            f"max {row['pop_return_max']:.3f} | sac {row['sac_return']:.3f} | sigma {row['sigma']:.4f} | "
+            f"max {row['pop_return_max']:.3f} | fitness {row['pop_fitness_mean']:.3f} | sac {row['sac_return']:.3f} | sigma {row['sigma']:.4f} | "
             f"steps {row['env_steps']} | ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}")
 
 

@@ -13,7 +13,8 @@ phase the mode asks for, with both shoulders' phase correlation ≥ ``select.min
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -24,13 +25,34 @@ from armswing.agent.networks import Actor, PopulationActor, set_flat_params
 from armswing.agent.policy import OBS_EPS, normalize_obs
 from armswing.agent.population import rollout
 
-if TYPE_CHECKING:
-    from armswing.agent.trainer import Trainer
-
 HALL_OF_FAME_SIZE = 3
 #: select.method walk draws its reset seeds at or above this: walk-check resets with the policy seed
 #: (0–4 in the default config), the evaluation and the walk probe with 0
 WALK_SELECT_MIN_RESET_SEED = 1000
+
+
+@dataclass(frozen=True)
+class Run:
+    """What the returned policy's choice reads of a training run (``Trainer.selection_run`` builds it):
+    the settings, the candidates and the streams and factories the re-evaluation draws from."""
+
+    config: dict
+    mode: str
+    obs_dim: int
+    act_dim: int
+    n_members: int
+    max_steps: int
+    hall_of_fame: list[dict]
+    probe_archive: list[dict]
+    final: dict
+    """the final θ_c as a candidate (:func:`candidate`'s keys)"""
+    new_actor: Callable[[], Actor]
+    """a fresh actor of the run's network and sizes, on the CPU"""
+    template: Actor
+    """the population's template network (``select.method training_return``)"""
+    env_factory: Callable
+    env_rng: np.random.Generator
+    perturb_rng: np.random.Generator
 
 
 def probe_archive_rank(candidate: dict) -> tuple:
@@ -82,23 +104,20 @@ def update_probe_archive(archive: list[dict], keep: int, params, fitness, genera
     del archive[keep:]
 
 
-def returned_policy_candidates(trainer: Trainer, with_probes: bool) -> list[dict]:
+def returned_policy_candidates(run: Run, with_probes: bool) -> list[dict]:
     """What the returned policy is chosen among: the hall of fame, the probe archive (``with_probes``)
     and the final θ_c, each with its ``source``."""
-    obs_mean, obs_var = trainer.obs_stats()
-    final = {"fitness": float("nan"), "generation": trainer.next_generation - 1, "member": -1,
-             "params": trainer.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var, "source": "final_centre"}
-    return ([{**c, "source": "hall_of_fame"} for c in trainer.hall_of_fame]
-            + ([{**c, "source": "probe_archive"} for c in trainer.probe_archive] if with_probes else [])
-            + [final])
+    return ([{**c, "source": "hall_of_fame"} for c in run.hall_of_fame]
+            + ([{**c, "source": "probe_archive"} for c in run.probe_archive] if with_probes else [])
+            + [{**run.final, "source": "final_centre"}])
 
-def _rows(trainer: Trainer, cands: list[dict], reps: int):
+def _rows(run: Run, cands: list[dict], reps: int):
     """Each candidate's parameters and observation statistics repeated ``reps`` times (row c·reps + k):
     (params, obs_mean, obs_var), the statistics None when normalisation is off."""
     params = np.repeat(np.stack([c["params"] for c in cands]), reps, axis=0)
-    if trainer.agent_cfg["obs_normalization"] == "none":
+    if run.config["agent"]["obs_normalization"] == "none":
         return params, None, None
-    dim = trainer.obs_dim
+    dim = run.obs_dim
 
     def stat(key, fill):
         return np.repeat(np.stack([c[key] if c[key] is not None else np.full(dim, fill, np.float32)
@@ -107,24 +126,24 @@ def _rows(trainer: Trainer, cands: list[dict], reps: int):
     return params, stat("obs_mean", 0.0), stat("obs_var", 1.0 - OBS_EPS)
 
 
-def select_returned_policy(trainer: Trainer) -> tuple[Actor, dict]:
-    """The returned policy among the run's candidates, by ``select.method`` (module docstring); sets
-    ``trainer.returned_obs_stats`` to the chosen candidate's observation statistics."""
-    sel = trainer.config["select"]
-    cands = returned_policy_candidates(trainer, with_probes=sel["method"] != "training_return")
+def select_returned_policy(run: Run) -> tuple[Actor, dict, tuple]:
+    """The returned policy among the run's candidates, by ``select.method`` (module docstring): its actor,
+    the choice's record and the chosen candidate's observation statistics (obs_mean, obs_var)."""
+    sel = run.config["select"]
+    cands = returned_policy_candidates(run, with_probes=sel["method"] != "training_return")
     if sel["method"] == "walk":
-        return _select_by_walk(trainer, cands)
-    reps, steps = max(1, trainer.n_members // 4), trainer.max_steps
-    env = trainer.env_factory(len(cands) * reps, int(trainer.env_rng.integers(2**31)))
+        return _select_by_walk(run, cands)
+    reps, steps = max(1, run.n_members // 4), run.max_steps
+    env = run.env_factory(len(cands) * reps, int(run.env_rng.integers(2**31)))
     env.max_episode_steps = steps
-    params, mean, var = _rows(trainer, cands, reps)
-    roll = rollout(env, int(trainer.env_rng.integers(2**31)), steps, trainer.act_dim,
-                   PopulationActor(trainer.actor, torch.from_numpy(params)), mean, var)
+    params, mean, var = _rows(run, cands, reps)
+    roll = rollout(env, int(run.env_rng.integers(2**31)), steps, run.act_dim,
+                   PopulationActor(run.template, torch.from_numpy(params)), mean, var)
     scores = roll.returns.reshape(len(cands), reps).mean(1)
     survived = (roll.lengths >= steps).reshape(len(cands), reps).mean(1)
     best = select_best(scores)
     chosen = cands[best]
-    actor = trainer._new_actor()
+    actor = run.new_actor()
     set_flat_params(actor, torch.from_numpy(chosen["params"]))
     info = {
         "method": sel["method"], "chosen": chosen["source"],
@@ -136,18 +155,17 @@ def select_returned_policy(trainer: Trainer) -> tuple[Actor, dict]:
                         "return_mean": float(sc), "survived_fraction": float(sv)}
                        for c, sc, sv in zip(cands, scores, survived, strict=True)],
     }
-    trainer.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
-    return actor, info
+    return actor, info, (chosen["obs_mean"], chosen["obs_var"])
 
-def _batched_walk_rollouts(trainer: Trainer, cands: list[dict], resets: list[int]) -> list[list[gait.Rollout]]:
+def _batched_walk_rollouts(run: Run, cands: list[dict], resets: list[int]) -> list[list[gait.Rollout]]:
     """Every candidate × reset in one lockstep batch (``gait.rollout_batch``), under pushes drawn once
     and shared by every candidate (``select.push_max_impulse_ns``, D-walk-25): row c·E + e is candidate
     c from reset e."""
-    sel, env = trainer.config["select"], trainer.config["env"]
+    sel, env = run.config["select"], run.config["env"]
     n_eps = len(resets)
-    params, mean, var = _rows(trainer, cands, n_eps)
+    params, mean, var = _rows(run, cands, n_eps)
     with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
-        template = trainer._new_actor()
+        template = run.new_actor()
     pop = PopulationActor(template, torch.from_numpy(params), device="cpu")
     state = [pop.initial_state()]
 
@@ -158,14 +176,14 @@ def _batched_walk_rollouts(trainer: Trainer, cands: list[dict], resets: list[int
         return torch.tanh(mu).numpy()
 
     steps = int(round(sel["horizon_s"] / env["control_dt_s"]))
-    pushes = perturb.draw_push_plan(trainer.perturb_rng, len(cands), n_eps, steps, env["control_dt_s"],
+    pushes = perturb.draw_push_plan(run.perturb_rng, len(cands), n_eps, steps, env["control_dt_s"],
                                     sel["push_interval_s"], sel["push_max_impulse_ns"])
-    rolls = gait.rollout_batch(act, trainer.mode, [r for _ in cands for r in resets], env, sel["horizon_s"],
-                               pushes=pushes, contact_debounce_s=trainer.config["metrics"]["contact_debounce_s"])
+    rolls = gait.rollout_batch(act, run.mode, [r for _ in cands for r in resets], env, sel["horizon_s"],
+                               pushes=pushes, contact_debounce_s=run.config["metrics"]["contact_debounce_s"])
     return [rolls[c * n_eps:(c + 1) * n_eps] for c in range(len(cands))]
 
 
-def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
+def _select_by_walk(run: Run, cands: list[dict]) -> tuple[Actor, dict, tuple]:
     """``select.method: walk``: every candidate rolled out from the same ``select.episodes``
     reset-noise draws (seeds ≥ WALK_SELECT_MIN_RESET_SEED, never walk-check's or the evaluation's),
     ``select.horizon_s`` on flat ground, the rollout walk-check does; the most episodes that meet
@@ -173,18 +191,18 @@ def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
     distance. With ``select.min_arm_phase_corr`` > 0 an episode walks only when the arms reach it too;
     among candidates equal on that, walk-check's own criterion (arms in the mode's phase at all) ranks
     next, so a candidate of the mode still wins over one that only survives (D-walk-27)."""
-    sel = trainer.config["select"]
-    crit = {**trainer.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
-    resets = [int(r) for r in trainer.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
+    sel = run.config["select"]
+    crit = {**run.config["walk_check"], "flat_horizon_s": sel["horizon_s"]}
+    resets = [int(r) for r in run.env_rng.integers(WALK_SELECT_MIN_RESET_SEED, 2**31, size=sel["episodes"])]
     walked, walked_check, survived, distance = [], [], [], []
-    for rolls in _batched_walk_rollouts(trainer, cands, resets):
+    for rolls in _batched_walk_rollouts(run, cands, resets):
         walked.append(float(np.mean([gait.flat_passes(r, crit, sel["min_arm_phase_corr"]) for r in rolls])))
         walked_check.append(float(np.mean([gait.flat_passes(r, crit) for r in rolls])))
         survived.append(float(np.mean([not r.fell and r.duration_s >= sel["horizon_s"] - 1e-6 for r in rolls])))
         distance.append(float(np.mean([r.distance_m for r in rolls])))
     best = select_best(distance, survived, walked, walked_check)
     chosen = cands[best]
-    actor = trainer._new_actor()
+    actor = run.new_actor()
     set_flat_params(actor, torch.from_numpy(chosen["params"]))
     info = {
         "method": "walk", "chosen": chosen["source"],
@@ -192,11 +210,10 @@ def _select_by_walk(trainer: Trainer, cands: list[dict]) -> tuple[Actor, dict]:
         "training_fitness": chosen["fitness"], "reevaluation_walk_fraction": walked[best],
         "reevaluation_walk_check_fraction": walked_check[best],
         "reevaluation_survived_fraction": survived[best], "reevaluation_distance_mean_m": distance[best],
-        "reevaluation_episodes": len(resets), "reevaluation_steps": int(round(sel["horizon_s"] / trainer.config["env"]["control_dt_s"])),
+        "reevaluation_episodes": len(resets), "reevaluation_steps": int(round(sel["horizon_s"] / run.config["env"]["control_dt_s"])),
         "reevaluation_reset_seeds": resets,
         "candidates": [{"source": c["source"], "generation": int(c["generation"]), "walk_fraction": w,
                         "walk_check_fraction": wc, "survived_fraction": sv, "distance_mean_m": d}
                        for c, w, wc, sv, d in zip(cands, walked, walked_check, survived, distance, strict=True)],
     }
-    trainer.returned_obs_stats = (chosen["obs_mean"], chosen["obs_var"])
-    return actor, info
+    return actor, info, (chosen["obs_mean"], chosen["obs_var"])

@@ -33,6 +33,13 @@ from armswing.sim.core import observation_names
 from armswing.sim.model import INITIAL_JOINT_DEG, JOINT_RANGE_DEG
 
 
+def phase_penalty_value(corr: float, weight: float, bar: float) -> float:
+    """One episode's phase penalty (``train.phase_penalty``): weight × max(0, bar − c); an undefined c (NaN:
+    an early fall, a still shoulder) counts as −1, fully out of phase, never as NaN."""
+    c = float(corr) if np.isfinite(corr) else -1.0
+    return float(weight) * max(0.0, float(bar) - c)
+
+
 def parent_digest(parent: dict) -> str:
     """12 hex digits of a parent policy's weights and observation statistics (its network too): the
     continuation's checkpoint key, so that a retrained parent never resumes an old continuation."""

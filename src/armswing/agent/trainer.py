@@ -1,15 +1,23 @@
 """``armswing train``: the ES–SAC generation loop (§3.1–3.2, §4), resumable and seeded.
 
-One generation (``agent.algorithm: es_sac``, ``es.update_scheme: matlab``, the default):
-1. The population is the SAC actor θ_c (member 0, the gradient actor, acting stochastically) plus
-   N−1 perturbations θ_i = θ_c + ε_i (Eq 3.1) acting deterministically with their mean actions.
+One generation (``agent.algorithm: es_sac``, ``es.update_scheme: injection``, ``es.population_update:
+antithetic``, the defaults):
+1. The population is θ_c plus N−1 mirrored perturbations θ_c ± ε_i (Eq 3.1), all acting deterministically
+   with their mean actions; under ``injection`` member 0 is the SAC actor, refined from the last θ_c
+   (deterministic too with ``es.sac_member_deterministic``, the default, D-walk-26; sampled otherwise).
 2. All N members play ``es.evaluations_per_individual`` episodes each, in lockstep through one
-   ``BatchWalker`` (one batched actor call per control step); every transition enters the replay.
-3. ES step: fitness = mean episode return; the elites' weighted mix becomes the new θ_c, written
-   into the SAC actor (critics untouched, §3.2).
-4. SAC phase: ``es.train_epochs`` updates, each one mini-batch used for ``agent.epochs_per_update``
-   gradient steps (Table 4's "2 epochs per update"), so 50 × 2 = 100 gradient steps per generation.
-   They refine θ_c after the ES step (§3.2: "refine the actor parameters after the ES step").
+   ``BatchWalker`` (one batched actor call per control step), under the generation's pushes and dynamics
+   draws (``armswing.agent.perturb``); every transition enters the replay.
+3. ES step: fitness = mean episode return (Table 3's reward) less ``train.phase_penalty`` (D-walk-33, off by
+   default); the antithetic finite-difference step over the ``es.top_directions`` best pairs gives the new
+   θ_c, which the SAC actor replaces only by beating every member (``injection``, D-agent-9). Under
+   ``update_scheme: matlab`` the elites' weighted mix becomes θ_c and is written into the SAC actor (§3.2).
+4. SAC phase: ``es.train_epochs`` mini-batches, each used for ``agent.epochs_per_update`` gradient steps
+   (Table 4's "2 epochs per update"): 10 × 2 = 20 gradient steps per generation at the defaults. They refine
+   the SAC actor after the ES step (§3.2: "refine the actor parameters after the ES step").
+
+The learning curve logs the population's Table 3 returns (``pop_return_*``, ``sac_return``) and, apart,
+the fitness ES ranks (``pop_fitness_mean``); the walk probe reads the best Table 3 return.
 
 ``agent.algorithm: sac``: N stochastic copies of the SAC actor per generation (same episodes and
 env steps as the population), SAC phase, no ES step. ``es``: member 0 = θ_c deterministic, no
@@ -17,7 +25,8 @@ gradient updates (the critics stay untrained; q0, α and losses are NaN).
 
 Observation normalisation (``running``): mean/variance over every observation collected so far
 (warm start included), frozen for a whole generation (rollouts and updates) and refreshed at the
-start of the next; stored with the policy.
+start of the next; stored with the policy. A shared-legs continuation (``parent``, D-walk-33) starts them
+from its parent's (``armswing.agent.shared_legs``).
 
 Device (``train.device``): ``armswing.agent.device``.
 
@@ -27,6 +36,7 @@ The returned policy: ``armswing.agent.selection``; the run with restarts, proven
 
 from __future__ import annotations
 
+import copy
 import logging
 import time
 
@@ -35,8 +45,7 @@ import torch
 
 from armswing import gait
 from armswing.agent import es, perturb, selection, shared_legs
-from armswing.agent.checkpoint import restore_trainer, trainer_state
-from armswing.agent.device import resolve_device
+from armswing.agent.device import resolve_device, to_cpu
 from armswing.agent.networks import (
     Actor,
     PopulationActor,
@@ -47,9 +56,9 @@ from armswing.agent.networks import (
 from armswing.agent.policy import Policy, normalize_obs
 from armswing.agent.population import EnvFactory, Rollout, reset_env, rollout
 from armswing.agent.replay import ReplayBuffer
-from armswing.agent.sac import SACLearner
+from armswing.agent.sac import SACLearner, reseed_from_state
 from armswing.agent.schedules import arm_guide_factor_at, arm_reward_scale_at, episode_cap_at
-from armswing.config import arm_phase_guide_gain, phase_penalty, probe_min_arm_phase_corr
+from armswing.config import arm_phase_guide_gain, checkpoint_settings, phase_penalty, probe_min_arm_phase_corr
 from armswing.modes import MODE_NAMES, arm_mode, mode_phase_correlation
 
 MODES = MODE_NAMES
@@ -109,7 +118,7 @@ class Trainer:
 
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(_seed_int(streams["torch_init"]))
-            self.actor = self._new_actor()
+            self.actor = self.new_actor()
             critic = TwinCritic(self.obs_dim, self.act_dim, agent["hidden_size"], agent["lstm_hidden_size"],
                                 agent["network"])
         self.scale = es.parameter_scale([p.detach().numpy() for p in self.actor.parameters()],
@@ -169,7 +178,7 @@ class Trainer:
         self.centre_history: list[dict] = []  # θ_c at every checkpoint (armswing.agent.run.snapshot_centre)
         self.segments: list[dict] = []  # the machines and code that trained the run (checkpoint.note_segment)
 
-    def _new_actor(self) -> Actor:
+    def new_actor(self) -> Actor:
         """A fresh actor on the CPU (the trainer moves its own SAC actor to ``train.device``)."""
         a = self.agent_cfg
         return Actor(self.obs_dim, self.act_dim, a["hidden_size"], a["lstm_hidden_size"], a["network"],
@@ -276,7 +285,7 @@ class Trainer:
         pen = np.empty(n_rows)
         for j in range(n_rows):
             c = mode_phase_correlation(roll.obs[: roll.lengths[j], j][:, cols], joints, self.mode)
-            pen[j] = weight * max(0.0, bar - (c if np.isfinite(c) else -1.0))
+            pen[j] = shared_legs.phase_penalty_value(c, weight, bar)
         return pen.reshape(-1, self.evals).mean(1)
 
     # ------------------------------------------------------------------ one generation
@@ -317,7 +326,7 @@ class Trainer:
         """A deterministic Policy of one parameter vector and its observation statistics (the walk
         probe's, select.method walk's); the global torch stream does not move."""
         with torch.random.fork_rng(devices=[]):  # a fresh actor's init must not move the global stream
-            actor = self._new_actor()
+            actor = self.new_actor()
         set_flat_params(actor, torch.from_numpy(params))
         return Policy(actor, obs_mean, obs_var, {"arm_mode": self.mode})
 
@@ -451,15 +460,82 @@ class Trainer:
         self.next_generation = g + 1
         return row
 
+    def selection_run(self) -> selection.Run:
+        """What the returned policy's choice reads of this run (``armswing.agent.selection.Run``)."""
+        obs_mean, obs_var = self.obs_stats()
+        final = {"fitness": float("nan"), "generation": self.next_generation - 1, "member": -1,
+                 "params": self.es_centre(), "obs_mean": obs_mean, "obs_var": obs_var}
+        return selection.Run(
+            config=self.config, mode=self.mode, obs_dim=self.obs_dim, act_dim=self.act_dim,
+            n_members=self.n_members, max_steps=self.max_steps, hall_of_fame=self.hall_of_fame,
+            probe_archive=self.probe_archive, final=final, new_actor=self.new_actor, template=self.actor,
+            env_factory=self.env_factory, env_rng=self.env_rng, perturb_rng=self.perturb_rng)
+
     def select_returned_policy(self) -> tuple[Actor, dict]:
-        """The returned policy (``armswing.agent.selection``); sets ``returned_obs_stats``."""
-        return selection.select_returned_policy(self)
+        """The returned policy (``armswing.agent.selection``); sets ``returned_obs_stats`` to its statistics."""
+        actor, info, self.returned_obs_stats = selection.select_returned_policy(self.selection_run())
+        return actor, info
 
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict:
-        """Everything the next generation depends on (``armswing.agent.checkpoint.trainer_state``)."""
-        return trainer_state(self)
+        """Everything the next generation depends on, every tensor on the CPU (``armswing.agent.checkpoint``
+        writes it)."""
+        return to_cpu({
+            "config": self.config, "mode": self.mode, "seed": self.seed,
+            "next_generation": self.next_generation, "env_steps": self.env_steps, "wall_s": self.wall_s,
+            "curve": copy.deepcopy(self.curve), "hall_of_fame": copy.deepcopy(self.hall_of_fame),
+            "probe_archive": copy.deepcopy(self.probe_archive),
+            "warm_started": self.warm_started, "time_to_walk": copy.deepcopy(self.time_to_walk),
+            "segments": copy.deepcopy(self.segments),
+            "centre_history": copy.deepcopy(self.centre_history),
+            "actor": self.actor.state_dict(),
+            "learner": self.learner.state_dict() if self.learner is not None else None,
+            "es": {"scale": self.scale.copy(), "centre": self.centre.copy()},
+            "replay": self.replay.state_dict(),
+            "rng": {
+                "env": self.env_rng.bit_generator.state, "es_noise": self.es_rng.bit_generator.state,
+                "replay": self.replay_rng.bit_generator.state, "perturb": self.perturb_rng.bit_generator.state,
+                "rollout_torch": self.rollout_gen.get_state(),
+                "rollout_torch_device": self.rollout_gen.device.type, "torch_global": torch.get_rng_state(),
+            },
+        })
 
     def load_state_dict(self, state: dict) -> None:
-        """Resume from ``state`` (``armswing.agent.checkpoint.restore_trainer``)."""
-        restore_trainer(self, state)
+        """Resume from ``state``; its config must match the run's on :func:`armswing.config.checkpoint_settings`,
+        its generations must not exceed ``train.generations``."""
+        for key, mine, theirs in (("config", checkpoint_settings(self.config, self.mode),
+                                   checkpoint_settings(state["config"], self.mode)),
+                                  ("mode", self.mode, state["mode"]), ("seed", self.seed, state["seed"])):
+            if theirs != mine:
+                raise ValueError(f"the checkpoint was written with a different {key}; delete the checkpoint "
+                                 "folder or pass another --checkpoint-dir")
+        if state["next_generation"] > self.generations:
+            raise ValueError(f"train.generations is {self.generations} but the checkpoint has already run "
+                             f"{state['next_generation']} generations; a run can be extended, not shortened: raise "
+                             "train.generations or pass another --checkpoint-dir")
+        self.next_generation, self.env_steps, self.wall_s = state["next_generation"], state["env_steps"], state["wall_s"]
+        self.curve, self.hall_of_fame = copy.deepcopy(state["curve"]), copy.deepcopy(state["hall_of_fame"])
+        self.probe_archive = copy.deepcopy(state.get("probe_archive", []))
+        self.warm_started = state["warm_started"]
+        self.time_to_walk = copy.deepcopy(state.get("time_to_walk"))
+        self.centre_history = copy.deepcopy(state.get("centre_history", []))
+        self.segments = copy.deepcopy(state.get("segments", []))
+        self.actor.load_state_dict(state["actor"])
+        if self.learner is not None:
+            self.learner.load_state_dict(state["learner"])
+        self.scale = state["es"]["scale"].copy()
+        self.centre = state["es"]["centre"].copy()
+        self.replay.load_state_dict(state["replay"])
+        rng = state["rng"]
+        self.env_rng.bit_generator.state = rng["env"]
+        self.es_rng.bit_generator.state = rng["es_noise"]
+        self.replay_rng.bit_generator.state = rng["replay"]
+        self.perturb_rng.bit_generator.state = rng["perturb"]
+        saved_device = rng.get("rollout_torch_device", "cpu")
+        if saved_device == self.rollout_gen.device.type:
+            self.rollout_gen.set_state(rng["rollout_torch"])
+        else:  # CPU and CUDA Generator states differ: continue on a stream derived from the saved one
+            self.rollout_gen.manual_seed(reseed_from_state(rng["rollout_torch"]))
+            log.warning(f"checkpoint written on {saved_device}, resuming on {self.device}: torch noise streams "
+                        "re-seeded, so the run continues but not bit-identically to an uninterrupted one")
+        torch.set_rng_state(rng["torch_global"])

@@ -379,8 +379,8 @@ properties:
             type: object
             additionalProperties: false
             properties:
-              normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
-              anti_normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+              normal: {type: object, additionalProperties: false, default: {weight: 2000.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 2000.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+              anti_normal: {type: object, additionalProperties: false, default: {weight: 2000.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 2000.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
             default: {normal: {weight: 2000.0, bar: 0.5}, anti_normal: {weight: 2000.0, bar: 0.5}}
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
