@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from armswing.analysis import stats
+from armswing.analysis import claims
 from armswing.report import build
 from conftest import CONFIG, synthetic_upstream
 
@@ -61,7 +61,7 @@ def test_report_has_every_table_and_figure(report):
 def test_every_claim_has_a_computed_verdict(report):
     text = report.read_text()
     rows = re.findall(r'<tr class="(reproduced|notreproduced|inconclusive)"><td>(C\d+)</td>', text)
-    assert [r[1] for r in rows] == [c.claim_id for c in stats.CLAIMS]
+    assert [r[1] for r in rows] == [c.claim_id for c in claims.CLAIMS]
 
 
 def test_report_names_its_result_set_and_compares_with_the_shipped_tables(report, tmp_path):

@@ -11,7 +11,8 @@ import pandas as pd
 import pytest
 
 from armswing.analysis import stability as st
-from armswing.analysis.stats import StatsOptions, stability_claims, stability_table, table8_ladder
+from armswing.analysis.inference import StatsOptions
+from armswing.analysis.stability_table import stability_claims, stability_table, table8_ladder
 from armswing.sim import model as model_mod
 from armswing.sim import terrain
 from armswing.sim.batch import BatchWalker

@@ -7,12 +7,12 @@ import pandas as pd
 import pytest
 from scipy import stats as sps
 
-from armswing.analysis import stats
+from armswing.analysis import claims, inference, stats
 
 
 def test_kruskal_and_eta_squared_by_hand():
     # ranks 1-3 | 4-6 | 7-9: H = 12/(9·10)·(6²+15²+24²)/3 − 3·10 = 7.2; η²_H = (7.2 − 3 + 1)/(9 − 3)
-    r = stats.kruskal_eta({"a": [1, 2, 3], "b": [4, 5, 6], "c": [7, 8, 9]})
+    r = inference.kruskal_eta({"a": [1, 2, 3], "b": [4, 5, 6], "c": [7, 8, 9]})
     assert r["statistic"] == pytest.approx(7.2)
     assert r["eta2_H"] == pytest.approx(5.2 / 6)
     assert r["p"] == pytest.approx(np.exp(-7.2 / 2))      # χ²(2) survival = e^(−H/2)
@@ -21,7 +21,7 @@ def test_kruskal_and_eta_squared_by_hand():
 
 def test_kruskal_matches_scipy_with_ties():
     g = {"n": [8.1, 8.7, 8.7, 9.0, 8.5], "a": [7.9, 8.0, 8.2, 8.7, 7.2]}
-    r = stats.kruskal_eta(g)
+    r = inference.kruskal_eta(g)
     ref = sps.kruskal(*g.values())
     assert r["statistic"] == pytest.approx(ref.statistic) and r["p"] == pytest.approx(ref.pvalue)
     assert r["eta2_H"] == pytest.approx((ref.statistic - 2 + 1) / (10 - 2))
@@ -34,29 +34,29 @@ def test_kruskal_matches_scipy_with_ties():
     ({"a": [np.nan, np.nan], "b": [1.0, 2.0]}, "fewer than 2 groups"),
 ])
 def test_kruskal_degenerate_is_nan_with_note(groups, note):
-    r = stats.kruskal_eta(groups)
+    r = inference.kruskal_eta(groups)
     assert np.isnan(r["p"]) and np.isnan(r["eta2_H"]) and note in r["note"]
 
 
 def test_pvalue_corrections_by_hand():
     p = [0.01, 0.04, 0.03, float("nan")]
-    assert stats.adjust_pvalues(p, "holm")[:3] == pytest.approx([0.03, 0.06, 0.06])
-    assert stats.adjust_pvalues(p, "bonferroni")[:3] == pytest.approx([0.03, 0.12, 0.09])
-    assert np.isnan(stats.adjust_pvalues(p, "holm")[3])
-    assert stats.adjust_pvalues(p, "none")[:3] == pytest.approx(p[:3])
+    assert inference.adjust_pvalues(p, "holm")[:3] == pytest.approx([0.03, 0.06, 0.06])
+    assert inference.adjust_pvalues(p, "bonferroni")[:3] == pytest.approx([0.03, 0.12, 0.09])
+    assert np.isnan(inference.adjust_pvalues(p, "holm")[3])
+    assert inference.adjust_pvalues(p, "none")[:3] == pytest.approx(p[:3])
     with pytest.raises(ValueError, match="pairwise_correction"):
-        stats.adjust_pvalues(p, "sidak")
+        inference.adjust_pvalues(p, "sidak")
 
 
 def test_summary_iqm_and_seeded_bootstrap():
     x = [1.0, 2.0, 3.0, 4.0, 100.0]
-    s1 = stats.summarise(x, resamples=500, seed=3)
+    s1 = inference.summarise(x, resamples=500, seed=3)
     assert s1["iqm"] == pytest.approx(3.0)                # trim_mean(x, 0.25) drops 1 and 100
     assert s1["median"] == 3.0 and s1["q1"] == 2.0 and s1["q3"] == 4.0
     assert s1["sd"] == pytest.approx(np.std(x, ddof=1))
-    assert s1 == stats.summarise(x, resamples=500, seed=3)
+    assert s1 == inference.summarise(x, resamples=500, seed=3)
     assert s1["ci_low"] <= s1["iqm"] <= s1["ci_high"]
-    one = stats.summarise([2.0])
+    one = inference.summarise([2.0])
     assert one["n"] == 1 and one["median"] == 2.0 and np.isnan(one["sd"]) and np.isnan(one["ci_low"])
 
 
@@ -64,12 +64,12 @@ def _gm(values_by_mode_terrain):
     rows = []
     for (mode, terrain), vals in values_by_mode_terrain.items():
         for seed, v in enumerate(vals):
-            row = {m: float(v) for m in stats.ALL_METRICS}
+            row = {m: float(v) for m in claims.ALL_METRICS}
             rows.append({"mode": mode, "seed": seed, "terrain": terrain, "terrain_seed": -1, "fell": False, **row})
     return pd.DataFrame(rows)
 
 
-OPT = stats.StatsOptions(resamples=200)
+OPT = inference.StatsOptions(resamples=200)
 
 
 def test_table8_is_median_over_seeds_then_across_terrains():
@@ -91,24 +91,24 @@ def test_table7_mean_sd_over_seeds():
 
 def test_claim_verdicts_follow_the_data():
     faster = _gm({("normal", "flat"): [1.0, 1.1, 1.2, 1.3, 1.4], ("anti_normal", "flat"): [2.0, 2.1, 2.2, 2.3, 2.4]})
-    claim = next(c for c in stats.CLAIMS if c.claim_id == "C1")     # anti-normal faster than normal (flat)
-    r = stats.evaluate_claim(claim, stats.seed_values(faster, "flat", "V_y"), 0.05)
+    claim = next(c for c in claims.CLAIMS if c.claim_id == "C1")     # anti-normal faster than normal (flat)
+    r = claims.evaluate_claim(claim, claims.seed_values(faster, "flat", "V_y"), 0.05)
     assert r["verdict"] == "reproduced" and r["p"] == pytest.approx(1 / 252)   # exact one-sided MWU
     slower = _gm({("normal", "flat"): [2.0, 2.1, 2.2, 2.3, 2.4], ("anti_normal", "flat"): [1.0, 1.1, 1.2, 1.3, 1.4]})
-    assert stats.evaluate_claim(claim, stats.seed_values(slower, "flat", "V_y"), 0.05)["verdict"] == "not reproduced"
+    assert claims.evaluate_claim(claim, claims.seed_values(slower, "flat", "V_y"), 0.05)["verdict"] == "not reproduced"
     mixed = _gm({("normal", "flat"): [1.0, 2.0, 3.0, 4.0, 5.0], ("anti_normal", "flat"): [1.5, 2.5, 3.5, 4.5, 0.5]})
-    assert stats.evaluate_claim(claim, stats.seed_values(mixed, "flat", "V_y"), 0.05)["verdict"] == "inconclusive"
+    assert claims.evaluate_claim(claim, claims.seed_values(mixed, "flat", "V_y"), 0.05)["verdict"] == "inconclusive"
 
 
 def test_training_kw_claim_uses_normal_vs_anti_normal():
     runs = pd.DataFrame({"mode": ["normal"] * 5 + ["anti_normal"] * 5 + ["fixed"] * 5, "seed": list(range(5)) * 3,
                          "average_reward": [10, 11, 12, 13, 14, 1, 2, 3, 4, 5, 100, 100, 100, 100, 100],
                          "q0": [1.0] * 15, "elite_reward": [1.0] * 15, "plateau_generation": [1.0] * 15})
-    claim = next(c for c in stats.CLAIMS if c.claim_id == "C9")
-    r = stats.evaluate_claim(claim, stats._groups_for(claim, pd.DataFrame(), runs), 0.05)
+    claim = next(c for c in claims.CLAIMS if c.claim_id == "C9")
+    r = claims.evaluate_claim(claim, claims._groups_for(claim, pd.DataFrame(), runs), 0.05)
     ref = sps.kruskal([10, 11, 12, 13, 14], [1, 2, 3, 4, 5])
     assert r["verdict"] == "reproduced" and r["p"] == pytest.approx(ref.pvalue)
-    q0 = stats.evaluate_claim(next(c for c in stats.CLAIMS if c.claim_id == "C10"),
+    q0 = claims.evaluate_claim(next(c for c in claims.CLAIMS if c.claim_id == "C10"),
                               {"normal": runs["q0"][:5].to_numpy(), "anti_normal": runs["q0"][5:10].to_numpy()}, 0.05)
     assert q0["verdict"] == "inconclusive"             # all equal: KW undefined, never a crash
 
@@ -136,7 +136,7 @@ def test_full_stats_on_synthetic_fixture_write_valid_json(tmp_path):
     numbers = json.loads((tmp_path / "stats" / "numbers.json").read_text())   # strict JSON: no NaN
     assert set(numbers["table7"]) == {"normal", "anti_normal", "fixed"}
     assert numbers["table8"]["normal"]["V_y"]["n"] == 2      # two terrain seeds
-    assert len(numbers["claims"]) == len(stats.CLAIMS)
+    assert len(numbers["claims"]) == len(claims.CLAIMS)
     assert numbers["walk"]["walked"] is True
     for name in ("table6", "table7", "table8", "tests"):
         assert (tmp_path / "stats" / f"{name}.csv").stat().st_size > 0

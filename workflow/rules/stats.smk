@@ -5,7 +5,7 @@ rule stats:
     input:
         **METRICS_OUTPUTS,
         **STABILITY_OUTPUTS,
-        code=source("src/armswing/analysis/stats.py"),
+        code=[source(f"src/armswing/analysis/{name}.py") for name in ("stats", "inference", "claims", "stability_table")],
     output:
         **STATS_OUTPUTS,
     params:

@@ -18,6 +18,9 @@ Aggregation (paper §3.5 and §4):
 * Table 8 (rough) — for each terrain seed the median over policy seeds, then the median and IQR
   across terrain seeds.
 * Tests between modes use one value per policy seed (on rough: the seed's median over terrains).
+
+The parts live beside this module: the pure statistics in ``analysis.inference``, the tests, claims and
+the Collins comparison in ``analysis.claims``, the stability tables in ``analysis.stability_table``.
 """
 
 from __future__ import annotations
@@ -26,16 +29,15 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy import stats as sps
 
+from armswing.analysis.claims import ALL_METRICS, between_mode_tests, collins_comparison, evaluate_claims
+from armswing.analysis.inference import StatsOptions, median_of_medians, modes_present, summarise
 from armswing.analysis.schema import (
-    ARM_MODES,
     ARM_SWING,
     GAIT_METRICS,
     LEARNING_CURVES,
@@ -43,130 +45,19 @@ from armswing.analysis.schema import (
     read_metadata,
     read_parquet,
 )
+from armswing.analysis.stability_table import stability_claims, stability_table, table8_ladder
 from armswing.gait import min_speed_mps
 from armswing.io import atomic_write
 from armswing.modes import weaker_side
 
-#: the eight columns of Tables 7 and 8, in the paper's order
-TABLE_METRICS: tuple[str, ...] = (
-    "V_y", "abs_V_x", "dz", "abs_X", "abs_P", "abs_P_per_V_y", "abs_tau", "abs_tau_per_V_y",
-)
-#: further per-rollout metrics reported beside them (Figure 3 (j)–(l) and beyond the paper)
-EXTRA_METRICS: tuple[str, ...] = (
-    "W_step", "W_dist", "CoT", "step_count", "cadence", "stride_length",
-    "free_moment_peak", "free_moment_rms", "angmom_z_range",
-)
-ALL_METRICS = TABLE_METRICS + EXTRA_METRICS
 FINAL_WINDOW_FRACTION = 0.10   # Table 6: last 10 % of generations (D-analysis-6)
 REWARD_COLUMN = "pop_return_mean"  # Figure 3(a) / Table 6 "average reward" (D-analysis-6)
 PLATEAU_FRACTION = 0.90        # plateau = first generation reaching 90 % of the final rise (D-analysis-7)
-PAIRWISE_CORRECTIONS = ("holm", "bonferroni", "none")
 #: issue 25's arm-mode targets: each walking seed's weaker shoulder follows its hip in the mode's phase at
 #: a correlation of at least this (modes.arm_leg_phase_correlation) ...
 ARM_PHASE_TARGET_CORR = 0.5
 #: ... and anti-normal's median shoulder range of motion is at least this fraction of normal's
 ARM_ROM_RATIO_TARGET = 0.6
-
-
-# ---------------------------------------------------------------------------- pure statistics
-def eta_squared_h(h: float, n: int, k: int) -> float:
-    """Kruskal–Wallis effect size η²_H = (H − k + 1) / (n − k) (Tomczak & Tomczak 2014; paper §3.5)."""
-    if n - k <= 0 or not np.isfinite(h):
-        return float("nan")
-    return float((h - k + 1) / (n - k))
-
-
-def kruskal_eta(groups: dict[str, np.ndarray]) -> dict[str, Any]:
-    """KW H, p and η²_H over the non-empty groups (NaN dropped). Degenerate input gives NaN + note."""
-    clean = {k: np.asarray(v, float)[np.isfinite(np.asarray(v, float))] for k, v in groups.items()}
-    clean = {k: v for k, v in clean.items() if len(v)}
-    n, k = sum(len(v) for v in clean.values()), len(clean)
-    out = {"test": "kruskal", "groups": "|".join(clean), "n": n, "k": k,
-           "statistic": float("nan"), "p": float("nan"), "eta2_H": float("nan"), "note": ""}
-    if k < 2:
-        out["note"] = f"undefined: fewer than 2 groups with data ({k})"
-    elif n - k <= 0:
-        out["note"] = f"undefined: n - k = {n - k} <= 0"
-    elif len(np.unique(np.concatenate(list(clean.values())))) == 1:
-        out["note"] = "undefined: all values are identical"
-    else:
-        res = sps.kruskal(*clean.values())
-        out.update(statistic=float(res.statistic), p=float(res.pvalue),
-                   eta2_H=eta_squared_h(float(res.statistic), n, k))
-    return out
-
-
-def mann_whitney(a: np.ndarray, b: np.ndarray, alternative: str = "two-sided") -> dict[str, Any]:
-    """Mann–Whitney U of a vs b (NaN dropped); exact p for small samples without ties."""
-    a = np.asarray(a, float)[np.isfinite(np.asarray(a, float))]
-    b = np.asarray(b, float)[np.isfinite(np.asarray(b, float))]
-    out = {"test": f"mannwhitney_{alternative}", "n": len(a) + len(b),
-           "statistic": float("nan"), "p": float("nan"), "note": ""}
-    if len(a) < 1 or len(b) < 1:
-        out["note"] = f"undefined: group sizes {len(a)} and {len(b)}"
-    elif len(np.unique(np.concatenate([a, b]))) == 1:
-        out["note"] = "undefined: all values are identical"
-    else:
-        res = sps.mannwhitneyu(a, b, alternative=alternative)
-        out.update(statistic=float(res.statistic), p=float(res.pvalue))
-    return out
-
-
-def adjust_pvalues(p: list[float], method: str) -> list[float]:
-    """Holm or Bonferroni family-wise correction; NaN p-values stay NaN and do not count."""
-    if method not in PAIRWISE_CORRECTIONS:
-        raise ValueError(f"stats.pairwise_correction must be one of {list(PAIRWISE_CORRECTIONS)}, got {method!r}")
-    p = np.asarray(p, float)
-    out = p.copy()
-    ok = np.flatnonzero(np.isfinite(p))
-    m = len(ok)
-    if method == "none" or m == 0:
-        return out.tolist()
-    if method == "bonferroni":
-        out[ok] = np.minimum(1.0, p[ok] * m)
-        return out.tolist()
-    order = ok[np.argsort(p[ok], kind="stable")]
-    running = 0.0
-    for rank, idx in enumerate(order):
-        running = max(running, min(1.0, (m - rank) * p[idx]))
-        out[idx] = running
-    return out.tolist()
-
-
-def interquartile_mean(x: np.ndarray) -> float:
-    """IQM = scipy.stats.trim_mean(x, 0.25) (rliable, ref [39])."""
-    x = np.asarray(x, float)
-    return float(sps.trim_mean(x, 0.25)) if len(x) else float("nan")
-
-
-def summarise(x: np.ndarray, *, resamples: int = 2000, seed: int = 0, level: float = 0.95) -> dict[str, Any]:
-    """n, mean, SD, median, Q1, Q3, IQR, IQM and a seeded percentile-bootstrap CI of the IQM."""
-    x = np.asarray(x, float)
-    x = x[np.isfinite(x)]
-    nan = float("nan")
-    out = {"n": int(len(x)), "mean": nan, "sd": nan, "median": nan, "q1": nan, "q3": nan, "iqr": nan,
-           "iqm": nan, "ci_low": nan, "ci_high": nan}
-    if not len(x):
-        return out
-    q1, med, q3 = np.percentile(x, [25, 50, 75])
-    out.update(mean=float(x.mean()), median=float(med), q1=float(q1), q3=float(q3), iqr=float(q3 - q1),
-               iqm=interquartile_mean(x))
-    if len(x) >= 2:
-        out["sd"] = float(x.std(ddof=1))
-        if len(np.unique(x)) > 1:
-            res = sps.bootstrap((x,), lambda s, axis=-1: sps.trim_mean(s, 0.25, axis=axis),
-                                n_resamples=resamples, confidence_level=level, method="percentile",
-                                rng=np.random.default_rng(seed))
-            out.update(ci_low=float(res.confidence_interval.low), ci_high=float(res.confidence_interval.high))
-        else:
-            out.update(ci_low=float(x[0]), ci_high=float(x[0]))
-    return out
-
-
-def median_of_medians(df: pd.DataFrame, metric: str, inner: str = "seed", outer: str = "terrain") -> np.ndarray:
-    """Table 8's order: for each ``outer`` level the median over ``inner``; returns those medians."""
-    del inner  # the inner level is whatever varies within an outer group
-    return df.groupby(outer, sort=True)[metric].median().to_numpy()
 
 
 # ------------------------------------------------------------------------- learning curves
@@ -215,28 +106,10 @@ def run_summaries(curves: pd.DataFrame) -> pd.DataFrame:
 
 
 # --------------------------------------------------------------------------------- tables
-@dataclass(frozen=True)
-class StatsOptions:
-    resamples: int = 2000
-    seed: int = 0
-    level: float = 0.95
-    correction: str = "holm"
-    alpha: float = 0.05
-
-    @classmethod
-    def from_config(cls, config: dict[str, Any]) -> StatsOptions:
-        s = config["stats"]
-        return cls(int(s["bootstrap_resamples"]), int(s["bootstrap_seed"]), float(s["confidence_level"]),
-                   str(s["pairwise_correction"]), float(s["alpha"]))
-
-
-def _modes_present(df: pd.DataFrame) -> list[str]:
-    return [m for m in ARM_MODES if m in set(df["mode"])]
-
 
 def table6(runs: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
     rows = []
-    for mode in _modes_present(runs):
+    for mode in modes_present(runs):
         r = runs[runs["mode"] == mode]
         for q in ("average_reward", "q0", "elite_reward", "plateau_generation"):
             rows.append({"table": "table6", "mode": mode, "metric": q,
@@ -248,7 +121,7 @@ def table7(gm: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
     """Flat terrain: per mode, summaries over policy seeds."""
     flat = gm[gm["terrain"] == "flat"]
     rows = []
-    for mode in _modes_present(flat):
+    for mode in modes_present(flat):
         g = flat[flat["mode"] == mode]
         for metric in ALL_METRICS:
             rows.append({"table": "table7", "terrain": "flat", "mode": mode, "metric": metric,
@@ -262,7 +135,7 @@ def table8(gm: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
     """Rough terrain: per terrain seed the median over policy seeds, then summaries across terrains."""
     rough = gm[gm["terrain"] != "flat"]
     rows = []
-    for mode in _modes_present(rough):
+    for mode in modes_present(rough):
         g = rough[rough["mode"] == mode]
         for metric in ALL_METRICS:
             per_terrain = median_of_medians(g.dropna(subset=[metric]), metric)
@@ -270,283 +143,6 @@ def table8(gm: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
                          "n_fell": int(g["fell"].sum()), "n_rollouts": int(len(g)),
                          **summarise(per_terrain, resamples=opt.resamples, seed=opt.seed, level=opt.level)})
     return pd.DataFrame(rows)
-
-
-def seed_values(gm: pd.DataFrame, scope: str, metric: str) -> dict[str, np.ndarray]:
-    """One value per policy seed per mode: flat → the flat rollout; rough → median over terrains."""
-    part = gm[gm["terrain"] == "flat"] if scope == "flat" else gm[gm["terrain"] != "flat"]
-    per_seed = part.groupby(["mode", "seed"])[metric].median().reset_index()
-    return {m: per_seed.loc[per_seed["mode"] == m, metric].to_numpy() for m in _modes_present(part)}
-
-
-def between_mode_tests(gm: pd.DataFrame, runs: pd.DataFrame, opt: StatsOptions) -> pd.DataFrame:
-    """KW + η²_H across modes for every metric and scope, then pairwise two-sided MWU with correction."""
-    rows = []
-    scopes = [s for s in ("flat", "rough") if ((gm["terrain"] == "flat") == (s == "flat")).any()]
-    for scope in scopes:
-        for metric in ALL_METRICS:
-            groups = seed_values(gm, scope, metric)
-            rows.append({"scope": scope, "metric": metric, **kruskal_eta(groups)})
-            pair_rows = []
-            names = list(groups)
-            for i in range(len(names)):
-                for j in range(i + 1, len(names)):
-                    r = mann_whitney(groups[names[i]], groups[names[j]])
-                    pair_rows.append({"scope": scope, "metric": metric, "groups": f"{names[i]}|{names[j]}", **r})
-            adj = adjust_pvalues([r["p"] for r in pair_rows], opt.correction)
-            for r, pa in zip(pair_rows, adj, strict=True):
-                r["p_adjusted"], r["correction"] = pa, opt.correction
-            rows += pair_rows
-    for metric in ("average_reward", "q0", "plateau_generation"):
-        groups = {m: runs.loc[runs["mode"] == m, metric].to_numpy() for m in ("normal", "anti_normal")
-                  if m in set(runs["mode"])}
-        rows.append({"scope": "training", "metric": metric, **kruskal_eta(groups),
-                     "correction": "none (normal vs anti-normal only; fixed excluded as in the paper)"})
-    cols = ["scope", "metric", "test", "groups", "n", "k", "statistic", "p", "p_adjusted", "correction",
-            "eta2_H", "note"]
-    return pd.DataFrame(rows).reindex(columns=cols)
-
-
-# --------------------------------------------------------------------------------- claims
-@dataclass(frozen=True)
-class Claim:
-    """A directional claim: every (greater, metric, smaller) comparison must hold in ``scope``."""
-
-    claim_id: str
-    text: str
-    source: str
-    scope: str                     # flat | rough | training
-    comparisons: tuple[tuple[str, str, str], ...]   # (mode_a, ">"|"<", mode_b)
-    metric: str
-    test: str = "mannwhitney"      # mannwhitney (one-sided per comparison) | kruskal (2-group KW + direction)
-
-
-CLAIMS: tuple[Claim, ...] = (
-    Claim("C1", "anti-normal walks faster than normal (flat)", "§4 Table 7, §5", "flat",
-          (("anti_normal", ">", "normal"),), "V_y"),
-    Claim("C2", "anti-normal walks faster than normal (rough)", "§4 Table 8, §5", "rough",
-          (("anti_normal", ">", "normal"),), "V_y"),
-    Claim("C3", "normal has lower |P|/V_y than anti-normal (flat)", "§4 Table 7", "flat",
-          (("normal", "<", "anti_normal"),), "abs_P_per_V_y"),
-    Claim("C4", "normal has lower |P|/V_y than anti-normal (rough)", "§4 Table 8, §5", "rough",
-          (("normal", "<", "anti_normal"),), "abs_P_per_V_y"),
-    Claim("C5", "anti-normal has lower |τ|/V_y than normal (flat)", "§4 Table 7, §5", "flat",
-          (("anti_normal", "<", "normal"),), "abs_tau_per_V_y"),
-    Claim("C6", "anti-normal has lower |τ|/V_y than normal (rough)", "§4 Table 8", "rough",
-          (("anti_normal", "<", "normal"),), "abs_tau_per_V_y"),
-    Claim("C7", "fixed arms walk markedly slower than both swinging modes (flat)", "§4 Table 7", "flat",
-          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "V_y"),
-    Claim("C8", "fixed arms walk markedly slower than both swinging modes (rough)", "§4 Table 8", "rough",
-          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "V_y"),
-    Claim("C9", "normal reaches a higher average reward than anti-normal (significant KW)", "§4 Table 6, Fig 3(b)",
-          "training", (("normal", ">", "anti_normal"),), "average_reward", "kruskal"),
-    Claim("C10", "normal reaches a higher Q0 than anti-normal (significant KW)", "§4 Table 6, Fig 3(c)",
-          "training", (("normal", ">", "anti_normal"),), "q0", "kruskal"),
-    Claim("C11", "anti-normal keeps a lower |X| than normal on rough terrain", "§4 Table 8, §5", "rough",
-          (("anti_normal", "<", "normal"),), "abs_X"),
-    Claim("C12", "normal keeps a slightly lower |X| than anti-normal on flat ground", "§4 Table 7", "flat",
-          (("normal", "<", "anti_normal"),), "abs_X"),
-    Claim("C13", "anti-normal has higher |V_x| than normal (flat)", "§4 Table 7", "flat",
-          (("anti_normal", ">", "normal"),), "abs_V_x"),
-    Claim("C14", "anti-normal has lower |V_x| than normal (rough)", "§4 Table 8", "rough",
-          (("anti_normal", "<", "normal"),), "abs_V_x"),
-    Claim("C15", "anti-normal needs more total joint power |P| than normal (flat)", "§4 Fig 3(h)", "flat",
-          (("anti_normal", ">", "normal"),), "abs_P"),
-    Claim("C16", "anti-normal needs less total joint torque |τ| than normal (flat)", "§4 Fig 3(i)", "flat",
-          (("anti_normal", "<", "normal"),), "abs_tau"),
-    Claim("C17", "fixed arms use less total power |P| than both swinging modes (flat)", "§4 Table 7", "flat",
-          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "abs_P"),
-    Claim("C18", "fixed arms use less total torque |τ| than both swinging modes (flat)", "§4 Table 7", "flat",
-          (("fixed", "<", "normal"), ("fixed", "<", "anti_normal")), "abs_tau"),
-    Claim("C19", "anti-normal has higher work per distance W_dist than normal (flat)", "§4 Fig 3(k)", "flat",
-          (("anti_normal", ">", "normal"),), "W_dist"),
-    Claim("C20", "anti-normal has a higher mechanical CoT than normal (flat)", "§4 Fig 3(l)", "flat",
-          (("anti_normal", ">", "normal"),), "CoT"),
-    Claim("C21", "anti-normal has higher work per step W_step than normal (flat)", "§4 Fig 3(j)", "flat",
-          (("anti_normal", ">", "normal"),), "W_step"),
-    Claim("C22", "anti-normal's dz is more negative than normal's (flat)", "§4 Table 7", "flat",
-          (("anti_normal", "<", "normal"),), "dz"),
-    Claim("C23", "normal reaches the reward plateau at an earlier generation than anti-normal",
-          "§4 Fig 3(a), end of §4", "training", (("normal", "<", "anti_normal"),), "plateau_generation"),
-)
-
-
-def _groups_for(claim: Claim, gm: pd.DataFrame, runs: pd.DataFrame) -> dict[str, np.ndarray]:
-    if claim.scope == "training":
-        return {m: runs.loc[runs["mode"] == m, claim.metric].to_numpy() for m in ARM_MODES
-                if m in set(runs["mode"])}
-    return seed_values(gm, claim.scope, claim.metric)
-
-
-def evaluate_claim(claim: Claim, groups: dict[str, np.ndarray], alpha: float) -> dict[str, Any]:
-    """Verdict from the data: reproduced (every comparison significant in the claimed direction),
-    not reproduced (any comparison significant in the opposite direction), else inconclusive."""
-    details, verdicts = [], []
-    ps = []
-    for a, op, b in claim.comparisons:
-        xa, xb = groups.get(a, np.array([])), groups.get(b, np.array([]))
-        med_a = float(np.nanmedian(xa)) if np.isfinite(xa).any() else float("nan")
-        med_b = float(np.nanmedian(xb)) if np.isfinite(xb).any() else float("nan")
-        if claim.test == "kruskal":
-            r = kruskal_eta({a: xa, b: xb})
-            p_claim = r["p"] if ((med_a > med_b) if op == ">" else (med_a < med_b)) else 1.0
-            p_opp = r["p"] if ((med_a < med_b) if op == ">" else (med_a > med_b)) else 1.0
-            if not np.isfinite(r["p"]):
-                p_claim = p_opp = float("nan")
-            test = f"Kruskal–Wallis (η²_H = {r['eta2_H']:.3f})" if np.isfinite(r["eta2_H"]) else "Kruskal–Wallis"
-            p_report = r["p"]
-        else:
-            alt = "greater" if op == ">" else "less"
-            p_claim = mann_whitney(xa, xb, alt)["p"]
-            p_opp = mann_whitney(xa, xb, "less" if alt == "greater" else "greater")["p"]
-            test, p_report = "one-sided Mann–Whitney U", p_claim
-        ps.append(p_report)
-        if np.isfinite(p_claim) and p_claim < alpha:
-            verdicts.append("reproduced")
-        elif np.isfinite(p_opp) and p_opp < alpha:
-            verdicts.append("not reproduced")
-        else:
-            verdicts.append("inconclusive")
-        details.append(f"median {a} {med_a:.4g} vs {b} {med_b:.4g} (claimed {op})")
-    if "not reproduced" in verdicts:
-        verdict = "not reproduced"
-    elif all(v == "reproduced" for v in verdicts):
-        verdict = "reproduced"
-    else:
-        verdict = "inconclusive"
-    finite = [p for p in ps if np.isfinite(p)]
-    return {"claim_id": claim.claim_id, "claim": claim.text, "source": claim.source, "scope": claim.scope,
-            "metric": claim.metric, "test": test, "p": max(finite) if finite else float("nan"),
-            "medians": "; ".join(details), "verdict": verdict,
-            "n_per_mode": "/".join(f"{m}={int(np.isfinite(groups.get(m, np.array([]))).sum())}"
-                                   for m in dict.fromkeys(x for c in claim.comparisons for x in (c[0], c[2])))}
-
-
-def evaluate_claims(gm: pd.DataFrame, runs: pd.DataFrame, alpha: float) -> pd.DataFrame:
-    return pd.DataFrame([evaluate_claim(c, _groups_for(c, gm, runs), alpha) for c in CLAIMS])
-
-
-# ------------------------------------------------------------------ Collins 2009 comparison
-def collins_comparison(gm: pd.DataFrame) -> pd.DataFrame:
-    """Our flat-ground relative differences (median over seeds) beside Collins et al. 2009."""
-    flat = gm[gm["terrain"] == "flat"]
-    med = flat.groupby("mode")[list(ALL_METRICS)].median()
-    specs = [
-        ("held arms vs normal: metabolic cost +12 %", "fixed", "normal", ("CoT", "W_dist", "abs_P_per_V_y"), 12.0),
-        ("anti-normal vs normal: metabolic cost +26 %", "anti_normal", "normal",
-         ("CoT", "W_dist", "abs_P_per_V_y"), 26.0),
-        ("no arm swing vs normal: vertical free moment +63 %", "fixed", "normal",
-         ("free_moment_peak", "free_moment_rms", "angmom_z_range"), 63.0),
-    ]
-    rows = []
-    for label, a, b, metrics, human in specs:
-        for metric in metrics:
-            ours = float("nan")
-            if a in med.index and b in med.index and med.loc[b, metric]:
-                ours = float(100.0 * (med.loc[a, metric] / med.loc[b, metric] - 1.0))
-            test = mann_whitney(flat.loc[flat["mode"] == a, metric], flat.loc[flat["mode"] == b, metric])
-            rows.append({"comparison": label, "mode": a, "reference_mode": b, "metric": metric,
-                         "collins_2009_pct": human, "ours_pct": ours, "p_two_sided": test["p"],
-                         "same_direction": bool(np.isfinite(ours) and ours > 0)})
-    return pd.DataFrame(rows)
-
-
-# ------------------------------------------------------------------------ stability (issue 24)
-#: seed-level stability measures: name -> (gathered file, column, direction filter, unit)
-STABILITY_MEASURES: tuple[tuple[str, str, str, str | None, str], ...] = (
-    ("flat_60s_survival", "flat_60s", "survives", None, "fraction of start states"),
-    ("pitch_margin_min", "flat_60s", "pitch_margin_min_rad", None, "rad"),
-    ("mos_ml_min", "flat_60s", "mos_ml_min_m", None, "m"),
-    ("mos_ml_mean", "flat_60s", "mos_ml_mean_m", None, "m"),
-    ("step_down_tolerance", "step_tolerance", "tolerance_mm", "down", "mm"),
-    ("step_up_tolerance", "step_tolerance", "tolerance_mm", "up", "mm"),
-    ("step_down_tolerance_pct_leg", "step_tolerance", "tolerance_pct_leg", "down", "% leg"),
-    ("push_lateral_tolerance", "push_tolerance", "tolerance_ns", "lateral", "N·s"),
-    ("push_sagittal_tolerance", "push_tolerance", "tolerance_ns", "sagittal", "N·s"),
-)
-
-
-def stability_seed_values(stab: dict[str, pd.DataFrame]) -> dict[tuple[str, str], dict[str, np.ndarray]]:
-    """{(measure, unit): {mode: one value per policy seed}}: the median over start states or gait phases
-    (survival: the fraction of start states), and for every relief level the fraction of terrains covered
-    and the median distance before a fall."""
-    out: dict[tuple[str, str], dict[str, np.ndarray]] = {}
-    for name, measure, column, direction, unit in STABILITY_MEASURES:
-        df = stab.get(measure)
-        if df is None or df.empty:
-            continue
-        if direction is not None:
-            df = df[df["direction"] == direction]
-            if df.empty:
-                continue
-        agg = "mean" if df[column].dtype == bool else "median"
-        per_seed = df.groupby(["mode", "seed"])[column].agg(agg).reset_index()
-        out[(name, unit)] = {m: per_seed.loc[per_seed["mode"] == m, column].to_numpy(float)
-                             for m in _modes_present(per_seed)}
-    relief = stab.get("relief_ladder")
-    if relief is not None and not relief.empty:
-        for rms, g in relief.groupby("rms_m"):
-            for name, column, agg, unit in (("relief_covers", "covers", "mean", "fraction of terrains"),
-                                            ("relief_distance", "distance_m", "median", "m")):
-                per_seed = g.groupby(["mode", "seed"])[column].agg(agg).reset_index()
-                out[(f"{name}@{rms:g}m", unit)] = {m: per_seed.loc[per_seed["mode"] == m, column].to_numpy(float)
-                                                   for m in _modes_present(per_seed)}
-    return out
-
-
-def stability_table(stab: dict[str, pd.DataFrame]) -> pd.DataFrame:
-    """Per measure and mode the seed median [IQR], with the Kruskal–Wallis test and η²_H across modes."""
-    rows = []
-    for (measure, unit), groups in stability_seed_values(stab).items():
-        kw = kruskal_eta(groups)
-        for mode, x in groups.items():
-            x = x[np.isfinite(x)]
-            q1, med, q3 = (np.percentile(x, [25, 50, 75]) if x.size else (math.nan,) * 3)
-            rows.append({"measure": measure, "unit": unit, "mode": mode, "n_seeds": int(x.size), "median": float(med),
-                         "q1": float(q1), "q3": float(q3), "kw_H": kw["statistic"], "kw_p": kw["p"],
-                         "eta2_H": kw["eta2_H"], "note": kw["note"]})
-    cols = ["measure", "unit", "mode", "n_seeds", "median", "q1", "q3", "kw_H", "kw_p", "eta2_H", "note"]
-    return pd.DataFrame(rows, columns=cols)
-
-
-def stability_claims(table: pd.DataFrame, alpha: float) -> pd.DataFrame:
-    """The thesis "the arm mode changes stability", one verdict per measure: reproduced when the
-    Kruskal–Wallis test across the modes is significant, else inconclusive."""
-    rows = []
-    for k, (measure, g) in enumerate(table.groupby("measure", sort=False), start=1):
-        p, eta = float(g["kw_p"].iloc[0]), float(g["eta2_H"].iloc[0])
-        rows.append({"claim_id": f"S{k}", "claim": f"the arm mode changes {measure}", "source": "§1, issue 24",
-                     "scope": "stability", "metric": measure,
-                     "test": f"Kruskal–Wallis (η²_H = {eta:.3f})" if np.isfinite(eta) else "Kruskal–Wallis",
-                     "p": p, "medians": "; ".join(f"{r.mode} {r.median:.4g}" for r in g.itertuples()),
-                     "verdict": "reproduced" if np.isfinite(p) and p < alpha else "inconclusive",
-                     "n_per_mode": "/".join(f"{r.mode}={r.n_seeds}" for r in g.itertuples())})
-    return pd.DataFrame(rows)
-
-
-def table8_ladder(relief: pd.DataFrame | None, min_walked_terrains: int,
-                  opt: StatsOptions) -> pd.DataFrame:
-    """Table 8's ladder columns: for each relief level, whether every mode walks 20 m on at least
-    ``min_walked_terrains`` terrain seeds (a terrain is walked when most of the mode's policies cover it),
-    and at the levels that qualify V_y and |X| as in Table 8 (median over policy seeds per terrain, then
-    median [IQR] across terrains) from the relief rollouts."""
-    cols = ["rms_m", "qualifies", "mode", "walked_terrains", "metric", "median", "q1", "q3", "n"]
-    if relief is None or relief.empty:
-        return pd.DataFrame(columns=cols)
-    rows = []
-    for rms, g in relief.groupby("rms_m"):
-        walked = {m: int((gm.groupby("terrain_seed")["covers"].mean() > 0.5).sum()) for m, gm in g.groupby("mode")}
-        qualifies = bool(walked) and all(v >= min_walked_terrains for v in walked.values())
-        for mode, gm in g.groupby("mode"):
-            for metric, column in (("V_y", "mean_vy_mps"), ("abs_X", "mean_abs_x_m")):
-                summary = {"median": math.nan, "q1": math.nan, "q3": math.nan, "n": 0}
-                if qualifies:
-                    per_terrain = gm.groupby("terrain_seed")[column].median().to_numpy()
-                    r = summarise(per_terrain, resamples=opt.resamples, seed=opt.seed, level=opt.level)
-                    summary = {k: r[k] for k in ("median", "q1", "q3", "n")}
-                rows.append({"rms_m": float(rms), "qualifies": qualifies, "mode": mode,
-                             "walked_terrains": walked[mode], "metric": metric, **summary})
-    return pd.DataFrame(rows, columns=cols)
 
 
 # ----------------------------------------------------------------------------- walk status
