@@ -147,7 +147,8 @@ def test_the_batched_physics_is_a_loop_of_mj_step_over_one_mjdata_per_member(ter
     before every substep), bit for bit, with pushes and a frozen member in between."""
     import mujoco
 
-    from armswing.sim.core import EnvParams, WalkerCore
+    from armswing.sim.core import WalkerCore
+    from armswing.sim.params import EnvParams
 
     core = WalkerCore(3, "normal", terrain, 1, EnvParams(), persistent=persistent)
     core.reset_members([0, 1, 2], [np.random.default_rng(k) for k in range(3)])

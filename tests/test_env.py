@@ -208,7 +208,7 @@ def test_ten_thousand_random_steps_on_rough_terrain_are_stable():
 
 
 def test_free_moment_from_wrench_by_hand():
-    from armswing.sim.core import free_moment_from_wrench
+    from armswing.sim.formulas import free_moment_from_wrench
 
     # A force F = (10, 0, 100) N applied at (0.1, 0.2, 0) m, seen from P = (0, 0, 1) m:
     # M_P = (r − P) × F = (0.1, 0.2, −1) × (10, 0, 100) = (20, −20, −2) N·m; its CoP is (0.1, 0.2), free moment 0.
@@ -239,7 +239,7 @@ def test_free_moment_agrees_with_per_contact_sum():
 
 
 def test_quat_to_euler_known_rotations():
-    from armswing.sim.core import quat_to_euler
+    from armswing.sim.formulas import quat_to_euler
 
     half = np.radians(10.0) / 2
     lean = np.array([[np.cos(half), -np.sin(half), 0.0, 0.0]])  # 10° about −x = leaning forward

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from armswing.sim import reward as R
-from armswing.sim.core import EnvParams
 from armswing.sim.env import WalkerEnv
+from armswing.sim.params import EnvParams
 
 WEIGHTS = {
     k: getattr(EnvParams(), k)

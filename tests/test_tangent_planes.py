@@ -4,7 +4,8 @@ import mujoco
 import numpy as np
 
 from armswing.sim import model as M
-from armswing.sim.core import EnvParams, WalkerCore
+from armswing.sim.core import WalkerCore
+from armswing.sim.params import EnvParams
 from armswing.sim.terrain import HeightmapMeta, TangentPlanes
 
 

@@ -8,7 +8,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from armswing.modes import ARM_MODES, arm_mode
-from armswing.sim.core import INFO_ARRAY_KEYS, TERMINATION_REASONS, EnvParams, WalkerCore
+from armswing.sim.core import INFO_ARRAY_KEYS, WalkerCore
+from armswing.sim.formulas import TERMINATION_REASONS
+from armswing.sim.params import EnvParams
 from armswing.sim.reward import TERM_NAMES
 
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)

@@ -4,14 +4,14 @@ Both front ends call the same ``WalkerCore`` methods, so observation, reward and
 computed by the same code whether one robot or a population is simulated. The n simulations are one
 ``mujoco.batch.Batch`` on the caller's thread: a control step of every member is one C call, and the
 state is read and written through the batch's (n, ...) arrays, bit for bit the numbers of a loop over
-one MjData per member (D-sim-14).
+one MjData per member (D-sim-14). The tunables are ``params.EnvParams``; the formulas that need no
+simulation (Euler angles, termination reasons, free moment, observation names) are in ``formulas``.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -21,10 +21,17 @@ from armswing.modes import arm_mode as arm_mode_of
 from armswing.sim import model as model_mod
 from armswing.sim import reward as reward_mod
 from armswing.sim import terrain as terrain_mod
+from armswing.sim.formulas import (
+    FALL_CODES,
+    free_moment,
+    free_moment_from_wrench,
+    observation_names,
+    quat_to_euler,
+    scalar_where,
+    termination_codes,
+)
+from armswing.sim.params import EnvParams, check_terrain_seed
 
-TERMINATION_REASONS = ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
-"""Index 0 = not terminated. ``fell_*`` set ``info["fell"]``."""
-FALL_CODES = (1, 2)
 INFO_ARRAY_KEYS = (
     "torso_pos_m",
     "torso_vel_mps",
@@ -39,221 +46,6 @@ INFO_ARRAY_KEYS = (
     "angular_momentum_z",
 )
 """The info keys of ``WalkerEnv`` (after the reward terms) that ``WalkerCore.step`` returns as arrays."""
-
-
-SETPOINT_CENTERS = ("range_mid", "initial_pose")
-
-
-@dataclass(frozen=True)
-class EnvParams:
-    """Every tunable of the walker (= config.yaml ``env:``); ``WalkerEnv`` documents each field."""
-
-    control_dt_s: float = 0.025
-    physics_dt_s: float = 0.008333333333333333  # 3 substeps a control step (D-sim-5)
-    action_mode: str = "setpoint"
-    torque_limit_nm: float = 100.0
-    setpoint_stiffness_nm_per_rad: float = 150.0
-    setpoint_damping_nms_per_rad: float = 10.0
-    setpoint_center: str = "initial_pose"
-    power_penalty: str = "signed"
-    duration_reward: float = 0.025
-    duration_reward_weight: float = 1.0
-    forward_reward_weight: float = 2.0
-    lateral_penalty_weight: float = -5.0
-    vertical_penalty_weight: float = -10.0
-    power_penalty_weight: float = -0.0005
-    arm_antiphase_weight: float = 1.0
-    arm_symmetry_weight: float = -1.0
-    min_dz_m: float = -0.5
-    max_abs_x_m: float = 1.5
-    max_tilt_rad: float = 0.5236
-    no_progress_window_s: float = 2.0
-    no_progress_min_m: float = 0.5
-    track_length_m: float = 50.0
-    reset_noise_scale: float = 0.01
-    torso_world_damping: float = 0.0
-    shoulder_damping_nms_per_rad: float = model_mod.SHOULDER_DAMPING_NMS_PER_RAD
-    terrain_rms_height_m: float = 0.02
-    terrain_correlation_length_m: float = 1.0
-    terrain_feature_density_per_m2: float = 0.2
-    terrain_feature_height_m: float = 0.03
-    terrain_feature_radius_m: float = 0.3
-    terrain_resolution_m: float = 0.05
-
-    @classmethod
-    def from_kwargs(cls, kwargs: dict) -> EnvParams:
-        """Build from keyword arguments; an unknown key raises ValueError naming it and the allowed keys."""
-        allowed = [f.name for f in dataclasses.fields(cls)]
-        unknown = sorted(set(kwargs) - set(allowed))
-        if unknown:
-            raise ValueError(f"unknown env argument(s) {unknown}; allowed: {allowed}")
-        params = cls(**kwargs)
-        params.validate()
-        return params
-
-    def validate(self) -> None:
-        """Raise ValueError naming the first bad field."""
-        model_mod.check_choice("action_mode", self.action_mode, model_mod.ACTION_MODES)
-        model_mod.check_choice("power_penalty", self.power_penalty, reward_mod.POWER_PENALTIES)
-        model_mod.check_choice("setpoint_center", self.setpoint_center, SETPOINT_CENTERS)
-        for name in (
-            "control_dt_s",
-            "physics_dt_s",
-            "torque_limit_nm",
-            "track_length_m",
-            "max_abs_x_m",
-            "max_tilt_rad",
-        ):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if f.type == "float" and not (isinstance(value, (int, float)) and math.isfinite(value)):
-                raise ValueError(f"{f.name} must be a finite number, got {value!r}")
-        ratio = self.control_dt_s / self.physics_dt_s
-        if abs(ratio - round(ratio)) > 1e-6:
-            raise ValueError(
-                f"control_dt_s ({self.control_dt_s}) must be a whole multiple of physics_dt_s ({self.physics_dt_s})"
-            )
-        for name in (
-            "reset_noise_scale",
-            "torso_world_damping",
-            "shoulder_damping_nms_per_rad",
-            "setpoint_stiffness_nm_per_rad",
-            "setpoint_damping_nms_per_rad",
-        ):
-            if getattr(self, name) < 0:
-                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
-
-    @property
-    def frame_skip(self) -> int:
-        """Physics steps per control step."""
-        return int(round(self.control_dt_s / self.physics_dt_s))
-
-    def model_kwargs(self) -> dict:
-        """Keyword arguments of ``model.build_mjcf`` taken from these parameters."""
-        keys = (
-            "physics_dt_s action_mode torque_limit_nm setpoint_stiffness_nm_per_rad setpoint_damping_nms_per_rad "
-            "torso_world_damping shoulder_damping_nms_per_rad terrain_rms_height_m terrain_correlation_length_m terrain_feature_density_per_m2 "
-            "terrain_feature_height_m terrain_feature_radius_m terrain_resolution_m track_length_m"
-        ).split()
-        return {k: getattr(self, k) for k in keys}
-
-
-def check_terrain_seed(terrain_seed: object) -> int:
-    """terrain_seed must be a non-negative integer."""
-    if isinstance(terrain_seed, bool) or not isinstance(terrain_seed, (int, np.integer)) or terrain_seed < 0:
-        raise ValueError(f"terrain_seed must be an integer >= 0, got {terrain_seed!r}")
-    return int(terrain_seed)
-
-
-def observation_names(joint_names: tuple[str, ...]) -> list[str]:
-    """Name of every observation index (§3.3)."""
-    names = [
-        "contact_right",
-        "contact_left",
-        "q_x",
-        "q_y",
-        "q_z",
-        "w_x",
-        "w_y",
-        "w_z",
-        "x",
-        "dz",
-        "v_x",
-        "v_y",
-        "v_z",
-    ]
-    names += [f"angle_{j}" for j in joint_names]
-    names += [f"velocity_{j}" for j in joint_names]
-    names += [f"torque_prev_{j}" for j in joint_names]
-    return names
-
-
-def quat_to_euler(quat: np.ndarray) -> np.ndarray:
-    """(n, 4) unit quaternions (w, x, y, z) → (n, 3) angles (rad) about x, y, z; one (4,) → (3,).
-
-    Convention R = Rz(e_z)·Ry(e_y)·Rx(e_x); with the robot facing +y, e_x is the sagittal pitch
-    (negative = leaning forward), e_y the frontal roll, e_z the heading (yaw):
-    e_x = atan2(R21, R22), e_y = −asin(R20), e_z = atan2(R10, R00) with R from ``mju_quat2Mat``.
-    """
-    if quat.ndim == 1:  # one member: the same entries and ufuncs, on (2,) and (1,) arrays as the batch's rows
-        mat = np.empty(9)
-        mujoco.mju_quat2Mat(mat, np.ascontiguousarray(quat))
-        (e_x, e_z), (e_y,) = (
-            np.arctan2(mat[_EULER_SIN], mat[_EULER_COS]).tolist(),
-            np.arcsin(clip_unit(-mat[6])).tolist(),
-        )
-        return np.array((e_x, e_y, e_z))
-    n = quat.shape[0]
-    mat, out = np.empty((n, 9)), np.empty((n, 3))
-    for k in range(n):
-        mujoco.mju_quat2Mat(mat[k], np.ascontiguousarray(quat[k]))
-    out[:, 0::2] = np.arctan2(mat[:, _EULER_SIN], mat[:, _EULER_COS])
-    out[:, 1] = np.arcsin(clip_unit(-mat[:, 6]))
-    return out
-
-
-def clip_unit(value):
-    """``value`` clipped to [−1, 1]: ``np.minimum(np.maximum(·))`` for arrays, ``min(max(·))`` for one
-    float, which equal them bit for bit, NaN included (it propagates)."""
-    if isinstance(value, np.ndarray):
-        return np.minimum(np.maximum(value, -1.0), 1.0)
-    return (min(max(float(value), -1.0), 1.0),)  # a (1,) sequence, so that ufuncs run on an array
-
-
-_EULER_SIN, _EULER_COS = np.array([7, 3]), np.array([8, 0])  # (R21, R10), (R22, R00) of the row-major R
-
-
-def termination_codes(
-    dz_m: np.ndarray,
-    euler_rad: np.ndarray,
-    x_m: np.ndarray,
-    y_m: np.ndarray,
-    no_progress: np.ndarray,
-    p: EnvParams,
-    where=np.where,
-) -> np.ndarray:
-    """Index into ``TERMINATION_REASONS`` for each member; the first matching reason in order
-    track_end, fell_height, fell_tilt, out_of_corridor, no_progress wins. Like ``np.max``, a NaN
-    angle never counts as tilted. One member: floats, (3,) angles and ``where=scalar_where`` give an int."""
-    ex, ey, ez = euler_rad.T.tolist() if where is scalar_where else euler_rad.T
-    limit = p.max_tilt_rad  # max(|e|) > limit, with max's NaN rule: no angle may be NaN
-    tilted = ((abs(ex) > limit) | (abs(ey) > limit) | (abs(ez) > limit)) & (ex == ex) & (ey == ey) & (ez == ez)
-    code = where(no_progress, 5, 0)
-    code = where(abs(x_m) > p.max_abs_x_m, 3, code)
-    code = where(tilted, 2, code)
-    code = where(dz_m < p.min_dz_m, 1, code)
-    return where(y_m >= p.track_length_m, 4, code)
-
-
-def scalar_where(condition: bool, if_true, if_false):
-    """``np.where`` for one member's Python scalars: the formulas here take it as ``where``."""
-    return if_true if condition else if_false
-
-
-assert TERMINATION_REASONS == ("", "fell_height", "fell_tilt", "out_of_corridor", "track_end", "no_progress")
-
-
-def free_moment_from_wrench(torque_nm: np.ndarray, force_n: np.ndarray) -> np.ndarray:
-    """Vertical free moment (N·m) of a foot's ground-reaction wrench about its centre of pressure.
-
-    ``torque_nm`` is the wrench's moment about any reference point P, ``force_n`` its force (last axis
-    3). Moving the moment to a point Q, M_Q = M_P + (P − Q) × F; the centre of pressure is the Q where
-    the horizontal components vanish, which gives (P − Q)_x = (T_y + d·F_x)/F_z and
-    (P − Q)_y = −(T_x − d·F_y)/F_z for Q at depth d below P; then
-    T_free = M_Q,z = T_z + (T_x·F_x + T_y·F_y) / F_z — independent of d and of P. On flat ground this is
-    Σ_c [(r_c − r_cop) × f_c]_z over the contacts. Feet carrying ≤ 1 N of vertical force give 0.
-    """
-    return free_moment(*np.moveaxis(torque_nm, -1, 0), *np.moveaxis(force_n, -1, 0))
-
-
-def free_moment(tx, ty, tz, fx, fy, fz, where=np.where):
-    """``free_moment_from_wrench`` from the wrench's components (``cfrc_ext`` row order T, F): arrays,
-    or one foot's floats with ``where=scalar_where``."""
-    loaded = fz > 1.0
-    return where(loaded, tz + (tx * fx + ty * fy) / where(loaded, fz, 1.0), 0.0)
 
 
 def _as_slice(cols: np.ndarray) -> slice:

@@ -9,7 +9,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from armswing.sim.core import INFO_ARRAY_KEYS, TERMINATION_REASONS, EnvParams, WalkerCore
+from armswing.sim.core import INFO_ARRAY_KEYS, WalkerCore
+from armswing.sim.formulas import TERMINATION_REASONS
+from armswing.sim.params import EnvParams
 from armswing.sim.reward import TERM_NAMES
 
 _P = EnvParams()
