@@ -1,17 +1,28 @@
-"""Training throughput against the issue's targets (issue 3, "Speed"), printed in one run:
+"""Training throughput of the mlp and LSTM paths, as ratios against references, printed in one run:
 
 1. population rollout: control steps/s of 24 batched mlp actors + ``BatchWalker`` (``population.rollout``)
-   against the raw physics rate (the same ``BatchWalker`` stepped with fixed zero actions). Target ≥ 0.75×.
+   against the raw physics rate (the same ``BatchWalker`` stepped with fixed zero actions).
 2. mlp SAC: gradient steps/s of ``SACLearner`` against Stable-Baselines3 SAC (net_arch [256, 256], batch 256),
    both on a filled buffer (5000 random transitions, obs 37, act 8). Each counted step is "sample one
    mini-batch of 256 from the replay buffer + one gradient step" on both sides: SB3's
    ``model.train(gradient_steps=N, batch_size=256)`` against N × (``ReplayBuffer.sample`` + normalise +
-   ``SACLearner.update``). Target ≥ 2×. The two critics differ: ours is Figure 1(b) (obs→256, act→256,
+   ``SACLearner.update``). The two critics differ: ours is Figure 1(b) (obs→256, act→256,
    concat 512→256, →1; 143 k multiply-adds per sample), SB3's is concat(obs, act)→256→256→1 (77 k),
    so the FLOP-normalised ratio is printed too.
 3. lstm SAC (batch 256 × sequence 8): ``SACLearner.update`` against a naive ``nn.LSTM`` version of the same
    update (two separate concat critics, per-tensor Adam, the actor-loss pass and α loss as separate
-   backward passes, the actor's gradient graph over the whole window). Target ≥ 3×.
+   backward passes, the actor's gradient graph over the whole window).
+
+Issue 3's targets for these ratios (≥ 0.75×, ≥ 2×, ≥ 3×) are retired (issue 40). Measured on the
+project's 2-core machine they gave 0.64×, 0.76× (1.41× per FLOP) and 1.10×, and each printed FAIL.
+They were set for an mlp and the paper's LSTM agent. The default agent is now a linear actor with mlp
+critics (D-walk-9), and no shipped policy uses the mlp actor or the LSTM. The default's population
+rollout is held to issue 26's target by ``physics_cost.py`` (raw physics ≥ 0.9 of the whole rollout;
+0.97 in issue 40). A run's time is held per generation and per run (``generation_time.py``,
+``budget_tradeoff.py``), not against Stable-Baselines3 or a naive LSTM. Meeting 2× over SB3 with a
+critic of 1.85× its multiply-adds would take 3.7× per FLOP. The script stays to compare the three
+paths when one of them changes. It prints ratios and no verdict (paper/notebook/stability.md,
+"Retired speed targets").
 
 Medians of ``--repeats`` runs, one torch thread by default (``--threads``). Needs Stable-Baselines3
 (``envs/bench-requirements.txt``).
@@ -41,7 +52,6 @@ from armswing.agent.replay import ReplayBuffer
 from armswing.agent.sac import SACLearner, actor_loss, alpha_loss, critic_loss, polyak_update, soft_target
 
 OBS, ACT, HID, BATCH = 37, 8, 256, 256
-TARGETS = {"rollout": 0.75, "mlp": 2.0, "lstm": 3.0}
 
 
 # ------------------------------------------------------------------ 1. population rollout
@@ -202,8 +212,8 @@ def update_rate(learner, batch: dict, steps: int) -> float:
 # ------------------------------------------------------------------ report
 
 
-def verdict(ratio: float, target: float) -> str:
-    return f"ratio {ratio:.2f} (target >= {target:.2f}: {'PASS' if ratio >= target else 'FAIL'})"
+def ratio_text(ratio: float) -> str:
+    return f"ratio {ratio:.2f}"
 
 
 def main() -> None:
@@ -222,20 +232,20 @@ def main() -> None:
     rates = [rollout_ratio(config) for _ in range(args.repeats)]
     pop, phys = med(r[0] for r in rates), med(r[1] for r in rates)
     print(f"1. rollout n=24 mlp: {pop:7.1f} population control steps/s vs raw physics {phys:7.1f}/s; "
-          f"{verdict(pop / phys, TARGETS['rollout'])}")
+          f"{ratio_text(pop / phys)}")
 
     ours = med(ours_mlp_rate(40) for _ in range(args.repeats))
     sb3 = med(sb3_mlp_rate(40) for _ in range(args.repeats))
     flops = critic_macs(True) / critic_macs(False)
     print(f"2. mlp SAC batch 256 (replay sample + 1 gradient step): ours {ours:6.1f}/s ({1000 / ours:.1f} ms) vs "
-          f"SB3 {sb3:6.1f}/s ({1000 / sb3:.1f} ms); {verdict(ours / sb3, TARGETS['mlp'])}; our critic has "
+          f"SB3 {sb3:6.1f}/s ({1000 / sb3:.1f} ms); {ratio_text(ours / sb3)}; our critic has "
           f"{flops:.2f}x SB3's multiply-adds per sample, FLOP-normalised ratio {ours / sb3 * flops:.2f}")
 
     batch = lstm_batch()
     fast = med(update_rate(_learner("lstm"), batch, 3) for _ in range(args.repeats))
     naive = med(update_rate(NaiveSAC(), batch, 3) for _ in range(args.repeats))
     print(f"3. lstm SAC batch 256 x seq 8 (1 gradient step): ours {fast:5.2f}/s ({1000 / fast:.0f} ms) vs naive "
-          f"nn.LSTM {naive:5.2f}/s ({1000 / naive:.0f} ms); {verdict(fast / naive, TARGETS['lstm'])}")
+          f"nn.LSTM {naive:5.2f}/s ({1000 / naive:.0f} ms); {ratio_text(fast / naive)}")
 
 
 if __name__ == "__main__":
