@@ -21,7 +21,7 @@ from armswing.config import (
     validate_config,
 )
 from armswing.modes import JOINTS, LEG_JOINTS, partner_hips
-from armswing.sim.core import observation_names
+from armswing.sim.formulas import observation_names
 from tiny_config import tiny_config
 
 ROOT = Path(__file__).resolve().parents[1]

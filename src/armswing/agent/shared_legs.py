@@ -29,7 +29,7 @@ import torch
 
 from armswing.agent.policy import OBS_EPS
 from armswing.modes import LEG_JOINTS, arm_mode, partner_hips
-from armswing.sim.core import observation_names
+from armswing.sim.formulas import observation_names
 from armswing.sim.model import INITIAL_JOINT_DEG, JOINT_RANGE_DEG
 
 
