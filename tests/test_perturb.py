@@ -75,3 +75,65 @@ def test_pushed_training_is_repeatable_and_differs_from_unpushed(tmp_path):
     cols = ["pop_return_mean", "pop_return_max", "mean_episode_steps"]
     pd.testing.assert_frame_equal(a[cols], b[cols])
     assert not np.allclose(a["pop_return_mean"], calm["pop_return_mean"])
+
+
+# --- frequent small disturbances (D-walk-34) ------------------------------------------------------------
+
+def test_noise_plan_off_draws_nothing():
+    from armswing.agent.perturb import draw_noise_plan
+
+    rng = np.random.default_rng(0)
+    before = rng.bit_generator.state
+    assert draw_noise_plan(rng, 2, 10, 0.025, 0.0, 0.0, 0.0) is None
+    assert rng.bit_generator.state == before
+
+
+def test_noise_plan_is_shared_per_slot_and_kicks_only_touchdowns():
+    from armswing.agent.perturb import draw_noise_plan
+
+    plan = draw_noise_plan(np.random.default_rng(1), 2, 5, 0.025, 3.0, 1.0, 0.4)
+    assert plan.torso_n.shape == (5, 2, 3) and plan.feet_n.shape == (5, 2, 2, 3)
+    rows = np.arange(6)  # 3 members × 2 slots: rows 0, 2, 4 are slot 0
+    none = np.zeros((6, 2), bool)
+    torso, feet = plan.forces(3, rows, none)
+    np.testing.assert_array_equal(torso[0], torso[2]) and np.testing.assert_array_equal(torso[1], torso[5])
+    assert not np.array_equal(torso[0], torso[1])
+    np.testing.assert_array_equal(feet, plan.feet_n[3, rows % 2])
+    down = none.copy()
+    down[2, 1] = True  # member 1, slot 0: the left foot touched down
+    _, kicked = plan.forces(3, rows, down)
+    np.testing.assert_allclose(kicked[2, 1] - feet[2, 1], plan.kick_n[3, 0, 1])
+    np.testing.assert_array_equal(np.delete(kicked.reshape(12, 3), 5, axis=0), np.delete(feet.reshape(12, 3), 5, axis=0))
+    # a kick is horizontal, at most 0.4 N·s over one 0.025 s step
+    assert np.all(plan.kick_n[..., 2] == 0) and np.linalg.norm(plan.kick_n, axis=-1).max() <= 0.4 / 0.025 + 1e-9
+
+
+def test_applied_forces_move_the_body_and_zero_forces_change_nothing():
+    cfg = validate_config({})
+    env_kwargs = training_env_kwargs(cfg)
+    runs = []
+    for forces in (None, 0.0, 40.0):
+        env = BatchWalker(2, arm_mode="fixed", terrain="flat", terrain_seed=0, max_episode_steps=40, seed=3,
+                          analysis=False, **env_kwargs)
+        env.reset()
+        for _ in range(20):
+            if forces is not None:
+                env.apply_forces([0, 1], np.full((2, 3), forces), np.full((2, 2, 3), forces))
+            obs, *_ = env.step(np.zeros((2, 6)), infos=False)
+        runs.append(obs)
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert not np.allclose(runs[0], runs[2])
+
+
+def test_noisy_training_is_repeatable_and_differs_from_calm(tmp_path):
+    def curve(name, std):
+        cfg = tiny_config(generations=2)
+        cfg["train"].update({"process_noise_torso_n": std, "process_noise_foot_n": std, "touchdown_impulse_ns": std / 10})
+        run_training(validate_config(cfg), "fixed", 0, tmp_path / name, tmp_path / f"ck_{name}", progress=False,
+                     env_factory=make_batch_walker(cfg, "fixed"))
+        return pd.read_parquet(tmp_path / name / "learning_curve.parquet")
+
+    a, b, calm = curve("a", 30.0), curve("b", 30.0), curve("c", 0.0)
+    cols = ["pop_return_mean", "pop_return_max", "mean_episode_steps"]
+    pd.testing.assert_frame_equal(a[cols], b[cols])
+    assert not np.allclose(a["pop_return_mean"], calm["pop_return_mean"])

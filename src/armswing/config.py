@@ -137,6 +137,9 @@ LEVER_DEFAULTS = {
     ("train", "walk_abort_generation"): 0, ("train", "return_abort"): {"generation": 0, "min_return": 0.0},
     # the walk probe counts a walk only in the mode's phase (D-walk-32)
     ("train", PROBE_PHASE_KEY): {"normal": 0.0, "anti_normal": 0.0},
+    # frequent small disturbances in training (D-walk-34)
+    ("train", "process_noise_torso_n"): 0.0, ("train", "process_noise_foot_n"): 0.0,
+    ("train", "touchdown_impulse_ns"): 0.0,
     # the phase penalty in the ES fitness (D-walk-33)
     ("train", PHASE_PENALTY_KEY): {"normal": {"weight": 0.0, "bar": 0.5}, "anti_normal": {"weight": 0.0, "bar": 0.5}},
 }

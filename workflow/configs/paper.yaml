@@ -100,6 +100,9 @@ train:
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
   walk_probe_min_arm_phase_corr: {normal: 0.0, anti_normal: 0.0}  # paper: no walk probe
+  process_noise_torso_n: 0.0             # paper: one unperturbed flat episode per member (§4)
+  process_noise_foot_n: 0.0              # paper: likewise
+  touchdown_impulse_ns: 0.0              # paper: likewise
   phase_penalty: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}  # paper: the reward alone (Table 3)
   init: scratch                          # paper: every mode from scratch (§4)
   shared_legs:                           # not in paper: unused under init scratch (D-walk-33)

@@ -92,3 +92,37 @@ def draw_dynamics(rng: np.random.Generator, n_bodies: int, horizon_steps: int, o
     gain_scale = float(rng.uniform(1.0 - gain, 1.0 + gain))
     noise = (obs_noise_std * rng.standard_normal((horizon_steps, obs_dim))).astype(np.float32) if obs_noise_std else None
     return DynamicsDraw(friction_scale, mass_scale, gain_scale, noise)
+
+
+@dataclass(frozen=True)
+class NoisePlan:
+    """One generation's frequent small disturbances (issue 39, D-walk-34), fresh every generation and
+    shared by every member (common random numbers: row r = member·slots + slot reads slot r mod slots):
+    ``torso_n`` (steps, slots, 3) and ``feet_n`` (steps, slots, 2, 3) zero-mean Gaussian world forces (N)
+    acting for one control step each, at every step (process noise); ``kick_n`` (steps, slots, 2, 3) the
+    force that a foot touching down at that step receives for one control step (a horizontal impulse of
+    uniform direction and magnitude in [0, max], over the control step)."""
+
+    torso_n: np.ndarray
+    feet_n: np.ndarray
+    kick_n: np.ndarray
+
+    def forces(self, t: int, rows: np.ndarray, touchdown: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(torso (n, 3), feet (n, 2, 3)) forces of step ``t`` for env ``rows``; ``touchdown`` (n, 2) bool: the
+        feet that touched down at the last step get their kick."""
+        slot = rows % self.torso_n.shape[1]
+        feet = self.feet_n[t, slot] + np.where(touchdown[:, :, None], self.kick_n[t, slot], 0.0)
+        return self.torso_n[t, slot], feet
+
+
+def draw_noise_plan(rng: np.random.Generator, slots: int, horizon_steps: int, dt_s: float, torso_std_n: float,
+                    foot_std_n: float, touchdown_max_ns: float) -> NoisePlan | None:
+    """The generation's :class:`NoisePlan` (``train.process_noise_torso_n``, ``…_foot_n``,
+    ``train.touchdown_impulse_ns``); None when all three are 0 (no draw: the generator is never advanced
+    and training is the undisturbed one, bit for bit)."""
+    if not (torso_std_n or foot_std_n or touchdown_max_ns):
+        return None
+    torso = torso_std_n * rng.standard_normal((horizon_steps, slots, 3))
+    feet = foot_std_n * rng.standard_normal((horizon_steps, slots, 2, 3))
+    kicks = horizontal_impulses(rng, horizon_steps * slots * 2, touchdown_max_ns).reshape(horizon_steps, slots, 2, 3)
+    return NoisePlan(torso, feet, kicks / dt_s)

@@ -84,6 +84,7 @@ def rollout(
     pushes=None,
     shared_slots: int = 0,
     obs_noise: np.ndarray | None = None,
+    disturbances=None,
 ) -> Rollout:
     """Run every environment of ``env`` for one episode in lockstep.
 
@@ -96,6 +97,8 @@ def rollout(
     ``pushes`` (an ``armswing.agent.perturb.PushPlan``) pushes its rows before their step ``t``;
     ``shared_slots``: as :func:`reset_env`. ``obs_noise`` ((max_steps, obs_dim) float32, D-walk-29) is added to
     every row's normalised observation at step ``t`` (what the actor sees; the buffers keep the clean one).
+    ``disturbances`` (an ``armswing.agent.perturb.NoisePlan``, D-walk-34) adds its process-noise forces at every step
+    and kicks each foot that touched down at the step before (contact flags 0 → 1 in the observation).
     """
     obs = reset_env(env, reset_seed, shared_slots)
     n, obs_dim = obs.shape
@@ -112,6 +115,9 @@ def rollout(
     device = actor.device if actor is not None else torch.device("cpu")
     stochastic_t = torch.as_tensor(stochastic if stochastic is not None else np.zeros(n, bool), device=device)
     any_stochastic = bool(stochastic_t.any())
+    rows = np.arange(n)
+    contact = obs[:, 0:2] > 0.5
+    touchdown = np.zeros((n, 2), bool)
     for t in range(max_steps):
         if actor is None:
             actions = random_rng.uniform(-1.0, 1.0, (n, act_dim)).astype(np.float32)
@@ -126,8 +132,11 @@ def rollout(
                 mean = torch.where(stochastic_t[:, None], mean + log_std.exp() * noise, mean)
             actions = torch.tanh(mean).cpu().numpy()
         if pushes is not None:
-            for rows, impulse in pushes.at(t):
-                env.push(rows, impulse)
+            for pushed, impulse in pushes.at(t):
+                env.push(pushed, impulse)
+        if disturbances is not None:
+            torso_n, feet_n = disturbances.forces(t, rows, touchdown)
+            env.apply_forces(rows, torso_n, feet_n)
         next_obs, reward, terminated, truncated, _ = env.step(actions, infos=False)  # the buffers need none
         bufs["obs"][t] = obs
         bufs["actions"][t] = getattr(env, "applied_actions", actions)  # with the arm-phase guide: what acted
@@ -140,5 +149,7 @@ def rollout(
         if not alive.any():
             break
         obs = np.asarray(next_obs, np.float32)
+        now = obs[:, 0:2] > 0.5
+        touchdown, contact = now & ~contact, now
     steps = int(lengths.max())
     return Rollout(**{k: v[:steps] for k, v in bufs.items()}, lengths=lengths)

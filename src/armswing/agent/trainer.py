@@ -263,10 +263,13 @@ class Trainer:
                                     t["obs_noise_std"]) if hasattr(self.env, "set_dynamics") else None
         if dyn is not None:
             self.env.set_dynamics(dyn.friction_scale, dyn.mass_scale, dyn.gain_scale)
+        noise = perturb.draw_noise_plan(self.perturb_rng, rep, self.episode_steps, self.config["env"]["control_dt_s"],
+                                        t["process_noise_torso_n"], t["process_noise_foot_n"],
+                                        t["touchdown_impulse_ns"]) if hasattr(self.env, "apply_forces") else None
         roll = rollout(self.env, reset_seed, self.episode_steps, self.act_dim, pop, obs_mean, obs_var,
                        np.repeat(stochastic, rep), self.rollout_gen, pushes=pushes,
                        shared_slots=rep if t["common_random_numbers"] else 0,
-                       obs_noise=None if dyn is None else dyn.obs_noise)
+                       obs_noise=None if dyn is None else dyn.obs_noise, disturbances=noise)
         if dyn is not None:
             self.env.set_dynamics()  # the nominal model again
         return roll, roll.returns.reshape(-1, rep).mean(1)

@@ -112,7 +112,7 @@ def make_learning_curve(mode: str, seed: int, generations: int = 50) -> pd.DataF
         "actor_loss": -ret / 100, "sigma": 0.25 * np.exp(-g / 20), "mean_episode_steps": 400 * (1 - np.exp(-g / tau)),
         "probe_vy_mps": np.full(generations, np.nan),
         "probe_distance_m": np.full(generations, np.nan), "probe_walks": np.full(generations, np.nan),
-        "sac_injected": np.full(generations, np.nan),
+        "sac_injected": np.full(generations, np.nan), "pop_fitness_mean": ret,
     })
 
 

@@ -321,6 +321,21 @@ properties:
         type: integer
         minimum: 0
         default: 100
+      process_noise_torso_n:
+        description: "frequent small disturbances in training (not in paper, DEVIATIONS D-walk-34): the standard deviation (N, per axis) of a zero-mean Gaussian world force on the torso, drawn afresh at every control step and every generation, shared by every member (common random numbers); 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
+      process_noise_foot_n:
+        description: "the same (D-walk-34) on each foot; 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
+      touchdown_impulse_ns:
+        description: "D-walk-34: a foot that touches down is kicked for one control step by a horizontal impulse of uniform direction and magnitude uniform in [0, this] N·s, drawn per step and shared by every member; 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
       phase_penalty:
         description: "not in paper (DEVIATIONS D-walk-33), per swinging mode: each ES member's fitness loses weight × max(0, bar − c) per training episode, c = the weaker shoulder's correlation with its partner hip in the mode's phase (armswing.modes.mode_phase_correlation) in that member's own rollout, an undefined c counting as −1; the antithetic step, SAC's injection test and the hall of fame read the penalised fitness, the learning curve's returns, the walk probe and return_abort the Table 3 return; weight 0 = off; no effect in fixed mode"
         type: object

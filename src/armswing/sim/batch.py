@@ -152,6 +152,11 @@ class BatchWalker:
         torso's centre of mass (``WalkerCore.push``)."""
         self.core.push(self._ids(ids), impulse_ns)
 
+    def apply_forces(self, ids: Sequence[int] | np.ndarray, torso_n=None, feet_n=None) -> None:
+        """World-frame forces (N) on members ``ids`` for their next step only: (len(ids), 3) on the torso,
+        (len(ids), 2, 3) on the (right, left) foot (``WalkerCore.apply_forces``)."""
+        self.core.apply_forces(self._ids(ids), torso_n, feet_n)
+
     def place_step(self, ids: Sequence[int] | np.ndarray, step_y_m, step_height_m) -> None:
         """``terrain="step"``: the edge of members ``ids`` at ``step_y_m`` with height ``step_height_m``
         (m; > 0 up, < 0 down; scalars or one per member), until their next reset (``WalkerCore.place_step``)."""

@@ -116,6 +116,7 @@ class WalkerCore:
         self.step_count = np.zeros(self.n, dtype=np.int64)
         self.prev_torque = np.zeros((self.n, self.act_dim))
         self.push_force = np.zeros((self.n, 3))  # world force on the torso's centre of mass, next step only
+        self.foot_force = np.zeros((self.n, 2, 3))  # world forces on the (right, left) foot, next step only
         self.z0 = self.index.initial_torso_height_m
         self._layout()
 
@@ -234,6 +235,7 @@ class WalkerCore:
         self.step_count[ids] = 0
         self.prev_torque[ids] = 0.0
         self.push_force[ids] = 0.0
+        self.foot_force[ids] = 0.0
         self._y_ring[ids, 0] = self.qpos[ids, 1]
 
     # --- actions --------------------------------------------------------------------------------
@@ -282,6 +284,21 @@ class WalkerCore:
             raise ValueError("impulse_ns must be finite (N·s, one (x, y, z) row per member)")
         self.push_force[ids] = imp / self.params.control_dt_s
 
+    def apply_forces(self, ids: np.ndarray, torso_n: np.ndarray | None = None, feet_n: np.ndarray | None = None) -> None:
+        """Add world-frame forces (N) on members ``ids`` for their next control step only: ``torso_n``
+        (len(ids), 3) at the torso's centre of mass (added to any push), ``feet_n`` (len(ids), 2, 3) at the
+        (right, left) foot's (training's process noise and touchdown kicks, D-walk-34)."""
+        if torso_n is not None:
+            f = np.asarray(torso_n, dtype=np.float64).reshape(len(ids), 3)
+            if not np.isfinite(f).all():
+                raise ValueError("torso_n must be finite (N, one (x, y, z) row per member)")
+            self.push_force[ids] += f
+        if feet_n is not None:
+            f = np.asarray(feet_n, dtype=np.float64).reshape(len(ids), 2, 3)
+            if not np.isfinite(f).all():
+                raise ValueError("feet_n must be finite (N, one (2, 3) block per member)")
+            self.foot_force[ids] += f
+
     def physics_step(self, ids: np.ndarray | int, ctrl: np.ndarray) -> None:
         """Apply ``ctrl[k]`` (and any pending push) to member ``ids[k]`` and advance it one control step;
         one member ``ids`` (an int) takes one (act_dim,) ``ctrl``."""
@@ -292,10 +309,19 @@ class WalkerCore:
             pushed = [i for i in members if self.push_force[i].any()]
             torso = self.index.torso_body_id
             self._xfrc[pushed, torso, :3] = self.push_force[pushed]
+        kicked = None
+        if np.count_nonzero(self.foot_force):
+            kicked = [i for i in members if self.foot_force[i].any()]
+            for side, body in enumerate(self._foot_body_ids):
+                self._xfrc[kicked, body, :3] = self.foot_force[kicked, side]
         self._advance(members, self._frame_skip)
         if pushed:
             self._xfrc[pushed, torso, :3] = 0.0
             self.push_force[pushed] = 0.0
+        if kicked:
+            for body in self._foot_body_ids:
+                self._xfrc[kicked, body, :3] = 0.0
+            self.foot_force[kicked] = 0.0
 
     def read_state(self, ids: np.ndarray | int) -> np.ndarray:
         """(len(ids), width) rows: qpos | qvel | actuator_force | sensordata | prev_torque; one member
