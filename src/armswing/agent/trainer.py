@@ -274,14 +274,14 @@ class Trainer:
             self.env.set_dynamics()  # the nominal model again
         return roll, roll.returns.reshape(-1, rep).mean(1)
 
-    def phase_penalties(self, roll: Rollout) -> np.ndarray:
+    def phase_penalties(self, roll: Rollout) -> np.ndarray | None:
         """Each member's phase penalty (``train.phase_penalty``, D-walk-33), the mean over its episodes of
         weight × max(0, bar − c), c = :func:`armswing.modes.mode_phase_correlation` of its own rollout (an
-        undefined c, e.g. an early fall or still shoulders, counts as −1); zeros when off or in fixed mode."""
+        undefined c, e.g. an early fall or still shoulders, counts as −1); None when off or in fixed mode."""
         weight, bar = phase_penalty(self.train_cfg, self.mode)
         n_rows = roll.lengths.size
         if not weight or not self.arm_dims:
-            return np.zeros(n_rows // self.evals)
+            return None
         joints = list(self.env.joint_names)
         names = list(self.env.observation_names)
         cols = [names.index(f"angle_{j}") for j in joints]
@@ -399,7 +399,8 @@ class Trainer:
                     params[0] = get_flat_params(self.actor).numpy()
 
         roll, returns = self.evaluate(params, stochastic, obs_mean, obs_var)
-        fitness = returns - self.phase_penalties(roll)  # what ES ranks; returns: Table 3's
+        penalty = self.phase_penalties(roll)
+        fitness = returns if penalty is None else returns - penalty  # what ES ranks; returns: Table 3's
         self._store(roll)
         if g == 0:
             self._reseat_fresh_stats()
