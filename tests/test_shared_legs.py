@@ -142,3 +142,18 @@ def test_continuation_end_to_end(tmp_path):
     again = run_training(cfg, "anti_normal", 3, tmp_path / "out2", tmp_path / "ck", progress=False, parent=PARENT)
     np.testing.assert_array_equal(again["pop_return_mean"], curve["pop_return_mean"])
     assert set(LEG_JOINTS) < set(JOINTS)
+
+
+def test_c23_is_not_tested_under_shared_legs():
+    import pandas as pd
+
+    from armswing.analysis.claims import ALL_METRICS, evaluate_claims
+
+    runs = pd.DataFrame({"mode": ["normal"] * 5 + ["anti_normal"] * 5, "plateau_generation": [10.0] * 5 + [90.0] * 5,
+                         "average_reward": [2.0] * 5 + [1.0] * 5, "q0": [1.0] * 10})
+    gm = pd.DataFrame({c: [] for c in ("mode", "seed", "terrain", *ALL_METRICS)})
+    scratch = evaluate_claims(gm, runs, 0.05).set_index("claim_id")
+    legs = evaluate_claims(gm, runs, 0.05, "shared_legs").set_index("claim_id")
+    assert scratch.loc["C23", "verdict"] == "reproduced"
+    assert legs.loc["C23", "verdict"] == "inconclusive" and "shared legs" in legs.loc["C23", "medians"]
+    assert legs.loc["C9", "verdict"] == scratch.loc["C9", "verdict"]

@@ -179,8 +179,23 @@ def evaluate_claim(claim: Claim, groups: dict[str, np.ndarray], alpha: float) ->
                                    for m in dict.fromkeys(x for c in claim.comparisons for x in (c[0], c[2])))}
 
 
-def evaluate_claims(gm: pd.DataFrame, runs: pd.DataFrame, alpha: float) -> pd.DataFrame:
-    return pd.DataFrame([evaluate_claim(c, _groups_for(c, gm, runs), alpha) for c in CLAIMS])
+#: claims a shared-legs set cannot test (``train.init: shared_legs``, D-walk-33), with the reason the table gives
+SHARED_LEGS_UNTESTABLE = {
+    "C23": "not testable under shared legs: the reward plateau falls inside the fixed parent every mode shares; "
+           "judge it on from-scratch curves (train.init scratch)",
+}
+
+
+def evaluate_claims(gm: pd.DataFrame, runs: pd.DataFrame, alpha: float, init: str = "scratch") -> pd.DataFrame:
+    """Every claim's verdict; under ``init`` shared_legs the :data:`SHARED_LEGS_UNTESTABLE` claims are
+    "inconclusive" with their reason (C9 and C10 read the continuations' Table 3 curves as they are)."""
+    rows = []
+    for c in CLAIMS:
+        row = evaluate_claim(c, _groups_for(c, gm, runs), alpha)
+        if init == "shared_legs" and c.claim_id in SHARED_LEGS_UNTESTABLE:
+            row.update(verdict="inconclusive", p=float("nan"), medians=SHARED_LEGS_UNTESTABLE[c.claim_id])
+        rows.append(row)
+    return pd.DataFrame(rows)
 
 
 # ------------------------------------------------------------------ Collins 2009 comparison

@@ -247,7 +247,8 @@ def compute_stats(gm: pd.DataFrame, curves: pd.DataFrame, config: dict[str, Any]
     stab = stability_table(stability or {})
     ladder = table8_ladder((stability or {}).get("relief_ladder"),
                            int(config["stability"]["ladder_min_walked_terrains"]), opt)
-    claims = pd.concat([evaluate_claims(gm, runs, opt.alpha), stability_claims(stab, opt.alpha)], ignore_index=True)
+    claims = pd.concat([evaluate_claims(gm, runs, opt.alpha, config.get("train", {}).get("init", "scratch")),
+                        stability_claims(stab, opt.alpha)], ignore_index=True)
     collins = collins_comparison(gm)
     t1, phase = table1(ranges), arm_phase_table(arm, gm)
     numbers = {
