@@ -26,9 +26,11 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/tune.smk"
 include: "workflow/rules/ablation.smk"
 include: "workflow/rules/release.smk"
+include: "workflow/rules/protocol.smk"
 
 
 rule all:
     input:
         all_outputs(),
+        PROTOCOL_OUTPUTS,
     default_target: True

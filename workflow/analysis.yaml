@@ -64,6 +64,9 @@ stability:                               # `armswing stability`: issue 24's meas
   contact_height_m: 0.005                # not in paper: stance for Hof's margin (D-analysis-15)
   ladder_min_walked_terrains: 3          # not in paper: Table 8's ladder columns (D-analysis-12)
 
+protocol:                                # `armswing protocol`: the training protocol's effect (issue 38)
+  scratch_dir: paper/baselines/scratch   # not in paper: the from-scratch swinging policies compared (D-walk-33)
+
 ablation:                                # `snakemake ablation`
   mode: normal                           # not in paper (D-walk-5)
   algorithms: [es_sac, sac, es]          # not in paper (D-walk-5)

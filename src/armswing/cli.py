@@ -22,6 +22,7 @@ STAGES: dict[str, tuple[str, str]] = {
     "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),
     "stability": ("armswing.analysis.stability", "one policy's stability: relief ladder, 60 s flat, step or push tolerance -> Parquet"),
     "stability-gather": ("armswing.analysis.stability:gather_main", "concatenate the per-policy stability files, one per measure"),
+    "protocol": ("armswing.analysis.protocol", "the training protocol's effect: this set's swinging runs beside the from-scratch ones"),
     "release": ("armswing.release", "copy a finished results/ into the released result set paper/results/ + MANIFEST"),
     "validate-config": ("armswing.config", "validate a config file against the schema"),
 }

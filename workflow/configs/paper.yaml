@@ -145,6 +145,9 @@ select:
   push_interval_s: 2.0                   # not in paper: unused by training_return (D-walk-25)
   min_arm_phase_corr: 0.0                # not in paper: unused by training_return (D-walk-27)
 
+protocol:
+  scratch_dir: paper/baselines/scratch   # not in paper: the from-scratch swinging policies compared (D-walk-33)
+
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)
   deterministic: true                    # mean action (§4 returned policy)

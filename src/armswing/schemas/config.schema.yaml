@@ -484,6 +484,16 @@ properties:
       pairwise_correction: {type: string, enum: [holm, bonferroni, none], default: holm}
       alpha: {$ref: "#/$defs/probability", default: 0.05}
 
+  protocol:
+    description: "the training protocol's effect on the swinging modes (issue 38, D-walk-33; rule protocol); not in paper"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      scratch_dir:
+        description: "the from-scratch swinging policies ({mode}/seed{s}/policy.pt) compared with this set's runs; relative paths are the repository's"
+        type: string
+        default: paper/baselines/scratch
   ablation:
     description: "ES-SAC against plain SAC and plain ES at one env-step budget (issue 4; snakemake ablation); not in paper"
     type: object
