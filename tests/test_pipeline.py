@@ -337,3 +337,21 @@ def test_snakemake_rejects_a_bad_config_naming_the_key_and_leaves_nothing_behind
     assert "Error validating config file" in message
     assert key in message and value in message
     assert not (workdir / "results").exists()
+
+
+def test_shared_legs_trains_the_fixed_parent_and_continues_every_mode_from_it(tmp_path):
+    """train.init shared_legs (D-walk-33): one parent job per seed, keyed as the from-scratch fixed run, and
+    three continuations that take its policy as an input; init scratch plans no parent."""
+    legs = tmp_path / "legs.yaml"
+    legs.write_text("train:\n  init: shared_legs\n")
+    targets = [f"results/train/{m}/seed2/policy.pt" for m in ("normal", "anti_normal", "fixed")]
+    proc = snakemake("--dry-run", "--printshellcmds", *targets, "--configfile", str(legs), workdir=tmp_path)
+    out = proc.stdout
+    assert job_counts(out).get("train_parent") == 1 and job_counts(out).get("train") == 3
+    assert out.count("--parent results/train/fixed/seed2/parent/policy.pt") == 3
+    scratch = snakemake("--dry-run", "--printshellcmds", "results/train/fixed/seed2/policy.pt", workdir=tmp_path).stdout
+    parent_ckpt = [line for line in out.splitlines() if "--out results/train/fixed/seed2/parent" in line][0]
+    scratch_ckpt = [line for line in scratch.splitlines() if "--out results/train/fixed/seed2 " in line][0]
+    key = lambda line: line.split("--checkpoint-dir ")[1].split()[0]  # noqa: E731
+    assert key(parent_ckpt) == key(scratch_ckpt)  # the parent is the from-scratch fixed run
+    assert "train_parent" not in job_counts(scratch)
