@@ -354,9 +354,9 @@ def run_training(
         prov["init"] = parent_info
         prov["time_to_walk"] = chosen["record"]["time_to_walk"]
         prov["segments"] = chosen["record"]["segments"]  # who trained the returned attempt, from which generation
+        prov["wall_s_all_attempts"] = spent_s  # every attempt's trainer seconds (one attempt: its own)
         if restarts:
             prov["attempts"] = [r["record"] for r in results]
-            prov["wall_s_all_attempts"] = spent_s
         atomic_write(out_dir / "provenance.json", lambda p: p.write_text(json.dumps(prov, indent=2, default=str)))
         return curve
     finally:
