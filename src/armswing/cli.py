@@ -15,7 +15,7 @@ STAGES: dict[str, tuple[str, str]] = {
     "evaluate": ("armswing.analysis.evaluate", "roll out a returned policy on flat or rough terrain -> Parquet"),
     "metrics": ("armswing.analysis.metrics", "steady-state gait metrics, gait-cycle series, learning curves"),
     "stats": ("armswing.analysis.stats", "Tables 6-8, Kruskal-Wallis, eta^2_H, Mann-Whitney, bootstrap -> numbers.json"),
-    "figures": ("armswing.figures.paper_figures", "Figures 3 and 4 (PNG and PDF)"),
+    "figures": ("armswing.figures.paper_figures", "Figures 3 and 4 and the beyond-paper figures (PNG and PDF)"),
     "report": ("armswing.report.build", "the HTML report beside the paper's numbers"),
     "walk-check": ("armswing.analysis.walk_check", "does each returned policy walk? (measured rollouts)"),
     "ablation": ("armswing.analysis.ablation", "ES-SAC vs plain SAC and plain ES at one env-step budget (figure, table)"),

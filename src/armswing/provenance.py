@@ -1,4 +1,4 @@
-"""Where a result came from: the git state of the armswing source tree that produced it.
+"""Where a result came from: the git state of the armswing source tree that produced it, and the machine.
 
 Git runs in the package's own folder, not the working directory, so a pipeline run with
 ``snakemake --directory /elsewhere`` still records the SHA of the code that ran.

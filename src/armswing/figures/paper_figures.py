@@ -2,7 +2,8 @@
 
 ``armswing figures --config FILE --metrics-dir DIR --stats-dir DIR --out-dir DIR`` writes
 ``fig3.{png,pdf}`` (twelve panels, flat terrain), ``fig4.{png,pdf}`` (phase portraits) and the
-beyond-paper ``fig_flat_vs_rough.{png,pdf}``. One function per panel, named after it.
+beyond-paper ``fig_flat_vs_rough.{png,pdf}`` and ``fig_stability_relief.{png,pdf}`` (issue 24). One
+function per panel, named after it.
 """
 
 from __future__ import annotations

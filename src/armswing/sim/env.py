@@ -24,7 +24,8 @@ class WalkerEnv(gym.Env):
     ``Box(-1, 1, (8,))`` for ``arm_mode`` normal/anti_normal, ``(6,)`` for fixed; order
     ``[right_hip, right_knee, right_ankle, left_hip, left_knee, left_ankle, right_shoulder,
     left_shoulder]`` (``joint_names``). ``action_mode="torque"``: τ = a·torque_limit_nm, held for the
-    control step. ``action_mode="setpoint"``: a maps linearly onto the joint range, θ0 = lo + (a+1)/2·(hi−lo),
+    control step. ``action_mode="setpoint"``: a maps onto a set-point θ0 in the joint range (``setpoint_center``:
+    ``"range_mid"`` θ0 = lo + (a+1)/2·(hi−lo); the default ``"initial_pose"`` centres a = 0 on the start pose),
     and every physics step applies τ = K(θ0 − θ) − Bθ̇ clipped at ±torque_limit_nm. Actions outside
     [−1, 1] are clipped; NaN/inf or a wrong shape raise ValueError.
 
@@ -59,7 +60,8 @@ class WalkerEnv(gym.Env):
     ## Arguments
     arm_mode: "normal" (contralateral counter-phase reward), "anti_normal" (ipsilateral in-phase)
         or "fixed" (shoulders welded, 6 actions, no arm terms) — Table 5.
-    terrain: "flat" (a plane) or "rough" (seeded height field, ``armswing.sim.terrain``).
+    terrain: "flat" (a plane), "rough" (seeded height field, ``armswing.sim.terrain``) or "step" (the
+        stability measures' edge, placed with ``BatchWalker.place_step``; level until then).
     terrain_seed: integer ≥ 0 selecting the rough surface (ignored for flat).
     control_dt_s: control step (s), Table 4: 0.025.
     physics_dt_s: MuJoCo time step (s); control_dt_s must be a whole multiple of it.

@@ -3,7 +3,7 @@
 The body is MATLAB's "Train Humanoid Walker" example (Simscape model ``sm_humanoid_walker``:
 MathWorks' ``sm_humanoid.urdf`` scaled ×3.5); the figures below come from ``shared/REFERENCES.md``
 ("The paper's robot"). Values MuJoCo needs that the example lacks are marked "not in source" and
-explained in ``paper/deviations/sim.md``.
+explained in ``paper/DEVIATIONS.md`` (the D-sim records).
 
 Axes: forward +y, lateral x (the robot's right is +x), vertical +z. Joint sign conventions:
 
@@ -104,7 +104,7 @@ TORSO_PITCH_DEG = 10.0  # forward lean (rotation about −x); the example's "pit
 INITIAL_JOINT_DEG = {"hip": -30.0, "knee": 30.0, "ankle": -10.0, "shoulder": 0.0}
 # With these, the foot is level: torso lean 10 + hip −30 + knee 30 + ankle −10 = 0 (all about −x).
 
-# --- Contact and solver (not in source; chosen for stable contact at dt = 5 ms) ---------------------
+# --- Contact and solver (not in source; chosen for stable contact at dt = 5 ms, kept at 8.33 ms) ------
 CONTACT_SOLREF = (0.02, 1.0)  # time constant 20 ms ≥ 2 × physics step, critically damped
 CONTACT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)  # MuJoCo defaults, written out
 STANDING_CLEARANCE_M = 0.002  # the feet start this far above the ground

@@ -1,7 +1,8 @@
 """Seeded rough terrain: a spatially correlated random height map for the 50 m × 3 m track (§4, Figure 5).
 
 The paper shows uneven ground with centimetre-scale relief and rounded humps and depressions but
-gives no statistics; every statistic here is a parameter (config.yaml ``env.terrain_*``).
+gives no statistics; every statistic here is a parameter (config ``env.terrain_*``, set in
+workflow/analysis.yaml: the robots train on flat ground, D-sim-12).
 
 Grid layout: ``heights_m[i, j]`` is the height at ``y = y_min_m + i * resolution_m`` (rows along the
 walking direction) and ``x = -width_m / 2 + j * resolution_m`` (columns across the track).
