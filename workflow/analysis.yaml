@@ -63,6 +63,16 @@ stability:                               # `armswing stability`: issue 24's meas
   push_max_impulse_ns: 60.0              # not in paper: upper end of the bracket (D-analysis-14)
   contact_height_m: 0.005                # not in paper: stance for Hof's margin (D-analysis-15)
   ladder_min_walked_terrains: 3          # not in paper: Table 8's ladder columns (D-analysis-12)
+  sensitivity:                           # not in paper: gait sensitivity, Hobbelen & Wisse 2007 + roll and lateral push (D-analysis-16)
+    floor_step_m: 0.003                  # not in paper: floor-height step, down and up (D-analysis-16)
+    lateral_impulse_ns: 1.5              # not in paper: torso impulse over one control step, +x and -x; this project's extension (D-analysis-16)
+    horizon_strides: 15                  # not in paper: response over 15 strides = 30 heel strikes (D-analysis-16)
+    starts: 4                            # not in paper: disturbances at 4 consecutive heel strikes after settle_s (D-analysis-16)
+    max_s: 60.0                          # not in paper: the twin's time to show its heel strikes, else no steady gait (D-analysis-16)
+    margin_s: 2.0                        # not in paper: run past the twin's last needed heel strike (D-analysis-16)
+  fall_cause:                            # not in paper: why the relief ladder's rollouts fall (D-analysis-17)
+    large_roll_factor: 3.0               # not in paper: "large" = 3 x the flat gait's stride-to-stride roll spread (D-analysis-17)
+    large_roll_min_rad: 0.01             # not in paper: and at least 0.01 rad (D-analysis-17)
 
 ablation:                                # `snakemake ablation`
   mode: normal                           # not in paper (D-walk-5)

@@ -177,6 +177,16 @@ stability:                               # not in paper: issue 24's stability ev
   push_max_impulse_ns: 60.0
   contact_height_m: 0.005
   ladder_min_walked_terrains: 3
+  sensitivity:                           # not in paper (D-analysis-16)
+    floor_step_m: 0.003
+    lateral_impulse_ns: 1.5
+    horizon_strides: 15
+    starts: 4
+    max_s: 60.0
+    margin_s: 2.0
+  fall_cause:                            # not in paper (D-analysis-17)
+    large_roll_factor: 3.0
+    large_roll_min_rad: 0.01
 
 tune:
   n_trials: 12

@@ -507,6 +507,26 @@ properties:
       push_max_impulse_ns: {$ref: "#/$defs/pos_number", default: 60.0}
       contact_height_m: {$ref: "#/$defs/pos_number", default: 0.005}
       ladder_min_walked_terrains: {$ref: "#/$defs/pos_int", default: 3}
+      sensitivity:
+        description: "gait sensitivity (D-analysis-16): the response of step time, step length and torso roll at each heel strike to a floor-height step and a lateral torso impulse"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          floor_step_m: {$ref: "#/$defs/pos_number", default: 0.003}
+          lateral_impulse_ns: {$ref: "#/$defs/pos_number", default: 1.5}
+          horizon_strides: {$ref: "#/$defs/pos_int", default: 15}
+          starts: {$ref: "#/$defs/pos_int", default: 4}
+          max_s: {$ref: "#/$defs/pos_number", default: 60.0}
+          margin_s: {$ref: "#/$defs/nonneg_number", default: 2.0}
+      fall_cause:
+        description: "the relief ladder's falls (D-analysis-17): the axis they end on, the strides from the first large roll deviation, the slope under the last stance feet"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          large_roll_factor: {$ref: "#/$defs/pos_number", default: 3.0}
+          large_roll_min_rad: {$ref: "#/$defs/nonneg_number", default: 0.01}
 
   tune:
     description: Bayesian optimisation of batch size and learning rates (§3.5, Eq 3.9)
