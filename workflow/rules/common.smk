@@ -70,8 +70,8 @@ RUNS = runs(config)
 TERRAINS = ["flat"] + [f"rough{k}" for k in range(len(config["terrain_seeds"]))]
 
 
-#: issue 24's stability measures (armswing.analysis.stability.MEASURES)
-STABILITY_MEASURES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
+#: issue 24's and 39's stability measures (armswing.analysis.stability.MEASURES)
+STABILITY_MEASURES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance", "sensitivity", "fall_cause"]
 
 
 wildcard_constraints:

@@ -22,6 +22,9 @@ Measures (``MEASURES``; the schemas below give every column and unit):
 * ``push_tolerance`` — the largest lateral (+x) and sagittal (+y) torso impulse (N·s, one control step,
   ``BatchWalker.push``) after which the policy goes ``stability.survive_s`` without a termination, by
   bisection at each phase (D-analysis-14).
+* ``sensitivity`` — gait sensitivity (issue 39, D-analysis-16; ``analysis.sensitivity``): one row per policy.
+* ``fall_cause`` — the relief ladder's rollouts with the axis each ends on, the strides from the first large roll
+  deviation and the slope under the last stance feet (D-analysis-17; ``analysis.fall_cause``).
 
 A phase φ is the time t_hs + φ·T after the first right heel strike t_hs at or after ``stability.settle_s``
 of the undisturbed rollout (evaluation's reset seed 0), T its median right-stride period. A policy
@@ -41,11 +44,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from armswing.analysis.evaluate import EVAL_RESET_SEED, _policy_seed
+from armswing.analysis import fall_cause as fall_cause_mod
+from armswing.analysis import sensitivity as sensitivity_mod
+from armswing.analysis.batch_rollout import BatchRollout, leg_length_m
+from armswing.analysis.evaluate import _policy_seed
 from armswing.analysis.schema import ARM_MODES, Column, Schema, read_parquet, write_parquet
 from armswing.gait import debounce_samples, flat_passes, heel_strikes, rollout_policy, rough_covers
 
-MEASURES = ("relief_ladder", "flat_60s", "step_tolerance", "push_tolerance")
+MEASURES = ("relief_ladder", "flat_60s", "step_tolerance", "push_tolerance", "sensitivity", "fall_cause")
 FLAT_60S_FIRST_RESET_SEED = 2000
 """Start states of the flat staying-power rollouts: reset seeds 2000 … 2999, which no other stage uses
 (evaluation 0, walk-check the policy seed and 100 …, the returned-policy choice ≥ 1000 drawn at random)."""
@@ -96,6 +102,8 @@ SCHEMAS = {
         Column("tolerance_ns", f, "N·s", "largest torso impulse survived"),
         Column("status", s, "", "bisected | at_upper_bound | fails_undisturbed | no_steady_gait"),
     )),
+    "sensitivity": sensitivity_mod.SCHEMA,
+    "fall_cause": fall_cause_mod.SCHEMA,
 }
 del f, i, b, s
 
@@ -118,14 +126,6 @@ def check_ladder(levels) -> list[float]:
 
 
 # ------------------------------------------------------------------------------ pure pieces
-def leg_length_m() -> float:
-    """Hip-to-sole length of the straight leg: thigh + shank + ankle-to-sole (the model's figures)."""
-    from armswing.sim import model
-
-    sole = -min(p[2] for p in model.FOOT_SPHERES_M) + model.FOOT_SPHERE_RADIUS_M
-    return model.THIGH_M + model.SHANK_M + sole
-
-
 def xcom(x_m: np.ndarray, v_mps: np.ndarray, leg_length: float, g: float = GRAVITY_MPS2) -> np.ndarray:
     """Hof's extrapolated centre of mass x + v / ω0, ω0 = √(g / l)."""
     return np.asarray(x_m, float) + np.asarray(v_mps, float) / math.sqrt(g / leg_length)
@@ -181,42 +181,11 @@ def gait_timing(right_contact: np.ndarray, y_m: np.ndarray, dt: float, settle_s:
             "stride_m": float(np.median(np.diff(y[strikes]))), "y_strike_m": float(y[strikes[0]])}
 
 
-# ------------------------------------------------------------------------- batch simulation
-class _Batch:
-    """n lockstep copies of one policy from evaluation's start state (reset seed 0), ``BatchWalker``."""
-
-    def __init__(self, policy, mode: str, config: dict, n: int, terrain: str, max_steps: int):
-        from armswing.sim.batch import BatchWalker
-
-        # analysis off: no stability measure reads the free moment or the angular momentum
-        self.walker = BatchWalker(n, mode, terrain, 0, max_episode_steps=max_steps, seed=0, analysis=False,
-                                  **config["env"])
-        self.walker.seed_each([EVAL_RESET_SEED] * n)  # each member = WalkerEnv.reset(seed=0)
-        self.policy, self.n, self.dt = policy, n, self.walker.dt
-
-    def run(self, steps: int, before_step: Callable[[int], None] | None = None, stop=None):
-        """Step ``steps`` times (or until ``stop(infos)`` is all True); yields nothing, returns the per-step
-        (terminated, infos) history as lists."""
-        obs = self.walker.reset()
-        self.policy.reset()
-        history = []
-        for k in range(steps):
-            if before_step is not None:
-                before_step(k)
-            obs, _, term, trunc, infos = self.walker.step(np.asarray(self.policy.act(obs), dtype=np.float64))
-            reason = infos["termination_reason"]
-            failed = term & (reason != "track_end")
-            history.append((failed.copy(), infos["torso_pos_m"][:, 1].copy(), infos["foot_contact"][:, 0].copy()))
-            if (term | trunc).all() or (stop is not None and stop(k, failed, infos)):
-                break
-        return history
-
-
 def _undisturbed_timing(policy, mode: str, config: dict, terrain: str = "flat") -> dict[str, float] | None:
     st = config["stability"]
     dt = float(config["env"]["control_dt_s"])
     steps = int(round((st["settle_s"] + 3.0) / dt)) + 1  # settle, then room for two strides of ≤ 1.5 s
-    batch = _Batch(policy, mode, config, 1, terrain, steps)
+    batch = BatchRollout(policy, mode, config, 1, terrain, steps)
     hist = batch.run(steps)
     if any(h[0][0] for h in hist):
         failed_at = next(k for k, h in enumerate(hist) if h[0][0])
@@ -245,7 +214,7 @@ def push_tolerance(policy, mode: str, seed: int, config: dict, log=print) -> pd.
 
     def survives(x: np.ndarray, active: np.ndarray) -> np.ndarray:
         idx = np.flatnonzero(active)
-        batch = _Batch(policy, mode, config, len(idx), "flat", max_steps)
+        batch = BatchRollout(policy, mode, config, len(idx), "flat", max_steps)
 
         def before(k: int) -> None:
             hit = np.flatnonzero(push_step[idx] == k)
@@ -288,7 +257,7 @@ def step_tolerance(policy, mode: str, seed: int, config: dict, log=print) -> pd.
 
         def survives(h: np.ndarray, active: np.ndarray) -> np.ndarray:
             idx = np.flatnonzero(active)
-            batch = _Batch(policy, mode, config, len(idx), "step", max_steps)
+            batch = BatchRollout(policy, mode, config, len(idx), "step", max_steps)
             goal = edge[idx] + float(st["step_pass_m"])
             reached = np.zeros(len(idx), bool)
             failed = np.zeros(len(idx), bool)
@@ -407,7 +376,8 @@ def flat_60s(policy, mode: str, seed: int, config: dict, log=print) -> pd.DataFr
 
 
 MEASURE_FUNCTIONS = {"relief_ladder": relief_ladder, "flat_60s": flat_60s, "step_tolerance": step_tolerance,
-                     "push_tolerance": push_tolerance}
+                     "push_tolerance": push_tolerance, "sensitivity": sensitivity_mod.sensitivity,
+                     "fall_cause": fall_cause_mod.fall_cause}
 
 
 def run_measure(policy, mode: str, seed: int, measure: str, config: dict, out: str | Path, log=print) -> Path:
