@@ -7,6 +7,7 @@ otherwise, so members are clones of one state until a disturbance (a push, a pla
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable
 
 import numpy as np
@@ -22,6 +23,23 @@ def leg_length_m() -> float:
     return model.THIGH_M + model.SHANK_M + sole
 
 
+class RowwisePolicy:
+    """``policy`` acting on one row at a time, each row with its own copy (and so its own LSTM state). A batched
+    float32 forward pass can differ by an ulp between rows, so in one batch two clones of one state would drift
+    apart by it; row by row, a member's action does not depend on its place in the batch, clones stay equal bit
+    for bit, and each member acts exactly as in a one-robot rollout (``gait.rollout_policy``)."""
+
+    def __init__(self, policy, n: int):
+        self.copies = [copy.deepcopy(policy) for _ in range(n)]
+
+    def reset(self) -> None:
+        for c in self.copies:
+            c.reset()
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        return np.stack([c.act(o) for c, o in zip(self.copies, np.asarray(obs), strict=True)])
+
+
 class BatchRollout:
     """n lockstep copies of one policy, ``BatchWalker`` (analysis info keys off).
 
@@ -31,17 +49,19 @@ class BatchRollout:
         n, terrain, max_steps: members, terrain kind, episode cap in control steps.
         terrain_seed: the height map's seed (rough terrain).
         reset_seeds: one per member (default: evaluation's start state, reset seed 0, for all).
+        rowwise: act row by row (:class:`RowwisePolicy`): clones stay bit-identical until a disturbance.
     """
 
     def __init__(self, policy, mode: str, config: dict, n: int, terrain: str, max_steps: int,
-                 terrain_seed: int = 0, reset_seeds: list[int] | None = None, env_overrides: dict | None = None):
+                 terrain_seed: int = 0, reset_seeds: list[int] | None = None, env_overrides: dict | None = None,
+                 rowwise: bool = False):
         from armswing.sim.batch import BatchWalker
 
         # analysis off: no stability measure reads the free moment or the angular momentum
         self.walker = BatchWalker(n, mode, terrain, terrain_seed, max_episode_steps=max_steps, seed=0,
                                   analysis=False, **{**config["env"], **(env_overrides or {})})
         self.walker.seed_each(reset_seeds if reset_seeds is not None else [EVAL_RESET_SEED] * n)
-        self.policy, self.n, self.dt = policy, n, self.walker.dt
+        self.policy, self.n, self.dt = (RowwisePolicy(policy, n) if rowwise else policy), n, self.walker.dt
 
     def run(self, steps: int, before_step: Callable[[int], None] | None = None, stop=None,
             after_step: Callable[[int, dict], None] | None = None):

@@ -180,7 +180,7 @@ def sensitivity(policy, mode: str, seed: int, config: dict, log=print) -> pd.Dat
     e_hat = {"floor_step": float(sc["floor_step_m"]) / leg}
     # the pilot: the push twin alone, until it shows the strikes every copy needs
     max_steps = int(round(float(sc["max_s"]) / dt))
-    pilot = BatchRollout(policy, mode, config, 1, "step", max_steps)
+    pilot = BatchRollout(policy, mode, config, 1, "step", max_steps, rowwise=True)
     mass = float(pilot.walker.model.body_subtreemass[pilot.walker.core.index.torso_body_id])
     e_hat["lateral_push"] = float(sc["lateral_impulse_ns"]) / (mass * math.sqrt(GRAVITY_MPS2 * leg))
     caps = {k: cap_value(n_strikes, len(INDICATORS), e_hat[k]) for k in KINDS}
@@ -225,7 +225,7 @@ def sensitivity(policy, mode: str, seed: int, config: dict, log=print) -> pd.Dat
     push_twin = len(floor)
     pushes = [(j, sign) for j in range(starts) for sign in (1.0, -1.0)]
     n = len(floor) + 1 + len(pushes)
-    batch = BatchRollout(policy, mode, config, n, "step", end)
+    batch = BatchRollout(policy, mode, config, n, "step", end, rowwise=True)  # clones equal until disturbed
     rec = Recorder(batch.walker)
     push_at = {int(samples[k]) + 1: [] for k in ks}
     for m, (j, sign) in enumerate(pushes):
@@ -244,6 +244,8 @@ def sensitivity(policy, mode: str, seed: int, config: dict, log=print) -> pd.Dat
     r = rec.arrays()
     strikes = {m: _strikes_of(r, m, debounce) for m in range(n)}
     ind = {m: _indicators(r, m, *strikes[m], kin, dt) for m in range(n)}
+    if not np.array_equal(strikes[push_twin][0][: ks[-1] + 2], samples[: ks[-1] + 2]):
+        log(f"sensitivity {mode} seed {seed}: warning: the push twin's strikes differ from the pilot's")
     norms = {k: [] for k in KINDS}
     parts = {k: [] for k in KINDS}
     halves = {k: [] for k in KINDS}

@@ -43,6 +43,7 @@ from armswing.analysis.schema import (
     read_metadata,
     read_parquet,
 )
+from armswing.analysis.sensitivity import STABILITY_ROWS as SENSITIVITY_ROWS
 from armswing.gait import min_speed_mps
 from armswing.io import atomic_write
 from armswing.modes import weaker_side
@@ -463,7 +464,7 @@ STABILITY_MEASURES: tuple[tuple[str, str, str, str | None, str], ...] = (
     ("step_down_tolerance_pct_leg", "step_tolerance", "tolerance_pct_leg", "down", "% leg"),
     ("push_lateral_tolerance", "push_tolerance", "tolerance_ns", "lateral", "N·s"),
     ("push_sagittal_tolerance", "push_tolerance", "tolerance_ns", "sagittal", "N·s"),
-)
+) + SENSITIVITY_ROWS  # issue 39's gait sensitivity (D-analysis-16)
 
 
 def stability_seed_values(stab: dict[str, pd.DataFrame]) -> dict[tuple[str, str], dict[str, np.ndarray]]:
