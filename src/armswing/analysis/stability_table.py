@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from armswing.analysis.inference import StatsOptions, kruskal_eta, modes_present, summarise
+from armswing.analysis.sensitivity import STABILITY_ROWS as SENSITIVITY_ROWS
 
 #: seed-level stability measures: name -> (gathered file, column, direction filter, unit)
 STABILITY_MEASURES: tuple[tuple[str, str, str, str | None, str], ...] = (
@@ -23,7 +24,7 @@ STABILITY_MEASURES: tuple[tuple[str, str, str, str | None, str], ...] = (
     ("step_down_tolerance_pct_leg", "step_tolerance", "tolerance_pct_leg", "down", "% leg"),
     ("push_lateral_tolerance", "push_tolerance", "tolerance_ns", "lateral", "N·s"),
     ("push_sagittal_tolerance", "push_tolerance", "tolerance_ns", "sagittal", "N·s"),
-)
+) + SENSITIVITY_ROWS  # issue 39's gait sensitivity (D-analysis-16)
 
 
 def stability_seed_values(stab: dict[str, pd.DataFrame]) -> dict[tuple[str, str], dict[str, np.ndarray]]:
