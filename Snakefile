@@ -32,5 +32,4 @@ include: "workflow/rules/protocol.smk"
 rule all:
     input:
         all_outputs(),
-        PROTOCOL_OUTPUTS,
     default_target: True

@@ -20,7 +20,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-STAGE_ORDER = ["train", "evaluate", "stability", "stability_gather", "metrics", "stats", "figures", "report"]
+STAGE_ORDER = ["train", "evaluate", "stability", "protocol_evaluate", "protocol_relief", "stability_gather", "protocol",
+               "metrics", "stats", "figures", "report"]
 #: files of the repository that rules declare as inputs (the code of the cheap stages, paper data)
 DECLARED_SOURCES = [
     "src/armswing/analysis/metrics.py",
@@ -31,11 +32,13 @@ DECLARED_SOURCES = [
     "src/armswing/figures/paper_figures.py",
     "src/armswing/report/build.py",
     "src/armswing/analysis/walk_check.py",
+    "src/armswing/analysis/protocol.py",
     "paper/reported.yaml",
 ]
-#: 15 runs; each evaluated on flat + 5 rough terrains and measured on 4 stability measures (issue 24)
-FULL_RUN = {"train": 15, "evaluate": 90, "stability": 60, "stability_gather": 1, "metrics": 1, "stats": 1,
-            "figures": 1, "report": 1, "all": 1}
+#: 15 runs; each evaluated on flat + 5 rough terrains and measured on 6 stability measures (issues 24 and 39); the
+#: 10 from-scratch swinging policies of paper/baselines/scratch through the flat evaluation and the relief ladder (issue 38)
+FULL_RUN = {"train": 15, "evaluate": 90, "stability": 90, "stability_gather": 1, "metrics": 1, "stats": 1,
+            "figures": 1, "report": 1, "all": 1, "protocol_evaluate": 10, "protocol_relief": 10, "protocol": 1}
 STABILITY_FILES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
 
 
@@ -93,7 +96,8 @@ def smoke_plan(tmp_path_factory):
 @pytest.mark.xdist_group("smoke_plan")
 def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(smoke_plan):
     # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1 and on the 4 stability measures
-    assert job_counts(smoke_plan[1]) == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 24}
+    assert job_counts(smoke_plan[1]) == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 36,
+                                         "protocol_evaluate": 4, "protocol_relief": 4}
 
 
 @pytest.mark.xdist_group("smoke_plan")
@@ -127,9 +131,10 @@ def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs
     work.mkdir()
     proc = snakemake("--dry-run", "--printshellcmds", "--config", "policies=shipped", f"release_dir={release}",
                      workdir=work)
-    # 2 shipped runs x (flat + 5 rough) and x 4 stability measures; nothing trains
-    assert job_counts(proc.stdout + proc.stderr) == {"evaluate": 12, "stability": 8, "stability_gather": 1,
-                                                     "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
+    # 2 shipped runs x (flat + 5 rough) and x 6 stability measures, normal 4's from-scratch twin; nothing trains
+    assert job_counts(proc.stdout + proc.stderr) == {"evaluate": 12, "stability": 12, "stability_gather": 1,
+                                                     "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
+                                                     "protocol_evaluate": 1, "protocol_relief": 1, "protocol": 1}
     assert f"--policy {release}/train/normal/seed4/policy.pt" in proc.stdout + proc.stderr
 
 
@@ -188,6 +193,7 @@ def finished_workflow(tmp_path_factory):
         else:
             shutil.copy(src, root / name)
     shutil.copytree(REPO / "src/armswing/schemas", root / "src/armswing/schemas")
+    shutil.copytree(REPO / "paper/baselines", root / "paper/baselines")  # the protocol rule's from-scratch policies
     for path in DECLARED_SOURCES + ["src/armswing/report/templates/index.html.j2"]:
         target = root / path
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -283,7 +289,8 @@ def test_changing_a_stability_key_reruns_only_stability_and_after(finished_workf
     override = tmp_path / "override.yaml"
     override.write_text("stability:\n  survive_s: 4.0\n")
     assert plan_after(finished_workflow, "--configfile", str(override)) == {
-        "stability": 60, "stability_gather": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
+        "stability": 90, "stability_gather": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
+        "protocol_relief": 10, "protocol": 1,
     }
 
 

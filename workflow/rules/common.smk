@@ -277,6 +277,24 @@ FIGURES_OUTPUTS = {
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
 
 
+#: the training protocol's effect (issue 38, D-walk-33; workflow/rules/protocol.smk)
+PROTOCOL_DIR = f"{RESULTS}/protocol"
+SCRATCH_POLICY_DIR = (config["protocol"]["scratch_dir"] if os.path.isabs(config["protocol"]["scratch_dir"])
+                      else source(config["protocol"]["scratch_dir"]))
+
+
+def protocol_runs():
+    """The configured swinging runs whose from-scratch policy protocol.scratch_dir holds."""
+    return [(m, s) for m, s in RUNS if m != "fixed" and os.path.isfile(f"{SCRATCH_POLICY_DIR}/{m}/seed{s}/policy.pt")]
+
+
+def protocol_files(pattern):
+    return [pattern.format(mode=m, seed=s) for m, s in protocol_runs()]
+
+
+PROTOCOL_OUTPUTS = [f"{PROTOCOL_DIR}/comparison.csv", f"{PROTOCOL_DIR}/summary.csv"] if protocol_runs() else []
+
+
 def all_outputs():
     """Every output of the paper's reproduction: the default target of `snakemake`."""
     return [
@@ -287,6 +305,7 @@ def all_outputs():
         *STATS_OUTPUTS.values(),
         *FIGURES_OUTPUTS.values(),
         REPORT_OUTPUT,
+        *PROTOCOL_OUTPUTS,
     ]
 
 

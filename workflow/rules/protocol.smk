@@ -2,23 +2,6 @@
 # from-scratch policies kept in protocol.scratch_dir, both through the project's evaluation (armswing evaluate
 # on flat ground, armswing stability's relief ladder), compared by armswing protocol. No training.
 
-PROTOCOL_DIR = f"{RESULTS}/protocol"
-SCRATCH_POLICY_DIR = (config["protocol"]["scratch_dir"] if os.path.isabs(config["protocol"]["scratch_dir"])
-                      else source(config["protocol"]["scratch_dir"]))
-
-
-def protocol_runs():
-    """The configured swinging runs whose from-scratch policy protocol.scratch_dir holds."""
-    return [(m, s) for m, s in RUNS if m != "fixed" and os.path.isfile(f"{SCRATCH_POLICY_DIR}/{m}/seed{s}/policy.pt")]
-
-
-def protocol_files(pattern):
-    return [pattern.format(mode=m, seed=s) for m, s in protocol_runs()]
-
-
-PROTOCOL_OUTPUTS = [f"{PROTOCOL_DIR}/comparison.csv", f"{PROTOCOL_DIR}/summary.csv"] if protocol_runs() else []
-
-
 rule protocol_evaluate:
     input:
         policy=f"{SCRATCH_POLICY_DIR}/{{mode}}/seed{{seed}}/policy.pt",
