@@ -5,8 +5,8 @@ reading and writing; what goes in is ``Trainer.state_dict`` (``armswing.agent.tr
 A checkpoint holds everything the next generation depends on:
 - ``actor`` (the SAC actor / ES centre network), ``learner`` (critics, target critics, the three
   Adam optimizers, log α, the learner's torch Generator) when SAC is on,
-- ``es`` (centre vector, per-parameter noise scale), ``hall_of_fame`` (candidates for the
-  returned policy),
+- ``es`` (centre vector, per-parameter noise scale), ``hall_of_fame`` and ``probe_archive`` (candidates for the
+  returned policy), ``warm_started``, ``time_to_walk`` (the first walk probe that passed),
 - ``replay`` (contents, pointers, observation statistics),
 - ``rng``: every numpy Generator's ``bit_generator.state``, the rollout torch Generator's state and
   torch's global RNG state,

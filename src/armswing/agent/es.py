@@ -1,4 +1,5 @@
-"""Evolution strategy of §3.1–3.2: Gaussian perturbation (Eq 3.1), elites, weighted mixing, σ schedule.
+"""Evolution strategy of §3.1–3.2: Gaussian perturbation (Eq 3.1), elites, weighted mixing (the paper's step,
+``es.population_update: weighted_mixing``), the antithetic finite-difference step (the default, D-walk-8), σ schedule.
 
 All functions are pure numpy on flat parameter vectors (the layout of ``networks.get_flat_params``).
 
@@ -6,7 +7,7 @@ Perturbation scale (``es.sigma_scale``): the paper's σ = 0.25 is an absolute st
 MATLAB; added to every weight of a 256-wide network (whose default init has std ≈ 1/√(3·256) ≈ 0.036)
 it would replace the weights by noise. With ``relative`` (default) the noise of each parameter
 tensor is scaled by that tensor's standard deviation at initialisation, so σ = 0.25 perturbs every
-layer by 25 % of its own weight scale; ``absolute`` uses σ as is.
+layer by 25 % of its own weight scale (the default σ is 0.5, D-walk-9); ``absolute`` uses σ as is.
 """
 
 from __future__ import annotations

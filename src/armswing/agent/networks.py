@@ -1,7 +1,7 @@
 """Actor and critic networks of §3.3 (Figure 1), a batched population actor, flat-parameter helpers.
 
 Shapes: every network takes sequences ``(batch, time, features)``. The ``mlp`` variant (a CPU-budget
-deviation, see paper/deviations/agent.md) drops the LSTM layers and treats each time step
+deviation, paper/DEVIATIONS.md D-agent-3) drops the LSTM layers and treats each time step
 independently, so the same training code serves both variants. The ``linear`` variant (DEVIATIONS
 D-walk-9) is the actor's only: its two heads read the normalised observation directly (no hidden
 layers, as Mania et al. 2018's linear policies), while the critics stay the ``mlp`` network.

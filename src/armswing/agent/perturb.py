@@ -6,7 +6,7 @@ one push plan and one reset-noise draw, the same for every member, so members di
 parameters (mirrored pairs included). A push plan puts one push in each ``train.push_interval_s``
 window after the first, at a uniform time inside the window; its impulse (N·s) has a uniform
 horizontal direction and a magnitude uniform in [0, ``train.push_max_impulse_ns``]. Pushes land at
-every gait phase because their times are uniform. 0 N·s (the default) draws nothing, so the
+every gait phase because their times are uniform. 0 N·s (off; the default is 10) draws nothing, so the
 generator is never advanced and training is the unperturbed one, bit for bit. The dynamics
 randomisation (:func:`draw_dynamics`, D-walk-29) follows the same rules.
 """
