@@ -20,7 +20,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-STAGE_ORDER = ["train", "evaluate", "stability", "stability_gather", "metrics", "stats", "figures", "report"]
+STAGE_ORDER = ["train", "evaluate", "stability", "stability_gather", "walk_check", "clips", "metrics", "stats", "figures",
+               "report"]
 #: files of the repository that rules declare as inputs (the code of the cheap stages, paper data)
 DECLARED_SOURCES = [
     "src/armswing/analysis/metrics.py",
@@ -30,9 +31,10 @@ DECLARED_SOURCES = [
     "src/armswing/analysis/walk_check.py",
     "paper/reported.yaml",
 ]
-#: 15 runs; each evaluated on flat + 5 rough terrains and measured on 4 stability measures (issue 24)
-FULL_RUN = {"train": 15, "evaluate": 90, "stability": 60, "stability_gather": 1, "metrics": 1, "stats": 1,
-            "figures": 1, "report": 1, "all": 1}
+#: 15 runs; each evaluated on flat + 5 rough terrains and measured on 4 stability measures (issue 24);
+#: walk-check and the gait clips feed the report (issue 40)
+FULL_RUN = {"train": 15, "evaluate": 90, "stability": 60, "stability_gather": 1, "walk_check": 1, "clips": 1,
+            "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
 STABILITY_FILES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
 
 
@@ -126,7 +128,8 @@ def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs
                      workdir=work)
     # 2 shipped runs x (flat + 5 rough) and x 4 stability measures; nothing trains
     assert job_counts(proc.stdout + proc.stderr) == {"evaluate": 12, "stability": 8, "stability_gather": 1,
-                                                     "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
+                                                     "walk_check": 1, "clips": 1, "metrics": 1, "stats": 1,
+                                                     "figures": 1, "report": 1, "all": 1}
     assert f"--policy {release}/train/normal/seed4/policy.pt" in proc.stdout + proc.stderr
 
 
@@ -143,7 +146,7 @@ def test_release_plans_the_whole_pipeline_and_walk_check_first(tmp_path):
     proc = snakemake("release", "--dry-run", "--quiet", "rules", "--config", f"release_dir={tmp_path / 'rel'}",
                      workdir=tmp_path)
     counts = job_counts(proc.stdout + proc.stderr)
-    assert counts == {**{k: v for k, v in FULL_RUN.items() if k != "all"}, "walk_check": 1, "release": 1}
+    assert counts == {**{k: v for k, v in FULL_RUN.items() if k != "all"}, "release": 1}
 
 
 def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outputs(tmp_path):

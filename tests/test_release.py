@@ -10,8 +10,11 @@ import pytest
 import yaml
 
 from armswing.config import validate_config
-from armswing.release import read_manifest, release, sha256
-from armswing.report.build import compare_tables
+from armswing.release import DirtyTreeError, read_manifest, release, sha256
+from armswing.report.comparison import compare_tables
+
+#: a clean source tree, as armswing.release.source_tree reports one (the tests run in any checkout)
+CLEAN = {"sha": "c1ea4", "dirty": False, "diff": "", "untracked": []}
 
 
 def fake_results(root: Path, runs: dict[str, list[int]], eval_bytes: int = 100) -> tuple[Path, Path]:
@@ -46,7 +49,7 @@ def test_release_copies_the_set_and_writes_a_manifest_of_every_file(tmp_path):
     bench.mkdir(parents=True)
     (bench / "seed4.tsv").write_text("s\th:m:s\tmax_rss\n600.0\t0:10:00\t1.0\n")
     manifest = release(cfg, results, results / "train", tmp_path / "paper" / "results", max_mb=1,
-                       benchmarks=tmp_path / "benchmarks")
+                       benchmarks=tmp_path / "benchmarks", tree=CLEAN)
     out = manifest.parent
     header, files = read_manifest(manifest)
     assert set(files) == {p.relative_to(out).as_posix() for p in out.rglob("*") if p.name != "MANIFEST" and p.is_file()}
@@ -64,7 +67,7 @@ def test_release_copies_the_set_and_writes_a_manifest_of_every_file(tmp_path):
 
 def test_evaluation_parquets_ship_only_within_the_cap(tmp_path):
     results, cfg = fake_results(tmp_path / "results", {"normal": [0]}, eval_bytes=600_000)
-    manifest = release(cfg, results, results / "train", tmp_path / "out", max_mb=1)
+    manifest = release(cfg, results, results / "train", tmp_path / "out", max_mb=1, tree=CLEAN)
     header, files = read_manifest(manifest)
     assert not any(rel.startswith("eval/") for rel in files)
     assert header["evaluation_parquets"].startswith("not shipped (2 files, 1.2 MB")
@@ -73,11 +76,11 @@ def test_evaluation_parquets_ship_only_within_the_cap(tmp_path):
 def test_a_failed_release_names_what_is_missing_and_keeps_the_previous_set(tmp_path):
     results, cfg = fake_results(tmp_path / "results", {"normal": [0]})
     out = tmp_path / "out"
-    release(cfg, results, results / "train", out, max_mb=1)
+    release(cfg, results, results / "train", out, max_mb=1, tree=CLEAN)
     before = (out / "MANIFEST").read_text()
     (results / "report" / "index.html").unlink()
     with pytest.raises(ValueError, match="report/index.html"):
-        release(cfg, results, results / "train", out, max_mb=1)
+        release(cfg, results, results / "train", out, max_mb=1, tree=CLEAN)
     assert (out / "MANIFEST").read_text() == before
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".out")] == []
 
@@ -92,3 +95,44 @@ def test_compare_tables_names_the_rows_that_differ(tmp_path):
     assert result["table6.csv"]["equal"] is True
     assert result["table7.csv"]["equal"] is False and result["table7.csv"]["differs"] == ["normal"]
     assert result["table8.csv"]["equal"] is None
+
+
+def test_a_dirty_tree_is_refused_naming_allow_dirty(tmp_path):
+    results, cfg = fake_results(tmp_path / "results", {"normal": [0]})
+    dirty = {"sha": "d1e7", "dirty": True, "diff": "diff --git a/x b/x\n-1\n+2\n", "untracked": ["new.py"]}
+    with pytest.raises(DirtyTreeError, match="--allow-dirty"):
+        release(cfg, results, results / "train", tmp_path / "out", max_mb=1, tree=dirty)
+    assert not (tmp_path / "out").exists()
+
+
+def test_allow_dirty_writes_the_diff_into_the_set_and_says_so_in_the_manifest(tmp_path):
+    results, cfg = fake_results(tmp_path / "results", {"normal": [0]})
+    dirty = {"sha": "d1e7", "dirty": True, "diff": "diff --git a/x b/x\n-1\n+2\n", "untracked": ["new.py", "b.txt"]}
+    manifest = release(cfg, results, results / "train", tmp_path / "out", max_mb=1, allow_dirty=True, tree=dirty)
+    header, files = read_manifest(manifest)
+    assert header["release_git_sha"] == "d1e7 (dirty)"
+    assert header["release_tree"] == {"clean": False, "allowed": "--allow-dirty", "diff": "git/diff.patch",
+                                      "untracked": "git/untracked.txt", "untracked_files": 2}
+    assert (manifest.parent / "git/diff.patch").read_text() == dirty["diff"]
+    assert (manifest.parent / "git/untracked.txt").read_text() == "new.py\nb.txt\n"
+    assert {"git/diff.patch", "git/untracked.txt"} <= set(files)
+    clean = read_manifest(release(cfg, results, results / "train", tmp_path / "clean", max_mb=1, tree=CLEAN))[0]
+    assert clean["release_tree"] == {"clean": True} and clean["release_git_sha"] == "c1ea4"
+
+
+def test_the_release_rule_allows_a_dirty_tree_only_outside_the_repository(tmp_path):
+    import subprocess
+    import sys
+
+    snakemake = str(Path(sys.executable).with_name("snakemake"))
+    repo = Path(__file__).resolve().parents[1]
+
+    def release_command(*config):
+        proc = subprocess.run([snakemake, "-s", str(repo / "Snakefile"), "--directory", str(tmp_path), "release",
+                               "--dry-run", "--printshellcmds", "--config", *config],
+                              capture_output=True, text=True, check=True)
+        (line,) = [x for x in (proc.stdout + proc.stderr).splitlines() if "armswing release --config" in x]
+        return line
+
+    assert "--allow-dirty" in release_command(f"release_dir={tmp_path / 'scratch'}")  # CI's smoke release
+    assert "--allow-dirty" not in release_command("release_dir=paper/results")  # the repository's shipped set

@@ -8,7 +8,7 @@
 
 policies: trained                        # not in paper: trained (results/train) | shipped (release_dir/train), D-pipeline-6
 release_dir: paper/results               # not in paper: the released result set, D-pipeline-6
-release_max_mb: 25                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6
+release_max_mb: 28                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6 (25 -> 28 for the report's clips, issue 40)
 
 env:                                     # the rough evaluation ground (§4, Table 8); no training run depends on it
   terrain_rms_height_m: 0.02             # not in paper (D-sim-12)
@@ -46,6 +46,14 @@ stats:
   confidence_level: 0.95                 # not in paper (D-analysis-8)
   pairwise_correction: holm              # not in paper (D-analysis-8)
   alpha: 0.05                            # not in paper (D-analysis-8)
+
+clips:                                   # `armswing clips`: the report's gait clips (issue 40)
+  start_s: 2.0                           # not in paper: = metrics.steady_state_skip_s (D-pipeline-7)
+  duration_s: 6.0                        # not in paper (D-pipeline-7)
+  fps: 20                                # not in paper: every 2nd control step (D-pipeline-7)
+  width: 400                             # not in paper (D-pipeline-7)
+  height: 300                            # not in paper (D-pipeline-7)
+  quality: 50                            # not in paper: lossy WebP, a few hundred KB per clip (D-pipeline-7)
 
 stability:                               # `armswing stability`: issue 24's measures
   flat_horizon_s: 60.0                   # not in paper: flat staying power (D-analysis-12)

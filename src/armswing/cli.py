@@ -17,6 +17,7 @@ STAGES: dict[str, tuple[str, str]] = {
     "stats": ("armswing.analysis.stats", "Tables 6-8, Kruskal-Wallis, eta^2_H, Mann-Whitney, bootstrap -> numbers.json"),
     "figures": ("armswing.figures.paper_figures", "Figures 3 and 4 (PNG and PDF)"),
     "report": ("armswing.report.build", "the HTML report beside the paper's numbers"),
+    "clips": ("armswing.report.clips", "the report's gait clips: each mode's guard seed on flat ground and on relief (WebP)"),
     "walk-check": ("armswing.analysis.walk_check", "does each returned policy walk? (measured rollouts)"),
     "ablation": ("armswing.analysis.ablation", "ES-SAC vs plain SAC and plain ES at one env-step budget (figure, table)"),
     "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),

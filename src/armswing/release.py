@@ -5,22 +5,30 @@
 
 - ``config.yaml``: the resolved config the runs used;
 - ``train/{mode}/seed{s}/``: each run's ``policy.pt``, ``provenance.json`` and ``learning_curve.parquet``;
-- ``metrics/*.parquet``, ``stats/*``, ``figures/*.png``, ``report/index.html``, ``walk_check/*``;
+- ``metrics/*.parquet``, ``stats/*``, ``figures/*.png``, ``report/index.html`` with its gait clips
+  (``report/clip_*.webp``, ``report/clips.json``), ``walk_check/*``;
 - ``eval/{mode}/seed{s}/{terrain}.parquet``, the per-rollout evaluations, only if the whole set then
   stays within ``release_max_mb``;
 - ``MANIFEST``: ``key: value`` lines (the training code's git SHA, the config hash, the runs with
   their machine and wall time, the release's date), then one ``<sha256>  <path>`` line per file.
 
 The set is built in a temporary folder beside ``--out-dir`` and swapped in at the end, so a failure
-leaves the previous set as it was. :func:`read_manifest` reads a MANIFEST back.
+leaves the previous set as it was. ``armswing.resultset.read_manifest`` reads a MANIFEST back.
+
+A release refuses a dirty source tree (uncommitted changes or untracked files, ``git status``), since
+its MANIFEST names the commit the set came from. ``--allow-dirty`` releases anyway and writes what differs
+into the set: ``git/diff.patch`` (``git diff HEAD``) and ``git/untracked.txt`` (the untracked files' names),
+named in the MANIFEST's ``release_tree`` and shown by the report. The ``release`` rule passes
+``--allow-dirty`` only when ``release_dir`` lies outside the repository (CI's smoke release into a scratch
+folder); the release into ``paper/results`` is from a clean tree only.
 """
 
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -28,23 +36,52 @@ from pathlib import Path
 from typing import Any
 
 from armswing.config import load_config, runs
-from armswing.provenance import git_state, machine
-from armswing.report.build import read_benchmarks
+from armswing.provenance import SOURCE_DIR, git_state, machine
+from armswing.resultset import read_benchmarks, read_manifest, sha256
+
+__all__ = ["DirtyTreeError", "build_set", "read_manifest", "release", "sha256", "source_tree", "write_manifest"]
 
 RUN_FILES = ("policy.pt", "provenance.json", "learning_curve.parquet")
 #: (folder under results/, glob) copied whenever present; the evaluation Parquets are added within the cap
 ALWAYS = (("metrics", "*.parquet"), ("stats", "*"), ("figures", "*.png"), ("report", "index.html"),
+          ("report", "clips.json"), ("report", "clip_*.webp"),
           ("walk_check", "*.csv"), ("walk_check", "*.json"), ("walk_check", "*.png"), ("stability", "*.parquet"))
 #: results/ outputs the set needs (the release rule's inputs): a set without them is not released
 REQUIRED = ("stats/numbers.json", "report/index.html", "walk_check/summary.json")
 
 
-def sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with path.open("rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
+#: where an --allow-dirty release keeps what differs from its commit
+DIFF_FILE, UNTRACKED_FILE = "git/diff.patch", "git/untracked.txt"
+
+
+class DirtyTreeError(ValueError):
+    """The source tree has uncommitted changes and the release was not given ``--allow-dirty``."""
+
+
+def _git_out(*args: str) -> str:
+    return subprocess.run(["git", *args], cwd=SOURCE_DIR, capture_output=True, text=True, timeout=60,
+                          check=True).stdout
+
+
+def source_tree() -> dict[str, Any]:
+    """The source tree's state: ``{"sha", "dirty", "diff", "untracked"}`` (``git diff HEAD`` and the untracked
+    files' names; empty when clean; ``dirty`` None outside git)."""
+    state = git_state()
+    tree: dict[str, Any] = {"sha": state["sha"], "dirty": state["dirty"], "diff": "", "untracked": []}
+    if state["dirty"]:
+        tree["diff"] = _git_out("diff", "HEAD")
+        tree["untracked"] = _git_out("ls-files", "--others", "--exclude-standard").splitlines()
+    return tree
+
+
+def check_tree(tree: dict[str, Any], allow_dirty: bool) -> None:
+    """DirtyTreeError unless the tree is clean or ``allow_dirty``."""
+    if tree["dirty"] and not allow_dirty:
+        n = len(tree["diff"].split("\ndiff --git")) if tree["diff"] else 0
+        raise DirtyTreeError(
+            f"armswing release: the source tree at {tree['sha']} is dirty ({n} changed files in `git diff HEAD`, "
+            f"{len(tree['untracked'])} untracked): commit first, or pass --allow-dirty to release anyway with the "
+            f"diff written into the set ({DIFF_FILE}, {UNTRACKED_FILE})")
 
 
 def _run_record(mode: str, seed: int, run_dir: Path, elapsed_s: str | None) -> dict[str, Any]:
@@ -79,8 +116,10 @@ def _copy(src: Path, dst: Path) -> None:
 
 
 def build_set(config_path: Path, results: Path, train_dir: Path, out: Path, max_mb: float,
-              benchmarks: Path | None = None) -> dict[str, Any]:
-    """Write the set into ``out`` (an empty folder); return its MANIFEST header."""
+              benchmarks: Path | None = None, tree: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Write the set into ``out`` (an empty folder); return its MANIFEST header. ``tree``: the source tree
+    (:func:`source_tree`; a dirty one's diff goes into the set)."""
+    tree = source_tree() if tree is None else tree
     config = load_config(config_path)
     missing = [str(results / rel) for rel in REQUIRED if not (results / rel).is_file()]
     pairs = runs(config)
@@ -113,14 +152,19 @@ def build_set(config_path: Path, results: Path, train_dir: Path, out: Path, max_
         for src in evals:
             _copy(src, out / src.relative_to(results))
         size += eval_size
-    git = git_state()
+    if tree["dirty"]:
+        (out / DIFF_FILE).parent.mkdir(parents=True, exist_ok=True)
+        (out / DIFF_FILE).write_text(tree["diff"])
+        (out / UNTRACKED_FILE).write_text("".join(f"{name}\n" for name in tree["untracked"]))
     shas = sorted({str(r["git_sha"]) + (" (dirty)" if r["git_dirty"] else "") for r in records})
     configured = len(runs({**config, "seeds_by_mode": {}}))
     return {
         "set": "full" if len(pairs) == configured and not config["seeds_by_mode"] else
                f"partial ({len(pairs)} runs: {', '.join(r['run'] for r in records)})",
         "training_git_sha": ", ".join(shas),
-        "release_git_sha": f"{git['sha']}{' (dirty)' if git['dirty'] else ''}",
+        "release_git_sha": f"{tree['sha']}{' (dirty)' if tree['dirty'] else ''}",
+        "release_tree": ({"clean": False, "allowed": "--allow-dirty", "diff": DIFF_FILE, "untracked": UNTRACKED_FILE,
+                          "untracked_files": len(tree["untracked"])} if tree["dirty"] else {"clean": tree["dirty"] is False}),
         "config_hash": sha256(out / "config.yaml")[:12],
         "released_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
         "release_machine": machine(),
@@ -143,31 +187,18 @@ def write_manifest(out: Path, header: dict[str, Any]) -> Path:
     return path
 
 
-def read_manifest(path: Path) -> tuple[dict[str, Any], dict[str, str]]:
-    """A MANIFEST's header (``{key: value}``) and its files (``{path: sha256}``)."""
-    header: dict[str, Any] = {}
-    files: dict[str, str] = {}
-    for line in Path(path).read_text().splitlines():
-        if not line or line.startswith("#"):
-            continue
-        digest, sep, rel = line.partition("  ")
-        if sep and len(digest) == 64 and all(c in "0123456789abcdef" for c in digest):
-            files[rel] = digest
-        else:
-            key, _, value = line.partition(": ")
-            header[key] = json.loads(value)
-    return header, files
-
-
 def release(config_path: Path, results: Path, train_dir: Path, out: Path, max_mb: float,
-            benchmarks: Path | None = None) -> Path:
-    """Build the set beside ``out`` and swap it in; return the MANIFEST's path."""
+            benchmarks: Path | None = None, allow_dirty: bool = False, tree: dict[str, Any] | None = None) -> Path:
+    """Build the set beside ``out`` and swap it in; return the MANIFEST's path. A dirty source tree
+    (``tree``, default :func:`source_tree`) raises DirtyTreeError unless ``allow_dirty``."""
+    tree = source_tree() if tree is None else tree
+    check_tree(tree, allow_dirty)
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.new."))
     old = out.parent / f".{out.name}.old"
     try:
-        header = build_set(Path(config_path), Path(results), Path(train_dir), tmp, max_mb, benchmarks)
+        header = build_set(Path(config_path), Path(results), Path(train_dir), tmp, max_mb, benchmarks, tree)
         write_manifest(tmp, header)
         if old.exists():
             shutil.rmtree(old)
@@ -190,10 +221,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out-dir", required=True, type=Path)
     parser.add_argument("--max-mb", type=float, default=None, help="size cap (default: config release_max_mb)")
     parser.add_argument("--benchmarks-dir", type=Path, default=None, help="Snakemake benchmark TSVs (train jobs' times)")
+    parser.add_argument("--allow-dirty", action="store_true",
+                        help=f"release from a dirty source tree, writing its diff into the set ({DIFF_FILE})")
     args = parser.parse_args(argv)
     max_mb = args.max_mb if args.max_mb is not None else load_config(args.config)["release_max_mb"]
-    manifest = release(args.config, args.results_dir, args.train_dir, args.out_dir, max_mb, args.benchmarks_dir)
+    try:
+        manifest = release(args.config, args.results_dir, args.train_dir, args.out_dir, max_mb, args.benchmarks_dir,
+                           allow_dirty=args.allow_dirty)
+    except DirtyTreeError as exc:
+        print(exc, file=sys.stderr)
+        return 2
     header, files = read_manifest(manifest)
     print(f"armswing release: wrote {manifest.parent} ({len(files)} files, {header['size_mb']} MB, "
           f"{header['set']}; evaluation Parquets {header['evaluation_parquets']})", file=sys.stderr)
+    if header["release_tree"].get("allowed"):
+        print(f"armswing release: released from a dirty tree (--allow-dirty): its diff is in {manifest.parent / DIFF_FILE}, "
+              f"its untracked files in {manifest.parent / UNTRACKED_FILE}", file=sys.stderr)
     return 0

@@ -257,6 +257,9 @@ FIGURES_OUTPUTS = {
     for ext in ["png", "pdf"]
 }
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
+#: the report's gait clips (rule clips, issue 40), beside the report and released with it
+CLIPS_OUTPUTS = {"json": f"{REPORT_DIR}/clips.json",
+                 **{f"{mode}_{kind}": f"{REPORT_DIR}/clip_{mode}_{kind}.webp" for mode in MODES for kind in ("flat", "relief")}}
 
 
 def all_outputs():
@@ -268,6 +271,7 @@ def all_outputs():
         *METRICS_OUTPUTS.values(),
         *STATS_OUTPUTS.values(),
         *FIGURES_OUTPUTS.values(),
+        *CLIPS_OUTPUTS.values(),
         REPORT_OUTPUT,
     ]
 

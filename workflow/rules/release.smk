@@ -3,6 +3,16 @@
 # Parquets when they fit release_max_mb) into release_dir (paper/results/) with a MANIFEST of
 # sha256 sums, the training code's git SHA, the config hash and the runs' machine and wall time.
 # `snakemake --cores 2 --config policies=shipped` then rebuilds the report from those policies.
+# A release refuses a dirty source tree. Only a release_dir outside the repository (CI's smoke release
+# into a scratch folder) passes --allow-dirty, which writes the tree's diff into the set and its MANIFEST;
+# the release into paper/results is from a clean tree only (issue 40).
+
+
+def release_allow_dirty():
+    """' --allow-dirty' when RELEASE_DIR lies outside the repository, else ''."""
+    repo = os.path.realpath(workflow.basedir)
+    inside = os.path.commonpath([repo, os.path.realpath(RELEASE_DIR)]) == repo
+    return "" if inside else " --allow-dirty"
 
 
 rule release:
@@ -15,6 +25,7 @@ rule release:
         out_dir=lambda wildcards, output: parent_dir(output.manifest),
         results_dir=lambda wildcards, input: parent_dir(input.walk_check_summary, levels=2),
         train_dir=lambda wildcards, input: parent_dir(input.policies[0], levels=3),
+        allow_dirty=release_allow_dirty(),
     log:
         "logs/release/release.log",
     threads: 1
@@ -23,4 +34,4 @@ rule release:
         mem_mb=2000,
     shell:
         "armswing release --config {params.config_file} --results-dir {params.results_dir} --train-dir {params.train_dir}"
-        " --out-dir {params.out_dir} --benchmarks-dir benchmarks > {log} 2>&1"
+        " --out-dir {params.out_dir} --benchmarks-dir benchmarks{params.allow_dirty} > {log} 2>&1"

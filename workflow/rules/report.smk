@@ -1,4 +1,8 @@
-# The HTML report: our tables and figures beside the paper's reported numbers.
+# The HTML report: gait clips and a per-terrain banner first, then our tables and figures beside the
+# paper's reported numbers. Walk-check (its verdicts for the banner, the filmstrips) and the clips are in
+# the default target since issue 40.
+
+REPORT_CODE = ["build", "banner", "tables", "fmt", "comparison", "provenance"]
 
 
 rule report:
@@ -6,7 +10,10 @@ rule report:
         **STATS_OUTPUTS,
         **FIGURES_OUTPUTS,
         reported=source("paper/reported.yaml"),
-        code=source("src/armswing/report/build.py"),
+        code=[path for name in REPORT_CODE for path in sources(f"src/armswing/report/{name}.py")],
+        resultset=sources("src/armswing/resultset.py"),
+        walk_check=f"{WALK_CHECK_DIR}/summary.json",
+        clips=CLIPS_OUTPUTS["json"],
         templates=sources("src/armswing/report/templates/*"),
         # rendered into the report when present ([] until the lead merges paper/deviations/)
         deviations=sources("paper/DEVIATIONS.md"),
@@ -19,6 +26,8 @@ rule report:
         stats_dir=lambda wildcards, input: parent_dir(input.table6),
         figures_dir=lambda wildcards, input: parent_dir(input.fig3_png),
         deviations=lambda wildcards, input: "".join(f" --deviations {path}" for path in input.deviations),
+        walk_check_dir=lambda wildcards, input: parent_dir(input.walk_check),
+        clips_dir=lambda wildcards, input: parent_dir(input.clips),
         # the benchmark TSVs of this run's jobs, tabulated in the report's provenance section
         benchmarks_dir="benchmarks",
         # which result set this is: the policies' source, and the shipped set its tables are compared with
@@ -37,4 +46,5 @@ rule report:
         "armswing report --config {params.config_file} --stats-dir {params.stats_dir}"
         " --figures-dir {params.figures_dir} --reported {input.reported}"
         " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --policies-dir {params.policies_dir}"
-        " --release-dir {params.release_dir} --out {output} > {log} 2>&1"
+        " --release-dir {params.release_dir} --walk-check-dir {params.walk_check_dir} --clips-dir {params.clips_dir}"
+        " --out {output} > {log} 2>&1"

@@ -1,4 +1,4 @@
-# Not part of the default target:
+# Not part of the default target (walk_check is, since issue 40: the report reads its verdicts, the clips its guard seeds):
 #   snakemake --cores 2 tune         Bayesian optimisation of batch size and learning rates (Eq 3.9)
 #   snakemake --cores 2 walk_check   does each returned policy walk? (measured rollouts, filmstrips)
 

@@ -78,7 +78,7 @@ properties:
   release_max_mb:
     description: the released set's size cap in MB (not in paper, D-pipeline-6); per-rollout evaluation files ship only within it
     $ref: "#/$defs/pos_number"
-    default: 25
+    default: 28
   terrain_seeds:
     description: rough-terrain realisations, evaluated as rough0..rough{n-1} (§4, Table 8)
     type: array
@@ -464,6 +464,19 @@ properties:
         maximum: 900
         default: 16
       min_rough_success_fraction: {type: number, minimum: 0, maximum: 1, default: 0.6}
+
+  clips:
+    description: "the report's gait clips (armswing clips, issue 40): per mode, the guard seed's steady walk on flat ground and on the lowest relief-ladder level it covers, as animated WebP"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      start_s: {description: "the clip starts here (s into the rollout), in the steady state", $ref: "#/$defs/nonneg_number", default: 2.0}
+      duration_s: {description: "clip length (s of simulated time)", $ref: "#/$defs/pos_number", default: 6.0}
+      fps: {description: "frames per second of simulated time (played in real time)", $ref: "#/$defs/pos_int", default: 20}
+      width: {description: "frame width (px)", type: integer, minimum: 64, maximum: 1920, default: 400}
+      height: {description: "frame height (px)", type: integer, minimum: 64, maximum: 1080, default: 300}
+      quality: {description: "WebP quality, 0-100 (lossy)", type: integer, minimum: 0, maximum: 100, default: 50}
 
   stability:
     description: "the stability evaluation (armswing stability): flat staying power, step-down/up and push tolerance, margins (D-analysis-12 … D-analysis-15)"
