@@ -357,3 +357,25 @@ def test_the_report_shows_the_clips_first(shipped_clips, synthetic_chain):
     assert text.index('id="clips"') < text.index('<h2 id="summary">')
     assert '<img src="clip_anti_normal_flat.webp"' in text and '<img src="clip_anti_normal_relief.webp"' in text
     assert "relief level" in text and "mm RMS" in text
+
+
+def test_the_protocol_section_shows_the_comparison_summary(synthetic_chain, tmp_path):
+    """Issue 38: the report shows `armswing protocol`'s summary.csv (both protocols, both swinging modes) when given."""
+    from armswing.report.protocol_table import protocol_rows
+
+    proto = tmp_path / "protocol"
+    proto.mkdir()
+    (proto / "summary.csv").write_text(
+        "protocol,mode,seeds,V_y,abs_X,abs_P_per_V_y,abs_tau_per_V_y,CoT,arm_phase_corr_right,arm_phase_corr_left,"
+        "shoulder_rom_rad,covers_10mm\n"
+        "this set (train.init shared_legs),anti_normal,5,1.31,0.1,400,180,1.0,0.77,0.74,1.07,0.2\n"
+        "from scratch (protocol.scratch_dir),anti_normal,5,1.36,0.1,420,182,1.0,0.03,0.09,0.79,0.08\n")
+    rows = protocol_rows(proto)
+    assert [r["mode"] for r in rows["rows"]] == ["anti_normal", "anti_normal"] and rows["rows"][0]["cells"][-1] == "20%"
+    assert protocol_rows(tmp_path / "none") is None
+    out = tmp_path / "index.html"
+    assert build.main(["--config", CONFIG, "--stats-dir", str(synthetic_chain / "stats"),
+                       "--figures-dir", str(synthetic_chain / "figures"), "--reported", "paper/reported.yaml",
+                       "--out", str(out), "--protocol-dir", str(proto)]) == 0
+    text = out.read_text()
+    assert 'id="protocol-table"' in text and "this set (train.init shared_legs)" in text and "1.07" in text

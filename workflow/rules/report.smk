@@ -2,7 +2,7 @@
 # paper's reported numbers. Walk-check (its verdicts for the banner, the filmstrips) and the clips are in
 # the default target since issue 40.
 
-REPORT_CODE = ["build", "banner", "tables", "fmt", "comparison", "provenance"]
+REPORT_CODE = ["build", "banner", "tables", "fmt", "comparison", "provenance", "protocol_table"]
 
 
 rule report:
@@ -14,6 +14,7 @@ rule report:
         resultset=sources("src/armswing/resultset.py"),
         walk_check=f"{WALK_CHECK_DIR}/summary.json",
         clips=CLIPS_OUTPUTS["json"],
+        protocol=PROTOCOL_OUTPUTS,
         templates=sources("src/armswing/report/templates/*"),
         # rendered into the report when present ([] until the lead merges paper/deviations/)
         deviations=sources("paper/DEVIATIONS.md"),
@@ -28,6 +29,7 @@ rule report:
         deviations=lambda wildcards, input: "".join(f" --deviations {path}" for path in input.deviations),
         walk_check_dir=lambda wildcards, input: parent_dir(input.walk_check),
         clips_dir=lambda wildcards, input: parent_dir(input.clips),
+        protocol=lambda wildcards, input: f" --protocol-dir {parent_dir(input.protocol[0])}" if input.protocol else "",
         # the benchmark TSVs of this run's jobs, tabulated in the report's provenance section
         benchmarks_dir="benchmarks",
         # which result set this is: the policies' source, and the shipped set its tables are compared with
@@ -46,5 +48,5 @@ rule report:
         "armswing report --config {params.config_file} --stats-dir {params.stats_dir}"
         " --figures-dir {params.figures_dir} --reported {input.reported}"
         " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --policies-dir {params.policies_dir}"
-        " --release-dir {params.release_dir} --walk-check-dir {params.walk_check_dir} --clips-dir {params.clips_dir}"
+        " --release-dir {params.release_dir} --walk-check-dir {params.walk_check_dir} --clips-dir {params.clips_dir}{params.protocol}"
         " --out {output} > {log} 2>&1"

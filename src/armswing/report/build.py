@@ -37,6 +37,7 @@ from armswing.report.fmt import (
     fmt_p,
     markdown_to_html,
 )
+from armswing.report.protocol_table import protocol_rows
 from armswing.report.provenance import git_info, package_versions, timing_by_rule
 from armswing.resultset import read_benchmarks
 
@@ -111,7 +112,7 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
                   bench_dir: Path | None, deviations: Path | None, walk_dir: Path | None = None,
                   policies_dir: Path | None = None, release_dir: Path | None = None,
                   stats_dir: Path | None = None, clips_dir: Path | None = None,
-                  out: Path | None = None) -> dict[str, Any]:
+                  out: Path | None = None, protocol_dir: Path | None = None) -> dict[str, Any]:
     walk = numbers.get("walk", {})
     jobs = read_benchmarks(bench_dir)
     prov = numbers.get("provenance", {}).get("metrics_metadata", {})
@@ -130,7 +131,7 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "ladder_min": config.get("stability", {}).get("ladder_min_walked_terrains", "–"),
         "energy": tables.energy_rows(numbers, reported), "beyond": tables.beyond_rows(numbers), "tests": tables.test_rows(numbers),
         "table1": tables.table1_rows(numbers, reported), "arm_phase": tables.arm_phase_rows(numbers),
-        "arm_phase_summary": tables.arm_phase_summary(numbers),
+        "arm_phase_summary": tables.arm_phase_summary(numbers), "protocol": protocol_rows(protocol_dir),
         "collins": tables.collins_rows(numbers), "collins_caveat": _get(reported, "collins_2009", "caveat", default=""),
         "metric_headers": [METRIC_LABEL[m] for m in TABLE_METRICS], "figures": figures,
         "config_yaml": yaml.safe_dump(config, sort_keys=False), "git": git_info(),
@@ -154,13 +155,14 @@ def render(context: dict[str, Any]) -> str:
 def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path: Path, out: Path,
                  bench_dir: Path | None = None, deviations: Path | None = None,
                  walk_dir: Path | None = None, policies_dir: Path | None = None,
-                 release_dir: Path | None = None, clips_dir: Path | None = None) -> Path:
+                 release_dir: Path | None = None, clips_dir: Path | None = None,
+                 protocol_dir: Path | None = None) -> Path:
     numbers = json.loads((stats_dir / "numbers.json").read_text())
     if not reported_path.is_file():
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
     text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir,
-                                policies_dir, release_dir, stats_dir, clips_dir, out))
+                                policies_dir, release_dir, stats_dir, clips_dir, out, protocol_dir))
     return atomic_write(out, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
@@ -184,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="armswing clips' output (clips.json and its WebP clips, beside the report) to show first")
     parser.add_argument("--policies-dir", default=None,
                         help="where the report's policies came from (their provenance.json names the training commit)")
+    parser.add_argument("--protocol-dir", default=None,
+                        help="armswing protocol's output (summary.csv): the training protocol's effect (issue 38)")
     parser.add_argument("--release-dir", default=None,
                         help="the shipped result set whose MANIFEST and stats tables the report compares with")
     args = parser.parse_args(argv)
@@ -198,6 +202,7 @@ def main(argv: list[str] | None = None) -> int:
                        bench, deviations, Path(args.walk_check_dir) if args.walk_check_dir else None,
                        Path(args.policies_dir) if args.policies_dir else None,
                        Path(args.release_dir) if args.release_dir else None,
-                       Path(args.clips_dir) if args.clips_dir else None)
+                       Path(args.clips_dir) if args.clips_dir else None,
+                       Path(args.protocol_dir) if args.protocol_dir else None)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0
