@@ -136,3 +136,24 @@ def test_the_release_rule_allows_a_dirty_tree_only_outside_the_repository(tmp_pa
 
     assert "--allow-dirty" in release_command(f"release_dir={tmp_path / 'scratch'}")  # CI's smoke release
     assert "--allow-dirty" not in release_command("release_dir=paper/results")  # the repository's shipped set
+
+
+def test_a_shared_legs_set_ships_each_seeds_parent_as_a_run_of_its_own(tmp_path):
+    """train.init shared_legs (D-walk-33): train/fixed/seed{s}/parent/ is released and counted in the MANIFEST's runs;
+    a set without it is refused, naming the missing file."""
+    results, cfg = fake_results(tmp_path / "results", {"normal": [1], "fixed": [1]})
+    config = yaml.safe_load(cfg.read_text())
+    config["train"]["init"] = "shared_legs"
+    cfg.write_text(yaml.safe_dump(config))
+    with pytest.raises(ValueError, match="needs each seed's parent; missing .*fixed/seed1/parent/policy.pt"):
+        release(cfg, results, results / "train", tmp_path / "refused", max_mb=1, tree=CLEAN)
+    parent = results / "train" / "fixed" / "seed1" / "parent"
+    parent.mkdir()
+    for name in ("policy.pt", "learning_curve.parquet"):
+        (parent / name).write_bytes(b"parent")
+    (parent / "provenance.json").write_text(json.dumps({"git_sha": "f00d", "git_dirty": False, "wall_s_all_attempts": 1800.0}))
+    manifest = release(cfg, results, results / "train", tmp_path / "out", max_mb=1, tree=CLEAN)
+    header, files = read_manifest(manifest)
+    assert "train/fixed/seed1/parent/policy.pt" in files
+    by_run = {r["run"]: r for r in header["runs"]}
+    assert by_run["fixed/seed1/parent"]["trainer_wall_min"] == 30.0 and len(by_run) == 3

@@ -4,7 +4,9 @@
 (the ``release`` rule: ``snakemake --cores 2 release``) writes:
 
 - ``config.yaml``: the resolved config the runs used;
-- ``train/{mode}/seed{s}/``: each run's ``policy.pt``, ``provenance.json`` and ``learning_curve.parquet``;
+- ``train/{mode}/seed{s}/``: each run's ``policy.pt``, ``provenance.json`` and ``learning_curve.parquet``, and under
+  ``train.init: shared_legs`` ``train/fixed/seed{s}/parent/``, the parent every mode of seed s continued from (D-walk-33);
+- ``protocol/*.csv``: the training protocol's comparison (rule ``protocol``, issue 38);
 - ``metrics/*.parquet``, ``stats/*``, ``figures/*.png``, ``report/index.html`` with its gait clips
   (``report/clip_*.webp``, ``report/clips.json``), ``walk_check/*``;
 - ``eval/{mode}/seed{s}/{terrain}.parquet``, the per-rollout evaluations, only if the whole set then
@@ -45,7 +47,10 @@ RUN_FILES = ("policy.pt", "provenance.json", "learning_curve.parquet")
 #: (folder under results/, glob) copied whenever present; the evaluation Parquets are added within the cap
 ALWAYS = (("metrics", "*.parquet"), ("stats", "*"), ("figures", "*.png"), ("report", "index.html"),
           ("report", "clips.json"), ("report", "clip_*.webp"),
-          ("walk_check", "*.csv"), ("walk_check", "*.json"), ("walk_check", "*.png"), ("stability", "*.parquet"))
+          ("walk_check", "*.csv"), ("walk_check", "*.json"), ("walk_check", "*.png"), ("stability", "*.parquet"),
+          ("protocol", "*.csv"))
+#: under ``train.init: shared_legs`` (D-walk-33) each seed's fixed parent, which every mode continued from
+PARENT_DIR = "parent"
 #: results/ outputs the set needs (the release rule's inputs): a set without them is not released
 REQUIRED = ("stats/numbers.json", "report/index.html", "walk_check/summary.json")
 
@@ -102,7 +107,7 @@ def _run_record(mode: str, seed: int, run_dir: Path, elapsed_s: str | None) -> d
               "attempts": max(len(attempts), 1),
               "returned_attempt": (prov.get("returned_policy") or {}).get("attempt", 0),
               "trainer_wall_min": None if wall_s is None else round(wall_s / 60, 1),
-              "machine": prov.get("machine")}
+              "init": (prov.get("init") or {}).get("from", "scratch"), "machine": prov.get("machine")}
     if len(prov.get("segments") or []) > 1:  # resumed on another machine or with other code
         record["segments"] = prov["segments"]
     if elapsed_s:  # Snakemake's benchmark of the train job
@@ -136,6 +141,16 @@ def build_set(config_path: Path, results: Path, train_dir: Path, out: Path, max_
         for name in RUN_FILES:
             _copy(run_dir / name, out / "train" / mode / f"seed{seed}" / name)
         records.append(_run_record(mode, seed, run_dir, elapsed.get(f"train/{mode}/seed{seed}")))
+    if config["train"]["init"] == "shared_legs":  # the parents, runs of their own (their minutes count too)
+        for seed in sorted({s for _, s in pairs}):
+            parent = train_dir / "fixed" / f"seed{seed}" / PARENT_DIR
+            absent = [str(parent / name) for name in RUN_FILES if not (parent / name).is_file()]
+            if absent:
+                raise ValueError("--train-dir: train.init shared_legs needs each seed's parent; missing " + ", ".join(absent))
+            for name in RUN_FILES:
+                _copy(parent / name, out / "train" / "fixed" / f"seed{seed}" / PARENT_DIR / name)
+            record = _run_record("fixed", seed, parent, elapsed.get(f"train/fixed/seed{seed}.parent"))
+            records.append({**record, "run": f"fixed/seed{seed}/{PARENT_DIR}"})
     for folder, pattern in ALWAYS:
         for src in sorted((results / folder).glob(pattern)):
             if src.is_file():
