@@ -183,3 +183,26 @@ def test_a_policy_without_a_gait_gets_the_cap_everywhere():
     assert row["status"] in ("no_steady_gait", "fails_undisturbed")
     assert row["gsn_floor_step"] == row["cap_floor_step"] and row["gsn_lateral_push"] == row["cap_lateral_push"]
     assert row["roll_half_peak_strides_floor_step"] == 3  # horizon 2 strides + 1
+
+
+def test_the_fall_cause_figure_and_the_before_column(tmp_path):
+    from armswing.analysis.schema import write_parquet
+    from armswing.figures import stability_figures as sf
+
+    rows = [{"mode": m, "seed": 0, "rms_m": lv, "ending": e, "fell": e != "covered",
+             "strides_large_roll_to_fall": 2.0 if e != "covered" else math.nan}
+            for m in ("normal", "fixed") for lv in (0.0025, 0.02) for e in ("covered", "roll", "fell_height")]
+    fig = sf.fig_fall_cause(pd.DataFrame(rows))
+    top = fig.axes[0]
+    assert [round(p.get_height()) for p in top.patches[:2]] == [1, 1]  # one covered rollout at each level
+    before = pd.DataFrame([{c.name: (0.0 if c.dtype == "float64" else 0 if c.dtype == "int64" else "ok")
+                            for c in sn.SCHEMA.columns} | {"mode": "normal", "seed": s, "gait_sensitivity": 100.0 + s}
+                           for s in range(3)])
+    path = write_parquet(before, tmp_path / "before.parquet", sn.SCHEMA, {})
+    numbers = {"stability": [{"measure": "gait_sensitivity", "mode": "normal", "median": 80.8, "q1": 80.0, "q3": 90.0,
+                              "n_seeds": 3}]}
+    ctx = sf.sensitivity_context(numbers, path, tmp_path)["sensitivity"]
+    cell = ctx["rows"][0]["cells"][0]
+    assert ctx["rows"][0]["measure"] == "gait_sensitivity" and ctx["has_before"]
+    assert cell["before"] == "101 [100–102] (n = 3)" and cell["change"] == "-20 %"  # IQR to 3 digits
+    assert ctx["rows"][0]["cells"][2]["now"] == "–" and ctx["fall_cause_src"] is None

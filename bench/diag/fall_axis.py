@@ -4,7 +4,8 @@
 (`env.max_tilt_rad`), which of the torso's angles reached it: pitch (about the lateral axis x, the
 sagittal plane), roll (about the walking direction y) or yaw. Other endings are printed by their
 termination reason, rollouts that reach the distance as `covered`. Prints a line per policy and
-the total (DEVIATIONS D-walk-15).
+the total (DEVIATIONS D-walk-15). The package's fall-cause table (measure `fall_cause`, D-analysis-17)
+gives the same ending per relief-ladder rollout, with the strides from the first large roll and the slope underfoot.
 
     OMP_NUM_THREADS=1 .venv/bin/python bench/diag/fall_axis.py --config config.yaml \
         --train-dir results/train [--modes normal] [--seeds 0,1] [--terrains 5]
@@ -14,24 +15,11 @@ from __future__ import annotations
 
 from collections import Counter
 
-import numpy as np
 from _policies import policy_parser, trained_policies
 
 from armswing.analysis.evaluate import make_env
+from armswing.analysis.fall_cause import ending
 from armswing.gait import episode_steps
-
-AXES = ("pitch", "roll", "yaw")  # the env's torso_euler_rad order (about x, y, z)
-
-
-def ending(info: dict, covered: bool, max_tilt_rad: float) -> str:
-    """``covered``, the tilt axis at the limit for a ``fell_tilt`` ending, else the termination reason."""
-    if covered:
-        return "covered"
-    reason = info.get("termination_reason") or "horizon"
-    if reason != "fell_tilt":
-        return str(reason)
-    over = np.abs(np.asarray(info["torso_euler_rad"], dtype=float)) >= max_tilt_rad - 1e-9
-    return AXES[int(np.argmax(over))] if over.any() else "fell_tilt"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -54,7 +42,8 @@ def main(argv: list[str] | None = None) -> int:
                     covered = True
                     break
             env.close()
-            counts[ending(info, covered, limit)] += 1
+            counts[ending(info.get("termination_reason", ""), info.get("torso_euler_rad", (0, 0, 0)), covered,
+                          limit)] += 1
         total.update(counts)
         print(f"{mode:<12} seed {seed}: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())), flush=True)
     print("total: " + ", ".join(f"{k} {v}" for k, v in sorted(total.items())))

@@ -52,6 +52,7 @@ stability:                               # tiny: proves the plumbing of the stab
   step_y_m: 0.3
   step_pass_m: 0.2
   step_max_s: 1.0
+  sensitivity: {horizon_strides: 2, starts: 1, max_s: 2.0, margin_s: 0.5}
 
 metrics:
   steady_state_skip_s: 0.5               # leaves 1.5 s of the 2 s rollout

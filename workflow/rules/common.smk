@@ -253,7 +253,7 @@ STATS_OUTPUTS = {
 #: Figures 3 and 4 of the paper and the beyond-the-paper flat-vs-rough comparison
 FIGURES_OUTPUTS = {
     f"{fig}_{ext}": f"{FIGURES_DIR}/{fig}.{ext}"
-    for fig in ["fig3", "fig4", "fig_flat_vs_rough", "fig_stability_relief"]
+    for fig in ["fig3", "fig4", "fig_flat_vs_rough", "fig_stability_relief", "fig_fall_cause"]
     for ext in ["png", "pdf"]
 }
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"

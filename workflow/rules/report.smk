@@ -10,6 +10,8 @@ rule report:
         templates=sources("src/armswing/report/templates/*"),
         # rendered into the report when present ([] until the lead merges paper/deviations/)
         deviations=sources("paper/DEVIATIONS.md"),
+        # issue 39's frozen gait-sensitivity baseline, the report's "before" column (D-analysis-16)
+        sensitivity_before=sources("paper/baselines/sensitivity_before.parquet"),
     output:
         REPORT_OUTPUT,
     params:
@@ -19,6 +21,7 @@ rule report:
         stats_dir=lambda wildcards, input: parent_dir(input.table6),
         figures_dir=lambda wildcards, input: parent_dir(input.fig3_png),
         deviations=lambda wildcards, input: "".join(f" --deviations {path}" for path in input.deviations),
+        sensitivity_before=lambda wildcards, input: "".join(f" --sensitivity-before {p}" for p in input.sensitivity_before),
         # the benchmark TSVs of this run's jobs, tabulated in the report's provenance section
         benchmarks_dir="benchmarks",
         # which result set this is: the policies' source, and the shipped set its tables are compared with
@@ -37,4 +40,4 @@ rule report:
         "armswing report --config {params.config_file} --stats-dir {params.stats_dir}"
         " --figures-dir {params.figures_dir} --reported {input.reported}"
         " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --policies-dir {params.policies_dir}"
-        " --release-dir {params.release_dir} --out {output} > {log} 2>&1"
+        " --release-dir {params.release_dir}{params.sensitivity_before} --out {output} > {log} 2>&1"

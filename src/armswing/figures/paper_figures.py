@@ -29,6 +29,7 @@ from armswing.analysis.schema import (  # noqa: E402
     read_metadata,
     read_parquet,
 )
+from armswing.figures import stability_figures  # noqa: E402
 from armswing.io import atomic_write
 from armswing.modes import MODE_NAMES, arm_mode
 
@@ -301,7 +302,8 @@ def save_figure(fig: plt.Figure, out_dir: Path, stem: str) -> list[Path]:
     return paths
 
 
-def make_figures(metrics_dir: str | Path, stats_dir: str | Path, out_dir: str | Path) -> list[Path]:
+def make_figures(metrics_dir: str | Path, stats_dir: str | Path, out_dir: str | Path,
+                 stability_dir: str | Path | None = None) -> list[Path]:
     metrics_dir, stats_dir, out_dir = Path(metrics_dir), Path(stats_dir), Path(out_dir)
     curves, _ = read_parquet(metrics_dir / "learning_curves.parquet", LEARNING_CURVES)
     cycle, _ = read_parquet(metrics_dir / "gait_cycle.parquet", GAIT_CYCLE)
@@ -314,6 +316,8 @@ def make_figures(metrics_dir: str | Path, stats_dir: str | Path, out_dir: str | 
     paths += save_figure(figure4(portraits), out_dir, "fig4")
     paths += save_figure(fig_flat_vs_rough(gm), out_dir, "fig_flat_vs_rough")
     paths += save_figure(fig_stability_relief(numbers.get("stability", [])), out_dir, "fig_stability_relief")
+    if stability_dir is not None:  # issue 39's fall causes (stability_figures.py)
+        paths += stability_figures.make_figures(stability_dir, out_dir, save_figure)
     return paths
 
 
@@ -326,8 +330,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--metrics-dir", required=True)
     parser.add_argument("--stats-dir", required=True)
     parser.add_argument("--out-dir", required=True)
+    parser.add_argument("--stability-dir", default=None, help="results/stability: fall_cause.parquet's figure")
     args = parser.parse_args(argv)
     load_config(args.config)
-    for p in make_figures(args.metrics_dir, args.stats_dir, args.out_dir):
+    for p in make_figures(args.metrics_dir, args.stats_dir, args.out_dir, args.stability_dir):
         print(f"armswing figures: wrote {p}", file=sys.stderr)
     return 0

@@ -26,6 +26,7 @@ from typing import Any
 import jinja2
 import yaml
 
+from armswing.figures.stability_figures import sensitivity_context
 from armswing.io import atomic_write
 from armswing.provenance import git_state
 
@@ -552,13 +553,13 @@ def render(context: dict[str, Any]) -> str:
 def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path: Path, out: Path,
                  bench_dir: Path | None = None, deviations: Path | None = None,
                  walk_dir: Path | None = None, policies_dir: Path | None = None,
-                 release_dir: Path | None = None) -> Path:
+                 release_dir: Path | None = None, sensitivity_before: str | Path | None = None) -> Path:
     numbers = json.loads((stats_dir / "numbers.json").read_text())
     if not reported_path.is_file():
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
-    text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir,
-                                policies_dir, release_dir, stats_dir))
+    text = render({**build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir, policies_dir,
+                                   release_dir, stats_dir), **sensitivity_context(numbers, sensitivity_before, figures_dir)})
     return atomic_write(out, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
@@ -582,6 +583,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="where the report's policies came from (their provenance.json names the training commit)")
     parser.add_argument("--release-dir", default=None,
                         help="the shipped result set whose MANIFEST and stats tables the report compares with")
+    parser.add_argument("--sensitivity-before", default=None, help="issue 39's frozen gait-sensitivity baseline (Parquet)")
     args = parser.parse_args(argv)
     config = load_config(args.config)
     deviations = Path(args.deviations) if args.deviations else None
@@ -593,6 +595,6 @@ def main(argv: list[str] | None = None) -> int:
     out = build_report(config, Path(args.stats_dir), Path(args.figures_dir), Path(args.reported), Path(args.out),
                        bench, deviations, Path(args.walk_check_dir) if args.walk_check_dir else None,
                        Path(args.policies_dir) if args.policies_dir else None,
-                       Path(args.release_dir) if args.release_dir else None)
+                       Path(args.release_dir) if args.release_dir else None, args.sensitivity_before)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0
