@@ -13,7 +13,7 @@ import pytest
 
 from armswing.analysis import fall_cause as fc
 from armswing.analysis import sensitivity as sn
-from armswing.analysis.stats import stability_table
+from armswing.analysis.stability_table import stability_table
 from armswing.sim import terrain
 
 REPO = Path(__file__).resolve().parents[1]

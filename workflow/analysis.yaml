@@ -74,6 +74,9 @@ stability:                               # `armswing stability`: issue 24's meas
     large_roll_factor: 3.0               # not in paper: "large" = 3 x the flat gait's stride-to-stride roll spread (D-analysis-17)
     large_roll_min_rad: 0.01             # not in paper: and at least 0.01 rad (D-analysis-17)
 
+protocol:                                # `armswing protocol`: the training protocol's effect (issue 38)
+  scratch_dir: paper/baselines/scratch   # not in paper: the from-scratch swinging policies compared (D-walk-33)
+
 ablation:                                # `snakemake ablation`
   mode: normal                           # not in paper (D-walk-5)
   algorithms: [es_sac, sac, es]          # not in paper (D-walk-5)

@@ -8,7 +8,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from armswing.modes import ARM_MODES, arm_mode
-from armswing.sim.core import INFO_ARRAY_KEYS, TERMINATION_REASONS, EnvParams, WalkerCore
+from armswing.sim.core import INFO_ARRAY_KEYS, WalkerCore
+from armswing.sim.formulas import TERMINATION_REASONS
+from armswing.sim.params import EnvParams
 from armswing.sim.reward import TERM_NAMES
 
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
@@ -149,6 +151,11 @@ class BatchWalker:
         frame (x lateral, y forward, z up), applied as a constant force over one control step at the
         torso's centre of mass (``WalkerCore.push``)."""
         self.core.push(self._ids(ids), impulse_ns)
+
+    def apply_forces(self, ids: Sequence[int] | np.ndarray, torso_n=None, feet_n=None) -> None:
+        """World-frame forces (N) on members ``ids`` for their next step only: (len(ids), 3) on the torso,
+        (len(ids), 2, 3) on the (right, left) foot (``WalkerCore.apply_forces``)."""
+        self.core.apply_forces(self._ids(ids), torso_n, feet_n)
 
     def place_step(self, ids: Sequence[int] | np.ndarray, step_y_m, step_height_m) -> None:
         """``terrain="step"``: the edge of members ``ids`` at ``step_y_m`` with height ``step_height_m``
