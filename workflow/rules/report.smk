@@ -18,6 +18,8 @@ rule report:
         templates=sources("src/armswing/report/templates/*"),
         # rendered into the report when present ([] until the lead merges paper/deviations/)
         deviations=sources("paper/DEVIATIONS.md"),
+        # issue 39's frozen gait-sensitivity baseline, the report's "before" column (D-analysis-16)
+        sensitivity_before=sources("paper/baselines/sensitivity_before.parquet"),
     output:
         REPORT_OUTPUT,
     params:
@@ -30,6 +32,7 @@ rule report:
         walk_check_dir=lambda wildcards, input: parent_dir(input.walk_check),
         clips_dir=lambda wildcards, input: parent_dir(input.clips),
         protocol=lambda wildcards, input: f" --protocol-dir {parent_dir(input.protocol[0])}" if input.protocol else "",
+        sensitivity_before=lambda wildcards, input: "".join(f" --sensitivity-before {p}" for p in input.sensitivity_before),
         # the benchmark TSVs of this run's jobs, tabulated in the report's provenance section
         benchmarks_dir="benchmarks",
         # which result set this is: the policies' source, and the shipped set its tables are compared with
@@ -49,4 +52,5 @@ rule report:
         " --figures-dir {params.figures_dir} --reported {input.reported}"
         " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --policies-dir {params.policies_dir}"
         " --release-dir {params.release_dir} --walk-check-dir {params.walk_check_dir} --clips-dir {params.clips_dir}{params.protocol}"
+        "{params.sensitivity_before}"
         " --out {output} > {log} 2>&1"

@@ -324,7 +324,7 @@ def _capped_row(base: dict, status: str, caps: dict[str, float], n_strikes: int)
     return pd.DataFrame([row])
 
 
-#: rows of the Stability table (analysis.stats.STABILITY_MEASURES): name, file, column, direction filter, unit
+#: rows of the Stability table (analysis.stability_table.STABILITY_MEASURES): name, file, column, direction filter, unit
 STABILITY_ROWS: tuple[tuple[str, str, str, str | None, str], ...] = (
     ("gait_sensitivity", "sensitivity", "gait_sensitivity", None, "– (lower = better)"),
     ("gsn_floor_step", "sensitivity", "gsn_floor_step", None, "–"),

@@ -23,6 +23,7 @@ from typing import Any
 import jinja2
 import yaml
 
+from armswing.figures.stability_figures import sensitivity_context
 from armswing.io import atomic_write
 from armswing.report import tables
 from armswing.report.banner import banner
@@ -156,13 +157,14 @@ def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path
                  bench_dir: Path | None = None, deviations: Path | None = None,
                  walk_dir: Path | None = None, policies_dir: Path | None = None,
                  release_dir: Path | None = None, clips_dir: Path | None = None,
-                 protocol_dir: Path | None = None) -> Path:
+                 protocol_dir: Path | None = None, sensitivity_before: str | Path | None = None) -> Path:
     numbers = json.loads((stats_dir / "numbers.json").read_text())
     if not reported_path.is_file():
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
-    text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir,
-                                policies_dir, release_dir, stats_dir, clips_dir, out, protocol_dir))
+    text = render({**build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir,
+                                   policies_dir, release_dir, stats_dir, clips_dir, out, protocol_dir),
+                   **sensitivity_context(numbers, sensitivity_before, figures_dir)})
     return atomic_write(out, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
@@ -186,6 +188,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="armswing clips' output (clips.json and its WebP clips, beside the report) to show first")
     parser.add_argument("--policies-dir", default=None,
                         help="where the report's policies came from (their provenance.json names the training commit)")
+    parser.add_argument("--sensitivity-before", default=None, help="issue 39's frozen gait-sensitivity baseline (Parquet)")
     parser.add_argument("--protocol-dir", default=None,
                         help="armswing protocol's output (summary.csv): the training protocol's effect (issue 38)")
     parser.add_argument("--release-dir", default=None,
@@ -203,6 +206,6 @@ def main(argv: list[str] | None = None) -> int:
                        Path(args.policies_dir) if args.policies_dir else None,
                        Path(args.release_dir) if args.release_dir else None,
                        Path(args.clips_dir) if args.clips_dir else None,
-                       Path(args.protocol_dir) if args.protocol_dir else None)
+                       Path(args.protocol_dir) if args.protocol_dir else None, args.sensitivity_before)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0
