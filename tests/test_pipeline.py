@@ -20,7 +20,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-STAGE_ORDER = ["train", "evaluate", "stability", "stability_gather", "metrics", "stats", "figures", "report"]
+STAGE_ORDER = ["train", "evaluate", "stability", "stability_gather", "arm_ablation", "arm_ablation_gather", "metrics",
+               "stats", "figures", "report"]
 #: files of the repository that rules declare as inputs (the code of the cheap stages, paper data)
 DECLARED_SOURCES = [
     "src/armswing/analysis/metrics.py",
@@ -28,11 +29,14 @@ DECLARED_SOURCES = [
     "src/armswing/figures/paper_figures.py",
     "src/armswing/report/build.py",
     "src/armswing/analysis/walk_check.py",
+    "src/armswing/analysis/arm_ablation.py",
+    "src/armswing/arm_laws.py",
     "paper/reported.yaml",
 ]
-#: 15 runs; each evaluated on flat + 5 rough terrains and measured on 4 stability measures (issue 24)
-FULL_RUN = {"train": 15, "evaluate": 90, "stability": 60, "stability_gather": 1, "metrics": 1, "stats": 1,
-            "figures": 1, "report": 1, "all": 1}
+#: 15 runs; each evaluated on flat + 5 rough terrains and measured on 4 stability measures (issue 24); the
+#: 5 fixed runs' legs drive the arm ablation (issue 38)
+FULL_RUN = {"train": 15, "evaluate": 90, "stability": 60, "stability_gather": 1, "arm_ablation": 5,
+            "arm_ablation_gather": 1, "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
 STABILITY_FILES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
 
 
@@ -90,7 +94,7 @@ def smoke_plan(tmp_path_factory):
 @pytest.mark.xdist_group("smoke_plan")
 def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(smoke_plan):
     # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1 and on the 4 stability measures
-    assert job_counts(smoke_plan[1]) == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 24}
+    assert job_counts(smoke_plan[1]) == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 24, "arm_ablation": 2}
 
 
 @pytest.mark.xdist_group("smoke_plan")
@@ -126,7 +130,8 @@ def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs
                      workdir=work)
     # 2 shipped runs x (flat + 5 rough) and x 4 stability measures; nothing trains
     assert job_counts(proc.stdout + proc.stderr) == {"evaluate": 12, "stability": 8, "stability_gather": 1,
-                                                     "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1}
+                                                     "arm_ablation": 1, "arm_ablation_gather": 1, "metrics": 1,
+                                                     "stats": 1, "figures": 1, "report": 1, "all": 1}
     assert f"--policy {release}/train/normal/seed4/policy.pt" in proc.stdout + proc.stderr
 
 
@@ -280,7 +285,8 @@ def test_changing_a_stability_key_reruns_only_stability_and_after(finished_workf
     override = tmp_path / "override.yaml"
     override.write_text("stability:\n  survive_s: 4.0\n")
     assert plan_after(finished_workflow, "--configfile", str(override)) == {
-        "stability": 60, "stability_gather": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
+        "stability": 60, "stability_gather": 1, "arm_ablation": 5, "arm_ablation_gather": 1, "stats": 1,
+        "figures": 1, "report": 1, "all": 1,
     }
 
 
@@ -295,6 +301,7 @@ BAD_CONFIGS = [
     ("stats:\n  pairwise_correction: sidak\n", "pairwise_correction", "sidak"),
     ("evaluate:\n  relief_ladder_m: [0.01, -0.02]\n", "relief_ladder_m", "-0.02"),
     ("stability:\n  push_directions: [lateral, upward]\n", "push_directions", "upward"),
+    ("arm_ablation:\n  gains: [0.25, -0.5]\n", "gains", "-0.5"),
 ]
 
 

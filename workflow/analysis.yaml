@@ -64,6 +64,16 @@ stability:                               # `armswing stability`: issue 24's meas
   contact_height_m: 0.005                # not in paper: stance for Hof's margin (D-analysis-15)
   ladder_min_walked_terrains: 3          # not in paper: Table 8's ladder columns (D-analysis-12)
 
+arm_ablation:                            # `armswing arm-ablation`: the fixed legs, scripted shoulders (issue 38), no training
+  posture_rad: 0.25                      # not in paper: D-walk-27's held asymmetric posture, right +, left − (D-walk-27)
+  gains: [0.25, 0.46]                    # not in paper: 0.25 issue 38's; 0.46 = the shipped anti-normal's median range, --calibrate (D-walk-27)
+  calibration_gains: [0.25, 0.35, 0.45, 0.55, 0.7, 0.85, 1.0]  # not in paper: the matched gain's grid (D-walk-27)
+  flat_start_states: 16                  # not in paper: flat rollouts per law, reset seeds 2000.. (D-walk-27)
+  flat_horizon_s: 20.0                   # not in paper: walk-check's flat horizon (D-walk-27)
+  push_phases: [0.0, 0.5]                # not in paper: sizes chosen for ~10 % of evaluation + stability time (D-walk-27)
+  bisection_iterations: 4                # not in paper: 3.75 N·s resolution on stability's 60 N·s bracket (D-walk-27)
+  relief_ladder_m: [0.01]                # not in paper: relief coverage at 1 cm on terrain_seeds (D-walk-27)
+
 ablation:                                # `snakemake ablation`
   mode: normal                           # not in paper (D-walk-5)
   algorithms: [es_sac, sac, es]          # not in paper (D-walk-5)

@@ -22,6 +22,8 @@ STAGES: dict[str, tuple[str, str]] = {
     "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),
     "stability": ("armswing.analysis.stability", "one policy's stability: relief ladder, 60 s flat, step or push tolerance -> Parquet"),
     "stability-gather": ("armswing.analysis.stability:gather_main", "concatenate the per-policy stability files, one per measure"),
+    "arm-ablation": ("armswing.analysis.arm_ablation", "the fixed legs with scripted arm laws: flat, push, relief, CoT, reward terms -> Parquet"),
+    "arm-ablation-gather": ("armswing.analysis.arm_ablation:gather_main", "concatenate the parents' arm-ablation files; summary.csv"),
     "release": ("armswing.release", "copy a finished results/ into the released result set paper/results/ + MANIFEST"),
     "validate-config": ("armswing.config", "validate a config file against the schema"),
 }

@@ -194,18 +194,20 @@ def summarize(mode: str, seed: int, terrain: str, joints: list[str], dt: float, 
 
 
 def rollout_batch(act, mode: str, reset_seeds: list[int], env_kwargs: dict, horizon_s: float,
-                  pushes=None, contact_debounce_s: float = 0.0) -> list[Rollout]:
+                  pushes=None, contact_debounce_s: float = 0.0, on_step=None) -> list[Rollout]:
     """Deterministic flat-ground rollouts of ``len(reset_seeds)`` robots in lockstep (one
     ``BatchWalker``): robot k starts from ``reset_seeds[k]``'s draw, the state ``WalkerEnv.reset(seed=…)``
     gives, and acts ``act(obs)[k]`` (``act``: (n, obs_dim) → (n, act_dim) in [−1, 1]). ``pushes`` (an
     ``armswing.agent.perturb.PushPlan``-like object with ``at(t)``) pushes its rows before step t.
-    Returns one :class:`Rollout` per robot, summarised as :func:`rollout_policy`'s."""
+    ``on_step(t, reward, alive, infos)``, when given, sees every step's (n,) rewards, which robots were
+    running before it (``alive``) and the env's infos, with the analysis keys (free moment, angular
+    momentum) filled. Returns one :class:`Rollout` per robot, summarised as :func:`rollout_policy`'s."""
     from armswing.sim.batch import BatchWalker
 
     dt = float(env_kwargs.get("control_dt_s", 0.025))
     max_steps = int(round(horizon_s / dt))
     n = len(reset_seeds)
-    env = BatchWalker(n, mode, "flat", 0, max_episode_steps=max_steps, analysis=False, **env_kwargs)
+    env = BatchWalker(n, mode, "flat", 0, max_episode_steps=max_steps, analysis=on_step is not None, **env_kwargs)
     env.seed_each(reset_seeds)
     obs = env.reset()
     y0 = float(env.core.index.initial_qpos[1])
@@ -220,7 +222,9 @@ def rollout_batch(act, mode: str, reset_seeds: list[int], env_kwargs: dict, hori
         if pushes is not None:
             for rows, impulse in pushes.at(t):
                 env.push(rows, impulse)
-        obs, _, terminated, truncated, info = env.step(np.asarray(act(obs), dtype=np.float64))
+        obs, reward, terminated, truncated, info = env.step(np.asarray(act(obs), dtype=np.float64))
+        if on_step is not None:
+            on_step(t, reward, alive.copy(), info)
         pos[t], q[t], contact[t] = info["torso_pos_m"], info["joint_angle_rad"], info["foot_contact"]
         done = alive & (terminated | truncated)
         length[done] = t + 1

@@ -93,9 +93,17 @@ def arm_leg_phase_correlation(joint_angle_rad: np.ndarray, joint_names: Sequence
     if phase == "none" or "right_shoulder" not in col:
         return float("nan"), float("nan")
     q = np.asarray(joint_angle_rad, float)
-    partner = {"contralateral": ("left_hip", "right_hip"), "ipsilateral": ("right_hip", "left_hip")}[phase]
-    return tuple(_corr(q[:, col[f"{side}_shoulder"]], -q[:, col[hip]])  # type: ignore[return-value]
-                 for side, hip in zip(("right", "left"), partner, strict=True))
+    return tuple(_corr(q[:, col[shoulder]], -q[:, col[hip]])  # type: ignore[return-value]
+                 for shoulder, hip in zip(SHOULDER_JOINTS, partner_hips(phase), strict=True))
+
+
+def partner_hips(phase: str) -> tuple[str, str]:
+    """The hips that ``phase`` pairs the (right, left) shoulder with: the opposite leg's for
+    "contralateral", the same-side leg's for "ipsilateral"; ValueError for "none" or an unknown phase."""
+    pairs = {"contralateral": ("left_hip", "right_hip"), "ipsilateral": ("right_hip", "left_hip")}
+    if phase not in pairs:
+        raise ValueError(f"phase must be one of {list(pairs)} to pair shoulders with hips, got {phase!r}")
+    return pairs[phase]
 
 
 def weaker_side(right, left):

@@ -53,6 +53,13 @@ stability:                               # tiny: proves the plumbing of the stab
   step_pass_m: 0.2
   step_max_s: 1.0
 
+arm_ablation:                            # tiny: proves the plumbing of the arm-ablation rules
+  flat_start_states: 2
+  flat_horizon_s: 1.0
+  push_phases: [0.0]
+  bisection_iterations: 1
+  relief_ladder_m: [0.01]
+
 metrics:
   steady_state_skip_s: 0.5               # leaves 1.5 s of the 2 s rollout
   phase_portrait_max_samples: 500

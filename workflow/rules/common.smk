@@ -95,6 +95,7 @@ WALK_CHECK_DIR = f"{RESULTS}/walk_check"
 TUNE_DIR = f"{RESULTS}/tune"
 ABLATION_DIR = f"{RESULTS}/ablation"
 STABILITY_DIR = f"{RESULTS}/stability"
+ARM_ABLATION_DIR = f"{RESULTS}/arm_ablation"
 
 
 def write_resolved_config(cfg, directory):
@@ -259,12 +260,30 @@ FIGURES_OUTPUTS = {
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
 
 
+#: the arm ablation's per-parent measures (armswing.analysis.arm_ablation.MEASURES)
+ARM_ABLATION_MEASURES = ["flat", "push_tolerance", "relief_ladder"]
+
+
+def arm_ablation_parent(wildcards):
+    """The legs the arm ablation drives for parent seed `wildcards.seed`: the fixed run's policy."""
+    return f"{POLICY_DIR}/fixed/seed{wildcards.seed}/policy.pt"
+
+
+def arm_ablation_outputs():
+    """The gathered arm ablation (one Parquet per measure and summary.csv); none without fixed runs."""
+    if not any(mode == "fixed" for mode, _ in RUNS):
+        return {}
+    return {**{m: f"{ARM_ABLATION_DIR}/{m}.parquet" for m in ARM_ABLATION_MEASURES},
+            "summary": f"{ARM_ABLATION_DIR}/summary.csv"}
+
+
 def all_outputs():
     """Every output of the paper's reproduction: the default target of `snakemake`."""
     return [
         *train_outputs(),
         *eval_outputs(),
         *STABILITY_OUTPUTS.values(),
+        *arm_ablation_outputs().values(),
         *METRICS_OUTPUTS.values(),
         *STATS_OUTPUTS.values(),
         *FIGURES_OUTPUTS.values(),

@@ -10,6 +10,7 @@ rule report:
         templates=sources("src/armswing/report/templates/*"),
         # rendered into the report when present ([] until the lead merges paper/deviations/)
         deviations=sources("paper/DEVIATIONS.md"),
+        arm_ablation=arm_ablation_outputs().get("summary", []),
     output:
         REPORT_OUTPUT,
     params:
@@ -25,6 +26,7 @@ rule report:
         # (params, not inputs: `snakemake release` rewrites the shipped set after the report is built)
         policies_dir=POLICY_DIR,
         release_dir=RELEASE_DIR,
+        arm_ablation=lambda wildcards, input: f" --arm-ablation-dir {parent_dir(input.arm_ablation)}" if input.arm_ablation else "",
     log:
         "logs/report/report.log",
     benchmark:
@@ -37,4 +39,4 @@ rule report:
         "armswing report --config {params.config_file} --stats-dir {params.stats_dir}"
         " --figures-dir {params.figures_dir} --reported {input.reported}"
         " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --policies-dir {params.policies_dir}"
-        " --release-dir {params.release_dir} --out {output} > {log} 2>&1"
+        " --release-dir {params.release_dir}{params.arm_ablation} --out {output} > {log} 2>&1"

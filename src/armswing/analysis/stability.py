@@ -245,6 +245,8 @@ def push_tolerance(policy, mode: str, seed: int, config: dict, log=print) -> pd.
 
     def survives(x: np.ndarray, active: np.ndarray) -> np.ndarray:
         idx = np.flatnonzero(active)
+        if not idx.size:  # every branch already failed undisturbed
+            return np.zeros(len(x), bool)
         batch = _Batch(policy, mode, config, len(idx), "flat", max_steps)
 
         def before(k: int) -> None:
@@ -288,6 +290,8 @@ def step_tolerance(policy, mode: str, seed: int, config: dict, log=print) -> pd.
 
         def survives(h: np.ndarray, active: np.ndarray) -> np.ndarray:
             idx = np.flatnonzero(active)
+            if not idx.size:  # every branch already failed on level ground
+                return np.zeros(len(h), bool)
             batch = _Batch(policy, mode, config, len(idx), "step", max_steps)
             goal = edge[idx] + float(st["step_pass_m"])
             reached = np.zeros(len(idx), bool)

@@ -2,7 +2,7 @@
 the Collins 2009 comparison, figures (embedded PNG), provenance and deviations.
 
 ``armswing report --config FILE --stats-dir DIR --figures-dir DIR --reported paper/reported.yaml
---out FILE [--benchmarks-dir DIR] [--deviations FILE] [--walk-check-dir DIR]``
+--out FILE [--benchmarks-dir DIR] [--deviations FILE] [--walk-check-dir DIR] [--arm-ablation-dir DIR]``
 
 Every number comes from ``numbers.json`` (ours) or ``reported.yaml`` (the paper's); the template
 only formats them.
@@ -28,6 +28,7 @@ import yaml
 
 from armswing.io import atomic_write
 from armswing.provenance import git_state
+from armswing.report.arm_ablation import arm_ablation_section
 
 MODES = ("normal", "anti_normal", "fixed")
 MODE_LABEL = {"normal": "Normal", "anti_normal": "Anti-normal", "fixed": "Fixed arms"}
@@ -512,7 +513,7 @@ def ladder_rows(numbers: dict) -> dict[str, Any]:
 def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path,
                   bench_dir: Path | None, deviations: Path | None, walk_dir: Path | None = None,
                   policies_dir: Path | None = None, release_dir: Path | None = None,
-                  stats_dir: Path | None = None) -> dict[str, Any]:
+                  stats_dir: Path | None = None, arm_ablation_dir: str | Path | None = None) -> dict[str, Any]:
     walk = numbers.get("walk", {})
     prov = numbers.get("provenance", {}).get("metrics_metadata", {})
     synthetic = bool(prov.get("synthetic"))
@@ -537,9 +538,9 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "options": numbers.get("options", {}), "final_window_fraction": numbers.get("final_window_fraction"),
         "reward_column": numbers.get("reward_column"),
         "mass_kg": fmt(prov.get("total_mass_kg")) if isinstance(prov.get("total_mass_kg"), float)
-        else prov.get("total_mass_kg"),
-        "skip_s": prov.get("steady_state_skip_s"),
+        else prov.get("total_mass_kg"), "skip_s": prov.get("steady_state_skip_s"),
         "result_set": result_set(config, policies_dir, release_dir, stats_dir) if stats_dir is not None else None,
+        "arm_ablation": arm_ablation_section(arm_ablation_dir),
     }
 
 
@@ -552,13 +553,13 @@ def render(context: dict[str, Any]) -> str:
 def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path: Path, out: Path,
                  bench_dir: Path | None = None, deviations: Path | None = None,
                  walk_dir: Path | None = None, policies_dir: Path | None = None,
-                 release_dir: Path | None = None) -> Path:
+                 release_dir: Path | None = None, arm_ablation_dir: str | Path | None = None) -> Path:
     numbers = json.loads((stats_dir / "numbers.json").read_text())
     if not reported_path.is_file():
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
     text = render(build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir,
-                                policies_dir, release_dir, stats_dir))
+                                policies_dir, release_dir, stats_dir, arm_ablation_dir))
     return atomic_write(out, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
 
@@ -582,6 +583,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="where the report's policies came from (their provenance.json names the training commit)")
     parser.add_argument("--release-dir", default=None,
                         help="the shipped result set whose MANIFEST and stats tables the report compares with")
+    parser.add_argument("--arm-ablation-dir", default=None, help="armswing arm-ablation-gather's output (summary.csv)")
     args = parser.parse_args(argv)
     config = load_config(args.config)
     deviations = Path(args.deviations) if args.deviations else None
@@ -593,6 +595,6 @@ def main(argv: list[str] | None = None) -> int:
     out = build_report(config, Path(args.stats_dir), Path(args.figures_dir), Path(args.reported), Path(args.out),
                        bench, deviations, Path(args.walk_check_dir) if args.walk_check_dir else None,
                        Path(args.policies_dir) if args.policies_dir else None,
-                       Path(args.release_dir) if args.release_dir else None)
+                       Path(args.release_dir) if args.release_dir else None, args.arm_ablation_dir)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0

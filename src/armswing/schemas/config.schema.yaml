@@ -508,6 +508,53 @@ properties:
       contact_height_m: {$ref: "#/$defs/pos_number", default: 0.005}
       ladder_min_walked_terrains: {$ref: "#/$defs/pos_int", default: 3}
 
+  arm_ablation:
+    description: "the arms alone on identical legs (armswing arm-ablation, issue 38): each fixed policy's legs drive the anti-normal body, the shoulders follow scripted laws (held, posture, ipsilateral and contralateral per gain); not in paper"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      posture_rad:
+        description: "D-walk-27's held asymmetric posture: right shoulder set-point +posture_rad, left −posture_rad (rad)"
+        type: number
+        minimum: 0
+        maximum: 1.5
+        default: 0.25
+      gains:
+        description: "g of the phase laws (shoulder set-point rad per rad of hip forward swing about −30°); each gives one ipsilateral and one contralateral law"
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 3}
+        minItems: 1
+        uniqueItems: true
+        default: [0.25, 0.46]
+      calibration_gains:
+        description: "armswing arm-ablation --calibrate: the gains at which the ipsilateral law's shoulder range is measured to find the gain that matches the shipped anti-normal's median range"
+        type: array
+        items: {type: number, minimum: 0, maximum: 3}
+        minItems: 2
+        uniqueItems: true
+        default: [0.25, 0.35, 0.45, 0.55, 0.7, 0.85, 1.0]
+      flat_start_states:
+        description: "flat rollouts per parent and law, from reset seeds 2000, 2001, … (stability's start states); at most 1000"
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 16
+      flat_horizon_s: {$ref: "#/$defs/pos_number", default: 20.0}
+      push_phases:
+        description: "gait phases of the pushes (stability.phases for the arm ablation)"
+        type: array
+        items: {type: number, minimum: 0, exclusiveMaximum: 1}
+        minItems: 1
+        default: [0.0, 0.5]
+      bisection_iterations: {$ref: "#/$defs/nonneg_int", default: 4}
+      relief_ladder_m:
+        description: "RMS heights (m) of the relief coverage, on every terrain seed (evaluate.relief_ladder_m for the arm ablation)"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        default: [0.01]
+
   tune:
     description: Bayesian optimisation of batch size and learning rates (§3.5, Eq 3.9)
     type: object

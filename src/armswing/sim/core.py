@@ -171,6 +171,18 @@ def observation_names(joint_names: tuple[str, ...]) -> list[str]:
     return names
 
 
+def setpoint_map(joint_names, joint_range_rad: np.ndarray, setpoint_center: str) -> tuple[np.ndarray, np.ndarray]:
+    """(scale, centre) of ``action_mode="setpoint"``, θ0 = centre + a · scale (rad) per joint: the scale is
+    half the joint's range (``joint_range_rad`` (n, 2)); the centre is the range's middle, or with
+    ``setpoint_center="initial_pose"`` the start pose (a = 0 holds it; MuJoCo clamps to the range)."""
+    model_mod.check_choice("setpoint_center", setpoint_center, SETPOINT_CENTERS)
+    lo, hi = np.asarray(joint_range_rad, dtype=np.float64).T
+    scale, centre = (hi - lo) / 2.0, (hi + lo) / 2.0
+    if setpoint_center == "initial_pose":
+        centre = np.array([math.radians(model_mod.INITIAL_JOINT_DEG[model_mod.joint_type(n)]) for n in joint_names])
+    return scale, centre
+
+
 def quat_to_euler(quat: np.ndarray) -> np.ndarray:
     """(n, 4) unit quaternions (w, x, y, z) → (n, 3) angles (rad) about x, y, z; one (4,) → (3,).
 
@@ -298,13 +310,9 @@ class WalkerCore:
         self.act_dim = len(self.joint_names)
         self.observation_names = observation_names(self.joint_names)
         self.obs_dim = len(self.observation_names)
-        lo, hi = self.index.joint_range_rad.T
         if params.action_mode == "setpoint":  # a ∈ [−1, 1] ↦ θ0 ∈ [lo, hi]
-            self._ctrl_scale, self._ctrl_offset = (hi - lo) / 2.0, (hi + lo) / 2.0
-            if params.setpoint_center == "initial_pose":  # a = 0 holds the start pose; MuJoCo clamps to [lo, hi]
-                self._ctrl_offset = np.array(
-                    [math.radians(model_mod.INITIAL_JOINT_DEG[model_mod.joint_type(n)]) for n in self.joint_names]
-                )
+            self._ctrl_scale, self._ctrl_offset = setpoint_map(self.joint_names, self.index.joint_range_rad,
+                                                               params.setpoint_center)
         else:  # a ↦ τ = a · torque_limit
             self._ctrl_scale = np.full(self.act_dim, params.torque_limit_nm)
             self._ctrl_offset = np.zeros(self.act_dim)
