@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import jinja2
 import numpy as np
 import pandas as pd
 import pytest
@@ -139,6 +140,11 @@ def test_the_stage_end_to_end_on_a_tiny_case(tiny_config, tmp_path):
     assert [r["law"] for r in section["rows"]] == summary["law"].tolist()
     assert [c["law"] for c in section["collins"]] == ["held", "ipsilateral_g0.25", "held"]
     assert arm_ablation_section(tmp_path / "nothing") is None
+    env = jinja2.Environment(loader=jinja2.PackageLoader("armswing.report", "templates"),
+                             undefined=jinja2.StrictUndefined)
+    html = env.get_template("_arm_ablation.html.j2").render(arm_ablation=section)
+    assert 'id="arm-ablation-table"' in html and "contralateral_g0.25" in html and "+26 %" in html
+    assert 'id="arm-ablation-none"' in env.get_template("_arm_ablation.html.j2").render(arm_ablation=None)
 
 
 def test_the_stage_refuses_a_swinging_parent(tiny_config, tmp_path):

@@ -50,6 +50,19 @@ def test_bisection_finds_the_largest_survived_value_by_hand():
     assert calls[2:] == [[0.5], [0.25], [0.375]]  # only the open branch is simulated
 
 
+def test_bisection_simulates_nothing_once_every_branch_failed_undisturbed():
+    calls = []
+
+    def survives(x, active):
+        calls.append(int(active.sum()))
+        assert active.any(), "survives called with no active branch"  # a batch of 0 robots cannot be built
+        return np.zeros(len(x), bool)
+
+    value, status = st.bisect_largest(survives, np.zeros(2), np.ones(2), 3)
+    assert value.tolist() == [0.0, 0.0] and status == ["fails_undisturbed"] * 2
+    assert calls == [2]  # lo only
+
+
 def test_gait_timing_from_right_heel_strikes():
     contact = np.zeros(100, bool)
     for start in (10, 30, 50, 70):

@@ -71,7 +71,7 @@ arm_ablation:                            # `armswing arm-ablation`: the fixed le
   flat_start_states: 16                  # not in paper: flat rollouts per law, reset seeds 2000.. (D-walk-27)
   flat_horizon_s: 20.0                   # not in paper: walk-check's flat horizon (D-walk-27)
   push_phases: [0.0, 0.5]                # not in paper: sizes chosen for ~10 % of evaluation + stability time (D-walk-27)
-  bisection_iterations: 4                # not in paper: 3.75 N·s resolution on stability's 60 N·s bracket (D-walk-27)
+  bisection_iterations: 5                # not in paper: 1.9 N·s resolution on stability's 60 N·s bracket (D-walk-27)
   relief_ladder_m: [0.01]                # not in paper: relief coverage at 1 cm on terrain_seeds (D-walk-27)
 
 ablation:                                # `snakemake ablation`

@@ -146,13 +146,13 @@ def bisect_largest(survives: Callable[[np.ndarray, np.ndarray], np.ndarray], lo:
     """The largest disturbance survived in [lo, hi] for n branches at once.
 
     ``survives(x, active)`` judges disturbances ``x`` (n,) for the ``active`` branches (others may return
-    anything). Tests lo, then hi, then halves [survived, failed] ``iterations`` times. Returns the largest
-    value known to survive (lo where lo fails) and a status per branch: ``bisected``, ``at_upper_bound``
-    or ``fails_undisturbed``."""
+    anything; it is never called with no active branch). Tests lo, then hi, then halves [survived, failed]
+    ``iterations`` times. Returns the largest value known to survive (lo where lo fails) and a status per
+    branch: ``bisected``, ``at_upper_bound`` or ``fails_undisturbed``."""
     lo, hi = np.asarray(lo, float).copy(), np.asarray(hi, float).copy()
     every = np.ones(lo.shape, bool)
     ok_lo = np.asarray(survives(lo, every), bool)
-    ok_hi = np.asarray(survives(hi, ok_lo), bool) & ok_lo
+    ok_hi = (np.asarray(survives(hi, ok_lo), bool) if ok_lo.any() else np.zeros(lo.shape, bool)) & ok_lo
     a, z = lo.copy(), hi.copy()
     active = ok_lo & ~ok_hi
     for _ in range(int(iterations)):
@@ -245,8 +245,6 @@ def push_tolerance(policy, mode: str, seed: int, config: dict, log=print) -> pd.
 
     def survives(x: np.ndarray, active: np.ndarray) -> np.ndarray:
         idx = np.flatnonzero(active)
-        if not idx.size:  # every branch already failed undisturbed
-            return np.zeros(len(x), bool)
         batch = _Batch(policy, mode, config, len(idx), "flat", max_steps)
 
         def before(k: int) -> None:
@@ -290,8 +288,6 @@ def step_tolerance(policy, mode: str, seed: int, config: dict, log=print) -> pd.
 
         def survives(h: np.ndarray, active: np.ndarray) -> np.ndarray:
             idx = np.flatnonzero(active)
-            if not idx.size:  # every branch already failed on level ground
-                return np.zeros(len(h), bool)
             batch = _Batch(policy, mode, config, len(idx), "step", max_steps)
             goal = edge[idx] + float(st["step_pass_m"])
             reached = np.zeros(len(idx), bool)

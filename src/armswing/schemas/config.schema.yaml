@@ -547,7 +547,7 @@ properties:
         items: {type: number, minimum: 0, exclusiveMaximum: 1}
         minItems: 1
         default: [0.0, 0.5]
-      bisection_iterations: {$ref: "#/$defs/nonneg_int", default: 4}
+      bisection_iterations: {$ref: "#/$defs/nonneg_int", default: 5}
       relief_ladder_m:
         description: "RMS heights (m) of the relief coverage, on every terrain seed (evaluate.relief_ladder_m for the arm ablation)"
         type: array
