@@ -108,6 +108,15 @@ def test_smoke_config_plans_the_stability_rules_and_their_outputs(smoke_plan):
     assert "--stability-dir results/stability" in out  # the stats rule reads the gathered files
 
 
+@pytest.mark.xdist_group("smoke_plan")
+def test_smoke_config_plans_the_arm_ablation_on_the_fixed_runs(smoke_plan):
+    out = smoke_plan[1]
+    assert ("armswing arm-ablation --config results/config/" in out
+            and "--policy results/train/fixed/seed1/policy.pt --out-dir results/arm_ablation/seed1" in out)
+    assert "armswing arm-ablation-gather --inputs" in out
+    assert "--arm-ablation-dir results/arm_ablation" in out  # the report reads summary.csv
+
+
 def test_slurm_profile_plans_the_paper_run_without_a_cluster(tmp_path):
     counts = planned(
         "--profile", str(REPO / "workflow/profiles/slurm"),
