@@ -23,10 +23,12 @@ include: "workflow/rules/arm_ablation.smk"
 include: "workflow/rules/metrics.smk"
 include: "workflow/rules/stats.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/clips.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/tune.smk"
 include: "workflow/rules/ablation.smk"
 include: "workflow/rules/release.smk"
+include: "workflow/rules/protocol.smk"
 
 
 rule all:

@@ -123,7 +123,7 @@ def test_the_matched_gain_interpolates_the_median_range(monkeypatch):
 
 
 def test_the_stage_end_to_end_on_a_tiny_case(tiny_config, tmp_path):
-    from armswing.report.arm_ablation import arm_ablation_section
+    from armswing.report.arm_ablation_table import arm_ablation_section
 
     path, config = tiny_config
     assert ab.main(["--config", str(path), "--policy", str(PARENT), "--out-dir", str(tmp_path / "seed3")]) == 0

@@ -25,7 +25,8 @@ def test_the_ipsilateral_law_pairs_each_shoulder_with_its_own_hip_by_hand():
 
 def test_the_contralateral_law_pairs_each_shoulder_with_the_opposite_hip():
     right, left = shoulder_law("contralateral", 0.4)
-    assert (right.hip, left.hip) == ("left_hip", "right_hip") == partner_hips("contralateral")
+    assert {"right_shoulder": right.hip, "left_shoulder": left.hip} == partner_hips("contralateral")
+    assert (right.hip, left.hip) == ("left_hip", "right_hip")
 
 
 def test_the_shoulder_set_point_scale_is_60_degrees_about_the_start_pose():
@@ -72,7 +73,7 @@ def test_bad_laws_name_the_allowed_values():
 
 
 def test_linear_rows_are_the_law_on_raw_observations():
-    from armswing.sim.core import observation_names
+    from armswing.sim.formulas import observation_names
 
     names = observation_names(("right_hip", "right_knee", "right_ankle", "left_hip", "left_knee", "left_ankle",
                                "right_shoulder", "left_shoulder"))

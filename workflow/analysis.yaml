@@ -8,7 +8,7 @@
 
 policies: trained                        # not in paper: trained (results/train) | shipped (release_dir/train), D-pipeline-6
 release_dir: paper/results               # not in paper: the released result set, D-pipeline-6
-release_max_mb: 25                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6
+release_max_mb: 28                       # not in paper: its size cap; evaluation Parquets ship within it, D-pipeline-6 (25 -> 28 for the report's clips, issue 40)
 
 env:                                     # the rough evaluation ground (§4, Table 8); no training run depends on it
   terrain_rms_height_m: 0.02             # not in paper (D-sim-12)
@@ -47,6 +47,14 @@ stats:
   pairwise_correction: holm              # not in paper (D-analysis-8)
   alpha: 0.05                            # not in paper (D-analysis-8)
 
+clips:                                   # `armswing clips`: the report's gait clips (issue 40)
+  start_s: 2.0                           # not in paper: = metrics.steady_state_skip_s (D-pipeline-8)
+  duration_s: 6.0                        # not in paper (D-pipeline-8)
+  fps: 20                                # not in paper: every 2nd control step (D-pipeline-8)
+  width: 400                             # not in paper (D-pipeline-8)
+  height: 300                            # not in paper (D-pipeline-8)
+  quality: 50                            # not in paper: lossy WebP, a few hundred KB per clip (D-pipeline-8)
+
 stability:                               # `armswing stability`: issue 24's measures
   flat_horizon_s: 60.0                   # not in paper: flat staying power (D-analysis-12)
   flat_start_states: 16                  # not in paper: reset seeds 2000.. (D-analysis-12)
@@ -63,6 +71,19 @@ stability:                               # `armswing stability`: issue 24's meas
   push_max_impulse_ns: 60.0              # not in paper: upper end of the bracket (D-analysis-14)
   contact_height_m: 0.005                # not in paper: stance for Hof's margin (D-analysis-15)
   ladder_min_walked_terrains: 3          # not in paper: Table 8's ladder columns (D-analysis-12)
+  sensitivity:                           # not in paper: gait sensitivity, Hobbelen & Wisse 2007 + roll and lateral push (D-analysis-16)
+    floor_step_m: 0.003                  # not in paper: floor-height step, down and up (D-analysis-16)
+    lateral_impulse_ns: 1.5              # not in paper: torso impulse over one control step, +x and -x; this project's extension (D-analysis-16)
+    horizon_strides: 15                  # not in paper: response over 15 strides = 30 heel strikes (D-analysis-16)
+    starts: 4                            # not in paper: disturbances at 4 consecutive heel strikes after settle_s (D-analysis-16)
+    max_s: 60.0                          # not in paper: the twin's time to show its heel strikes, else no steady gait (D-analysis-16)
+    margin_s: 2.0                        # not in paper: run past the twin's last needed heel strike (D-analysis-16)
+  fall_cause:                            # not in paper: why the relief ladder's rollouts fall (D-analysis-17)
+    large_roll_factor: 3.0               # not in paper: "large" = 3 x the flat gait's stride-to-stride roll spread (D-analysis-17)
+    large_roll_min_rad: 0.01             # not in paper: and at least 0.01 rad (D-analysis-17)
+
+protocol:                                # `armswing protocol`: the training protocol's effect (issue 38)
+  scratch_dir: paper/baselines/scratch   # not in paper: the from-scratch swinging policies compared (D-walk-33)
 
 arm_ablation:                            # `armswing arm-ablation`: the fixed legs, scripted shoulders (issue 38), no training
   posture_rad: 0.25                      # not in paper: D-walk-27's held asymmetric posture, right +, left − (D-walk-27)

@@ -13,7 +13,7 @@ it with (``modes.partner_hips``: the same-side hip for "ipsilateral", the opposi
 Hip flexion is negative, so −(θ_h − θ_h,start) > 0 while the leg swings forward (D-sim-2);
 θ_h,start = −30° (``sim.model.INITIAL_JOINT_DEG``); k_s = 60° = 1.047 rad, the shoulder's set-point
 scale (half its −30…+90° range), and c_s the set-point centre (0 with ``env.setpoint_center:
-initial_pose``), both from ``sim.core.setpoint_map``. A posture law holds constant set-points
+initial_pose``), both from ``sim.params.setpoint_map``. A posture law holds constant set-points
 (D-walk-27's right +0.25 rad, left −0.25 rad); "held" is the posture (0, 0), the start pose.
 """
 
@@ -42,7 +42,7 @@ def shoulder_setpoint_map(env_kwargs: dict) -> tuple[float, float]:
     """(k_s, c_s): the shoulders' set-point scale and centre (rad) under ``env_kwargs`` (config ``env``);
     ValueError unless ``action_mode`` is "setpoint" (a law moves set-points)."""
     from armswing.sim import model
-    from armswing.sim.core import setpoint_map
+    from armswing.sim.params import setpoint_map
 
     action_mode = env_kwargs.get("action_mode", "setpoint")
     if action_mode != "setpoint":
@@ -74,8 +74,8 @@ def shoulder_law(phase: str, gain: float) -> tuple[ShoulderRow, ShoulderRow]:
     g = float(gain)
     if not math.isfinite(g):
         raise ValueError(f"gain must be a finite number, got {gain!r}")
-    return tuple(ShoulderRow(s, h, -g, g * hip_start_rad())  # type: ignore[return-value]
-                 for s, h in zip(SHOULDER_JOINTS, partner_hips(phase), strict=True))
+    hips = partner_hips(phase)
+    return tuple(ShoulderRow(s, hips[s], -g, g * hip_start_rad()) for s in SHOULDER_JOINTS)  # type: ignore[return-value]
 
 
 def linear_rows(phase: str, gain: float, observation_names: Sequence[str],
@@ -138,11 +138,11 @@ class ScriptedArms:
 
     Looks like a policy (``reset()``, ``act(obs)`` for one observation or a batch), so
     ``gait.rollout_policy`` and the stability measures use it unchanged. The legs policy sees the leg
-    entries of the ``mode`` observation, mapped by name (``sim.core.observation_names``); each shoulder's
+    entries of the ``mode`` observation, mapped by name (``sim.formulas.observation_names``); each shoulder's
     action is the law's set-point in action units, clipped to [−1, 1] as the env clips."""
 
     def __init__(self, legs, law: ArmLaw, mode: str = "anti_normal", env_kwargs: dict | None = None) -> None:
-        from armswing.sim.core import observation_names
+        from armswing.sim.formulas import observation_names
 
         body = arm_mode(mode)
         if not body.shoulders_actuated:

@@ -15,8 +15,9 @@ STAGES: dict[str, tuple[str, str]] = {
     "evaluate": ("armswing.analysis.evaluate", "roll out a returned policy on flat or rough terrain -> Parquet"),
     "metrics": ("armswing.analysis.metrics", "steady-state gait metrics, gait-cycle series, learning curves"),
     "stats": ("armswing.analysis.stats", "Tables 6-8, Kruskal-Wallis, eta^2_H, Mann-Whitney, bootstrap -> numbers.json"),
-    "figures": ("armswing.figures.paper_figures", "Figures 3 and 4 (PNG and PDF)"),
+    "figures": ("armswing.figures.paper_figures", "Figures 3 and 4 and the beyond-paper figures (PNG and PDF)"),
     "report": ("armswing.report.build", "the HTML report beside the paper's numbers"),
+    "clips": ("armswing.report.clips", "the report's gait clips: each mode's guard seed on flat ground and on relief (WebP)"),
     "walk-check": ("armswing.analysis.walk_check", "does each returned policy walk? (measured rollouts)"),
     "ablation": ("armswing.analysis.ablation", "ES-SAC vs plain SAC and plain ES at one env-step budget (figure, table)"),
     "tune": ("armswing.agent.tune", "Bayesian optimisation of batch size and learning rates (Eq 3.9)"),
@@ -24,6 +25,7 @@ STAGES: dict[str, tuple[str, str]] = {
     "stability-gather": ("armswing.analysis.stability:gather_main", "concatenate the per-policy stability files, one per measure"),
     "arm-ablation": ("armswing.analysis.arm_ablation", "the fixed legs with scripted arm laws: flat, push, relief, CoT, reward terms -> Parquet"),
     "arm-ablation-gather": ("armswing.analysis.arm_ablation:gather_main", "concatenate the parents' arm-ablation files; summary.csv"),
+    "protocol": ("armswing.analysis.protocol", "the training protocol's effect: this set's swinging runs beside the from-scratch ones"),
     "release": ("armswing.release", "copy a finished results/ into the released result set paper/results/ + MANIFEST"),
     "validate-config": ("armswing.config", "validate a config file against the schema"),
 }

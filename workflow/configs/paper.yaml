@@ -100,6 +100,26 @@ train:
   arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}  # paper: the policy alone moves the shoulders
   arm_phase_guide_fade_generations: 100
   walk_probe_min_arm_phase_corr: {normal: 0.0, anti_normal: 0.0}  # paper: no walk probe
+  process_noise_torso_n: 0.0             # paper: one unperturbed flat episode per member (§4)
+  process_noise_foot_n: 0.0              # paper: likewise
+  touchdown_impulse_ns: 0.0              # paper: likewise
+  phase_penalty: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}  # paper: the reward alone (Table 3)
+  init: scratch                          # paper: every mode from scratch (§4)
+  shared_legs:                           # not in paper: unused under init scratch (D-walk-33)
+    generations: 100
+    arm_gain: 0.25
+    obs_prior_samples: 26000
+    sigma: 0.5
+    arm_reward_warmup_generations: 0
+    arm_reward_ramp_generations: 0
+    arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}
+    walk_probe_min_arm_phase_corr: {normal: 0.5, anti_normal: 0.5}
+    late_episode_steps: 0
+    late_episode_from_generation: 0
+    walk_restarts: 0
+    walk_abort_generation: 0
+    return_abort: {generation: 0, min_return: 0.0}
+    phase_penalty: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}  # paper: no penalty
   walk_restarts: 0                       # paper: each of the five seeds is trained once
   walk_abort_generation: 0               # paper: each attempt (the only one) trains all generations
   return_abort: {generation: 0, min_return: 0.0}  # paper: likewise
@@ -124,6 +144,9 @@ select:
   push_max_impulse_ns: 0.0               # not in paper: unused by training_return (D-walk-25)
   push_interval_s: 2.0                   # not in paper: unused by training_return (D-walk-25)
   min_arm_phase_corr: 0.0                # not in paper: unused by training_return (D-walk-27)
+
+protocol:
+  scratch_dir: paper/baselines/scratch   # not in paper: the from-scratch swinging policies compared (D-walk-33)
 
 evaluate:
   horizon_s: 60.0                        # not in paper: the training horizon (60 s, 2400 steps)
@@ -177,6 +200,16 @@ stability:                               # not in paper: issue 24's stability ev
   push_max_impulse_ns: 60.0
   contact_height_m: 0.005
   ladder_min_walked_terrains: 3
+  sensitivity:                           # not in paper (D-analysis-16)
+    floor_step_m: 0.003
+    lateral_impulse_ns: 1.5
+    horizon_strides: 15
+    starts: 4
+    max_s: 60.0
+    margin_s: 2.0
+  fall_cause:                            # not in paper (D-analysis-17)
+    large_roll_factor: 3.0
+    large_roll_min_rad: 0.01
 
 tune:
   n_trials: 12

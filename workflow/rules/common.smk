@@ -23,6 +23,8 @@ import yaml
 from armswing.config import (
     TRAINING_SECTIONS,
     checkpoint_settings,
+    continuation_config,
+    scratch_config,
     runs,
     training_settings,
     without_default_levers,
@@ -70,8 +72,8 @@ RUNS = runs(config)
 TERRAINS = ["flat"] + [f"rough{k}" for k in range(len(config["terrain_seeds"]))]
 
 
-#: issue 24's stability measures (armswing.analysis.stability.MEASURES)
-STABILITY_MEASURES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
+#: issue 24's and 39's stability measures (armswing.analysis.stability.MEASURES)
+STABILITY_MEASURES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance", "sensitivity", "fall_cause"]
 
 
 wildcard_constraints:
@@ -176,10 +178,23 @@ def selection_settings():
             "contact_debounce_s": config["metrics"]["contact_debounce_s"]}
 
 
-def train_sections(mode=None):
+#: where a run starts (train.init, D-walk-33): scratch, or shared_legs (fixed/seed{s}/parent/ from scratch, then
+#: every mode of seed s continues from its policy)
+SHARED_LEGS = config["train"]["init"] == "shared_legs"
+if SHARED_LEGS:
+    continuation_config(config)  # ValueError naming agent.network unless it is linear, before any job
+
+
+def run_config(continuation):
+    """The config a train job trains with: a continuation's (armswing.config.continuation_config) or a
+    from-scratch run's, whose settings train.init never changes (a fixed parent is the from-scratch fixed run)."""
+    return continuation_config(config) if continuation else scratch_config(config)
+
+
+def train_sections(mode=None, continuation=False):
     """The config sections that determine a training run of `mode` (its rerun trigger):
     armswing.config.training_settings (fixed mode leaves out the arm-reward curriculum keys)."""
-    return canonical(training_settings(config, mode))
+    return canonical(training_settings(run_config(continuation), mode))
 
 
 def settings_digest(settings):
@@ -197,9 +212,12 @@ def checkpoint_digest(*keys, mode=None, chosen=None):
     return settings_digest(canonical(settings))
 
 
-def train_checkpoint_dir(wildcards):
-    digest = checkpoint_digest(*TRAINING_SECTIONS, mode=wildcards.mode)
-    return f"{CHECKPOINT_DIR}/{wildcards.mode}/seed{wildcards.seed}/{digest}"
+def train_checkpoint_dir(wildcards, continuation=False):
+    """The run's checkpoint folder, keyed by its settings; `armswing train --parent` adds a folder per parent."""
+    mode = getattr(wildcards, "mode", "fixed")  # the parent rule has no mode wildcard
+    chosen = canonical(without_default_levers({k: run_config(continuation)[k] for k in TRAINING_SECTIONS}))
+    digest = checkpoint_digest(mode=mode, chosen=chosen)
+    return f"{CHECKPOINT_DIR}/{mode}/seed{wildcards.seed}/{digest}"
 
 
 def parent_dir(path, levels=1):
@@ -258,6 +276,27 @@ FIGURES_OUTPUTS = {
     for ext in ["png", "pdf"]
 }
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
+#: the report's gait clips (rule clips, issue 40), beside the report and released with it
+CLIPS_OUTPUTS = {"json": f"{REPORT_DIR}/clips.json",
+                 **{f"{mode}_{kind}": f"{REPORT_DIR}/clip_{mode}_{kind}.webp" for mode in MODES for kind in ("flat", "relief")}}
+
+
+#: the training protocol's effect (issue 38, D-walk-33; workflow/rules/protocol.smk)
+PROTOCOL_DIR = f"{RESULTS}/protocol"
+SCRATCH_POLICY_DIR = (config["protocol"]["scratch_dir"] if os.path.isabs(config["protocol"]["scratch_dir"])
+                      else source(config["protocol"]["scratch_dir"]))
+
+
+def protocol_runs():
+    """The configured swinging runs whose from-scratch policy protocol.scratch_dir holds."""
+    return [(m, s) for m, s in RUNS if m != "fixed" and os.path.isfile(f"{SCRATCH_POLICY_DIR}/{m}/seed{s}/policy.pt")]
+
+
+def protocol_files(pattern):
+    return [pattern.format(mode=m, seed=s) for m, s in protocol_runs()]
+
+
+PROTOCOL_OUTPUTS = [f"{PROTOCOL_DIR}/comparison.csv", f"{PROTOCOL_DIR}/summary.csv"] if protocol_runs() else []
 
 
 #: the arm ablation's per-parent measures (armswing.analysis.arm_ablation.MEASURES)
@@ -287,7 +326,9 @@ def all_outputs():
         *METRICS_OUTPUTS.values(),
         *STATS_OUTPUTS.values(),
         *FIGURES_OUTPUTS.values(),
+        *CLIPS_OUTPUTS.values(),
         REPORT_OUTPUT,
+        *PROTOCOL_OUTPUTS,
     ]
 
 

@@ -78,7 +78,7 @@ properties:
   release_max_mb:
     description: the released set's size cap in MB (not in paper, D-pipeline-6); per-rollout evaluation files ship only within it
     $ref: "#/$defs/pos_number"
-    default: 25
+    default: 28
   terrain_seeds:
     description: rough-terrain realisations, evaluated as rough0..rough{n-1} (§4, Table 8)
     type: array
@@ -321,6 +321,82 @@ properties:
         type: integer
         minimum: 0
         default: 100
+      process_noise_torso_n:
+        description: "frequent small disturbances in training (not in paper, DEVIATIONS D-walk-34): the standard deviation (N, per axis) of a zero-mean Gaussian world force on the torso, drawn afresh at every control step and every generation, shared by every member (common random numbers); 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
+      process_noise_foot_n:
+        description: "the same (D-walk-34) on each foot; 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
+      touchdown_impulse_ns:
+        description: "D-walk-34: a foot that touches down is kicked for one control step by a horizontal impulse of uniform direction and magnitude uniform in [0, this] N·s, drawn per step and shared by every member; 0 = off"
+        type: number
+        minimum: 0
+        default: 0.0
+      phase_penalty:
+        description: "not in paper (DEVIATIONS D-walk-33), per swinging mode: each ES member's fitness loses weight × max(0, bar − c) per training episode, c = the weaker shoulder's correlation with its partner hip in the mode's phase (armswing.modes.mode_phase_correlation) in that member's own rollout, an undefined c counting as −1; the antithetic step, SAC's injection test and the hall of fame read the penalised fitness, the learning curve's returns, the walk probe and return_abort the Table 3 return; weight 0 = off; no effect in fixed mode"
+        type: object
+        additionalProperties: false
+        properties:
+          normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+          anti_normal: {type: object, additionalProperties: false, default: {weight: 0.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 0.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+        default: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}
+      init:
+        description: "not in paper (DEVIATIONS D-walk-33): where a run starts. scratch = a fresh actor (the paper's protocol, §4); shared_legs = fixed/seed{s} is trained from scratch as the parent (fixed/seed{s}/parent/) and all three modes continue from its policy for train.shared_legs.generations, the swinging modes with the mode's phase law written into the shoulder rows. Needs agent.network linear"
+        type: string
+        enum: [scratch, shared_legs]
+        default: scratch
+      shared_legs:
+        description: "not in paper (DEVIATIONS D-walk-33): the continuation's settings under train.init shared_legs; each key named like a train key replaces it in the continuation (its generation counter restarts at 0)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          generations: {description: "generations of each continuation (the three modes alike)", $ref: "#/$defs/pos_int", default: 100}
+          arm_gain:
+            description: "g of the phase law written into the shoulder rows at the start: a = g × (forward swing of the partner hip about its start angle) / (the shoulder's set-point half-range)"
+            type: number
+            minimum: 0
+            default: 0.25
+          obs_prior_samples:
+            description: "the weight, in observations, of the parent's observation statistics in the continuation's running statistics (the parent's policy.pt stores no count); the shoulder entries start from the continuation's own data"
+            type: integer
+            minimum: 1
+            default: 26000
+          sigma: {description: "es.sigma_init and es.sigma_final of the continuation (constant σ)", type: number, exclusiveMinimum: 0, default: 0.5}
+          arm_reward_warmup_generations: {type: integer, minimum: 0, default: 0}
+          arm_reward_ramp_generations: {type: integer, minimum: 0, default: 0}
+          arm_phase_guide_gain:
+            type: object
+            additionalProperties: false
+            properties: {normal: {type: number, minimum: 0, default: 0.0}, anti_normal: {type: number, minimum: 0, default: 0.0}}
+            default: {normal: 0.0, anti_normal: 0.0}
+          walk_probe_min_arm_phase_corr:
+            type: object
+            additionalProperties: false
+            properties: {normal: {type: number, minimum: 0, maximum: 1, default: 0.5}, anti_normal: {type: number, minimum: 0, maximum: 1, default: 0.5}}
+            default: {normal: 0.5, anti_normal: 0.5}
+          late_episode_steps: {$ref: "#/$defs/nonneg_int", default: 0}
+          late_episode_from_generation: {$ref: "#/$defs/nonneg_int", default: 0}
+          walk_restarts: {type: integer, minimum: 0, default: 0}
+          walk_abort_generation: {type: integer, minimum: 0, default: 0}
+          return_abort:
+            type: object
+            additionalProperties: false
+            properties:
+              generation: {type: integer, minimum: 0, default: 0}
+              min_return: {type: number, default: 0.0}
+            default: {generation: 0, min_return: 0.0}
+          phase_penalty:
+            type: object
+            additionalProperties: false
+            properties:
+              normal: {type: object, additionalProperties: false, default: {weight: 2000.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 2000.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+              anti_normal: {type: object, additionalProperties: false, default: {weight: 2000.0, bar: 0.5}, properties: {weight: {type: number, minimum: 0, default: 2000.0}, bar: {type: number, minimum: -1, maximum: 1, default: 0.5}}}
+            default: {normal: {weight: 2000.0, bar: 0.5}, anti_normal: {weight: 2000.0, bar: 0.5}}
       device:
         description: "where the SAC learner and the population actor run; auto = cuda if torch.cuda.is_available() else cpu"
         type: string
@@ -408,6 +484,16 @@ properties:
       pairwise_correction: {type: string, enum: [holm, bonferroni, none], default: holm}
       alpha: {$ref: "#/$defs/probability", default: 0.05}
 
+  protocol:
+    description: "the training protocol's effect on the swinging modes (issue 38, D-walk-33; rule protocol); not in paper"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      scratch_dir:
+        description: "the from-scratch swinging policies ({mode}/seed{s}/policy.pt) compared with this set's runs; relative paths are the repository's"
+        type: string
+        default: paper/baselines/scratch
   ablation:
     description: "ES-SAC against plain SAC and plain ES at one env-step budget (issue 4; snakemake ablation); not in paper"
     type: object
@@ -465,6 +551,19 @@ properties:
         default: 16
       min_rough_success_fraction: {type: number, minimum: 0, maximum: 1, default: 0.6}
 
+  clips:
+    description: "the report's gait clips (armswing clips, issue 40): per mode, the guard seed's steady walk on flat ground and on the lowest relief-ladder level it covers, as animated WebP"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      start_s: {description: "the clip starts here (s into the rollout), in the steady state", $ref: "#/$defs/nonneg_number", default: 2.0}
+      duration_s: {description: "clip length (s of simulated time)", $ref: "#/$defs/pos_number", default: 6.0}
+      fps: {description: "frames per second of simulated time (played in real time)", $ref: "#/$defs/pos_int", default: 20}
+      width: {description: "frame width (px)", type: integer, minimum: 64, maximum: 1920, default: 400}
+      height: {description: "frame height (px)", type: integer, minimum: 64, maximum: 1080, default: 300}
+      quality: {description: "WebP quality, 0-100 (lossy)", type: integer, minimum: 0, maximum: 100, default: 50}
+
   stability:
     description: "the stability evaluation (armswing stability): flat staying power, step-down/up and push tolerance, margins (D-analysis-12 … D-analysis-15)"
     type: object
@@ -507,6 +606,26 @@ properties:
       push_max_impulse_ns: {$ref: "#/$defs/pos_number", default: 60.0}
       contact_height_m: {$ref: "#/$defs/pos_number", default: 0.005}
       ladder_min_walked_terrains: {$ref: "#/$defs/pos_int", default: 3}
+      sensitivity:
+        description: "gait sensitivity (D-analysis-16): the response of step time, step length and torso roll at each heel strike to a floor-height step and a lateral torso impulse"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          floor_step_m: {$ref: "#/$defs/pos_number", default: 0.003}
+          lateral_impulse_ns: {$ref: "#/$defs/pos_number", default: 1.5}
+          horizon_strides: {$ref: "#/$defs/pos_int", default: 15}
+          starts: {$ref: "#/$defs/pos_int", default: 4}
+          max_s: {$ref: "#/$defs/pos_number", default: 60.0}
+          margin_s: {$ref: "#/$defs/nonneg_number", default: 2.0}
+      fall_cause:
+        description: "the relief ladder's falls (D-analysis-17): the axis they end on, the strides from the first large roll deviation, the slope under the last stance feet"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          large_roll_factor: {$ref: "#/$defs/pos_number", default: 3.0}
+          large_roll_min_rad: {$ref: "#/$defs/nonneg_number", default: 0.01}
 
   arm_ablation:
     description: "the arms alone on identical legs (armswing arm-ablation, issue 38): each fixed policy's legs drive the anti-normal body, the shoulders follow scripted laws (held, posture, ipsilateral and contralateral per gain); not in paper"
