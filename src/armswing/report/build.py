@@ -26,6 +26,7 @@ import yaml
 
 from armswing.io import atomic_write
 from armswing.report import tables
+from armswing.report.arm_ablation_table import arm_ablation_section
 from armswing.report.banner import banner
 from armswing.report.comparison import result_set
 from armswing.report.fmt import (
@@ -38,7 +39,6 @@ from armswing.report.fmt import (
     fmt_p,
     markdown_to_html,
 )
-from armswing.report.arm_ablation_table import arm_ablation_section
 from armswing.report.protocol_table import protocol_rows
 from armswing.report.provenance import git_info, package_versions, timing_by_rule
 from armswing.resultset import read_benchmarks
