@@ -45,7 +45,7 @@ def _fmt(v: float, digits: int) -> str:
 
 
 def _pct(v: float) -> str:
-    return "–" if not math.isfinite(v) else f"{v:+.0f} %"
+    return "–" if not math.isfinite(v) else f"{v:+.1f} %"
 
 
 def arm_ablation_section(arm_ablation_dir: str | Path | None) -> dict[str, Any] | None:
