@@ -134,3 +134,21 @@ def test_scripted_arms_refuse_swinging_legs_and_a_fixed_body():
     legs.arm_mode = "normal"
     with pytest.raises(ValueError, match="fixed-mode policy"):
         ScriptedArms(legs, ArmLaw("held", "held"), "anti_normal", ENV)
+
+
+@pytest.mark.parametrize(("mode", "phase"), [("anti_normal", "ipsilateral"), ("normal", "contralateral")])
+def test_the_shared_legs_start_writes_the_same_law(mode, phase):
+    """agent.shared_legs writes the mode's law into a linear actor's normalised input: the same map as
+    linear_rows on raw observations, W·σ and b + W·μ."""
+    from armswing.agent.shared_legs import shoulder_law as written
+    from armswing.modes import JOINTS
+    from armswing.sim.formulas import observation_names
+
+    names = observation_names(JOINTS)
+    rng = np.random.default_rng(2)
+    mean, var = rng.normal(size=len(names)), rng.uniform(0.01, 0.5, size=len(names))
+    w, b = linear_rows(phase, 0.25, names, ENV)
+    w_norm, b_norm = written(mode, list(JOINTS), names, 0.25, mean, var)
+    sd = np.sqrt(var + 1e-8)
+    assert w_norm == pytest.approx(w * sd, rel=1e-6, abs=1e-7)
+    assert b_norm == pytest.approx(b + w @ mean, rel=1e-5, abs=1e-6)
