@@ -21,7 +21,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 STAGE_ORDER = ["train", "evaluate", "stability", "protocol_evaluate", "protocol_relief", "stability_gather", "protocol",
-               "walk_check", "clips", "metrics", "stats", "figures", "report"]
+               "arm_ablation", "arm_ablation_gather", "walk_check", "clips", "metrics", "stats", "figures", "report"]
 #: files of the repository that rules declare as inputs (the code of the cheap stages, paper data)
 DECLARED_SOURCES = [
     "src/armswing/analysis/metrics.py",
@@ -33,14 +33,16 @@ DECLARED_SOURCES = [
     "src/armswing/report/build.py",
     "src/armswing/analysis/walk_check.py",
     "src/armswing/analysis/protocol.py",
+    "src/armswing/analysis/arm_ablation.py",
+    "src/armswing/arm_laws.py",
     "paper/reported.yaml",
 ]
 #: 15 runs; each evaluated on flat + 5 rough terrains and measured on 6 stability measures (issues 24 and 39); the
 #: 10 from-scratch swinging policies of paper/baselines/scratch through the flat evaluation and the relief ladder (issue 38);
-#: walk-check and the gait clips feed the report (issue 40)
+#: walk-check and the gait clips feed the report (issue 40); the 5 fixed runs' legs drive the arm ablation (issue 38)
 FULL_RUN = {"train": 15, "evaluate": 90, "stability": 90, "stability_gather": 1, "walk_check": 1, "clips": 1,
             "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1, "protocol_evaluate": 10, "protocol_relief": 10,
-            "protocol": 1}
+            "protocol": 1, "arm_ablation": 5, "arm_ablation_gather": 1}
 STABILITY_FILES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
 
 
@@ -99,7 +101,7 @@ def smoke_plan(tmp_path_factory):
 def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(smoke_plan):
     # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1 and on the 4 stability measures
     assert job_counts(smoke_plan[1]) == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 36,
-                                         "protocol_evaluate": 4, "protocol_relief": 4}
+                                         "protocol_evaluate": 4, "protocol_relief": 4, "arm_ablation": 2}
 
 
 @pytest.mark.xdist_group("smoke_plan")
@@ -111,6 +113,15 @@ def test_smoke_config_plans_the_stability_rules_and_their_outputs(smoke_plan):
                 and f"--mode fixed --measure {measure} --out results/stability/fixed/seed1/{measure}.parquet" in out)
     assert "armswing stability-gather --inputs" in out
     assert "--stability-dir results/stability" in out  # the stats rule reads the gathered files
+
+
+@pytest.mark.xdist_group("smoke_plan")
+def test_smoke_config_plans_the_arm_ablation_on_the_fixed_runs(smoke_plan):
+    out = smoke_plan[1]
+    assert ("armswing arm-ablation --config results/config/" in out
+            and "--policy results/train/fixed/seed1/policy.pt --out-dir results/arm_ablation/seed1" in out)
+    assert "armswing arm-ablation-gather --inputs" in out
+    assert "--arm-ablation-dir results/arm_ablation" in out  # the report reads summary.csv
 
 
 def test_slurm_profile_plans_the_paper_run_without_a_cluster(tmp_path):
@@ -137,7 +148,8 @@ def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs
     assert job_counts(proc.stdout + proc.stderr) == {"evaluate": 12, "stability": 12, "stability_gather": 1,
                                                      "walk_check": 1, "clips": 1, "metrics": 1, "stats": 1,
                                                      "figures": 1, "report": 1, "all": 1,
-                                                     "protocol_evaluate": 1, "protocol_relief": 1, "protocol": 1}
+                                                     "protocol_evaluate": 1, "protocol_relief": 1, "protocol": 1,
+                                                     "arm_ablation": 1, "arm_ablation_gather": 1}
     assert f"--policy {release}/train/normal/seed4/policy.pt" in proc.stdout + proc.stderr
 
 
@@ -293,7 +305,7 @@ def test_changing_a_stability_key_reruns_only_stability_and_after(finished_workf
     override.write_text("stability:\n  survive_s: 4.0\n")
     assert plan_after(finished_workflow, "--configfile", str(override)) == {
         "stability": 90, "stability_gather": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
-        "protocol_relief": 10, "protocol": 1,
+        "protocol_relief": 10, "protocol": 1, "arm_ablation": 5, "arm_ablation_gather": 1,
     }
 
 
@@ -308,6 +320,7 @@ BAD_CONFIGS = [
     ("stats:\n  pairwise_correction: sidak\n", "pairwise_correction", "sidak"),
     ("evaluate:\n  relief_ladder_m: [0.01, -0.02]\n", "relief_ladder_m", "-0.02"),
     ("stability:\n  push_directions: [lateral, upward]\n", "push_directions", "upward"),
+    ("arm_ablation:\n  gains: [0.25, -0.5]\n", "gains", "-0.5"),
 ]
 
 

@@ -2,7 +2,7 @@
 # paper's reported numbers. Walk-check (its verdicts for the banner, the filmstrips) and the clips are in
 # the default target since issue 40.
 
-REPORT_CODE = ["build", "banner", "tables", "fmt", "comparison", "provenance", "protocol_table"]
+REPORT_CODE = ["build", "banner", "tables", "fmt", "comparison", "provenance", "protocol_table", "arm_ablation_table"]
 
 
 rule report:
@@ -15,6 +15,7 @@ rule report:
         walk_check=f"{WALK_CHECK_DIR}/summary.json",
         clips=CLIPS_OUTPUTS["json"],
         protocol=PROTOCOL_OUTPUTS,
+        arm_ablation=arm_ablation_outputs().get("summary", []),
         templates=sources("src/armswing/report/templates/*"),
         # rendered into the report when present ([] until the lead merges paper/deviations/)
         deviations=sources("paper/DEVIATIONS.md"),
@@ -33,6 +34,8 @@ rule report:
         clips_dir=lambda wildcards, input: parent_dir(input.clips),
         protocol=lambda wildcards, input: f" --protocol-dir {parent_dir(input.protocol[0])}" if input.protocol else "",
         sensitivity_before=lambda wildcards, input: "".join(f" --sensitivity-before {p}" for p in input.sensitivity_before),
+        arm_ablation=lambda wildcards, input: (f" --arm-ablation-dir {parent_dir(input.arm_ablation)}"
+                                               if input.arm_ablation else ""),
         # the benchmark TSVs of this run's jobs, tabulated in the report's provenance section
         benchmarks_dir="benchmarks",
         # which result set this is: the policies' source, and the shipped set its tables are compared with
@@ -52,5 +55,5 @@ rule report:
         " --figures-dir {params.figures_dir} --reported {input.reported}"
         " --benchmarks-dir {params.benchmarks_dir}{params.deviations} --policies-dir {params.policies_dir}"
         " --release-dir {params.release_dir} --walk-check-dir {params.walk_check_dir} --clips-dir {params.clips_dir}{params.protocol}"
-        "{params.sensitivity_before}"
+        "{params.sensitivity_before}{params.arm_ablation}"
         " --out {output} > {log} 2>&1"

@@ -3,7 +3,8 @@ the paper's, computed claim verdicts, the Collins 2009 comparison, figures (embe
 deviations.
 
 ``armswing report --config FILE --stats-dir DIR --figures-dir DIR --reported paper/reported.yaml
---out FILE [--benchmarks-dir DIR] [--deviations FILE] [--walk-check-dir DIR] [--clips-dir DIR]``
+--out FILE [--benchmarks-dir DIR] [--deviations FILE] [--walk-check-dir DIR] [--clips-dir DIR]
+[--protocol-dir DIR] [--arm-ablation-dir DIR]``
 
 Every number comes from ``numbers.json`` (ours), ``reported.yaml`` (the paper's) or walk-check's
 ``summary.json``; the row builders live in :mod:`armswing.report.tables`, the banner in
@@ -26,6 +27,7 @@ import yaml
 from armswing.figures.stability_figures import sensitivity_context
 from armswing.io import atomic_write
 from armswing.report import tables
+from armswing.report.arm_ablation_table import arm_ablation_section
 from armswing.report.banner import banner
 from armswing.report.comparison import result_set
 from armswing.report.fmt import (
@@ -113,7 +115,8 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
                   bench_dir: Path | None, deviations: Path | None, walk_dir: Path | None = None,
                   policies_dir: Path | None = None, release_dir: Path | None = None,
                   stats_dir: Path | None = None, clips_dir: Path | None = None,
-                  out: Path | None = None, protocol_dir: Path | None = None) -> dict[str, Any]:
+                  out: Path | None = None, protocol_dir: Path | None = None,
+                  arm_ablation_dir: Path | None = None) -> dict[str, Any]:
     walk = numbers.get("walk", {})
     jobs = read_benchmarks(bench_dir)
     prov = numbers.get("provenance", {}).get("metrics_metadata", {})
@@ -133,6 +136,7 @@ def build_context(numbers: dict, reported: dict, config: dict, figures_dir: Path
         "energy": tables.energy_rows(numbers, reported), "beyond": tables.beyond_rows(numbers), "tests": tables.test_rows(numbers),
         "table1": tables.table1_rows(numbers, reported), "arm_phase": tables.arm_phase_rows(numbers),
         "arm_phase_summary": tables.arm_phase_summary(numbers), "protocol": protocol_rows(protocol_dir),
+        "arm_ablation": arm_ablation_section(arm_ablation_dir),
         "collins": tables.collins_rows(numbers), "collins_caveat": _get(reported, "collins_2009", "caveat", default=""),
         "metric_headers": [METRIC_LABEL[m] for m in TABLE_METRICS], "figures": figures,
         "config_yaml": yaml.safe_dump(config, sort_keys=False), "git": git_info(),
@@ -157,13 +161,14 @@ def build_report(config: dict, stats_dir: Path, figures_dir: Path, reported_path
                  bench_dir: Path | None = None, deviations: Path | None = None,
                  walk_dir: Path | None = None, policies_dir: Path | None = None,
                  release_dir: Path | None = None, clips_dir: Path | None = None,
-                 protocol_dir: Path | None = None, sensitivity_before: str | Path | None = None) -> Path:
+                 protocol_dir: Path | None = None, sensitivity_before: str | Path | None = None,
+                 arm_ablation_dir: Path | None = None) -> Path:
     numbers = json.loads((stats_dir / "numbers.json").read_text())
     if not reported_path.is_file():
         raise ValueError(f"--reported {str(reported_path)!r} does not exist")
     reported = yaml.safe_load(reported_path.read_text())
     text = render({**build_context(numbers, reported, config, figures_dir, bench_dir, deviations, walk_dir,
-                                   policies_dir, release_dir, stats_dir, clips_dir, out, protocol_dir),
+                                   policies_dir, release_dir, stats_dir, clips_dir, out, protocol_dir, arm_ablation_dir),
                    **sensitivity_context(numbers, sensitivity_before, figures_dir)})
     return atomic_write(out, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
@@ -191,6 +196,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sensitivity-before", default=None, help="issue 39's frozen gait-sensitivity baseline (Parquet)")
     parser.add_argument("--protocol-dir", default=None,
                         help="armswing protocol's output (summary.csv): the training protocol's effect (issue 38)")
+    parser.add_argument("--arm-ablation-dir", default=None,
+                        help="armswing arm-ablation-gather's output (summary.csv): the arms alone on identical legs")
     parser.add_argument("--release-dir", default=None,
                         help="the shipped result set whose MANIFEST and stats tables the report compares with")
     args = parser.parse_args(argv)
@@ -206,6 +213,7 @@ def main(argv: list[str] | None = None) -> int:
                        Path(args.policies_dir) if args.policies_dir else None,
                        Path(args.release_dir) if args.release_dir else None,
                        Path(args.clips_dir) if args.clips_dir else None,
-                       Path(args.protocol_dir) if args.protocol_dir else None, args.sensitivity_before)
+                       Path(args.protocol_dir) if args.protocol_dir else None, args.sensitivity_before,
+                       Path(args.arm_ablation_dir) if args.arm_ablation_dir else None)
     print(f"armswing report: wrote {out}", file=sys.stderr)
     return 0
