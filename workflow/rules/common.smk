@@ -304,8 +304,10 @@ ARM_ABLATION_MEASURES = ["flat", "push_tolerance", "relief_ladder"]
 
 
 def arm_ablation_parent(wildcards):
-    """The legs the arm ablation drives for parent seed `wildcards.seed`: the fixed run's policy."""
-    return f"{POLICY_DIR}/fixed/seed{wildcards.seed}/policy.pt"
+    """The legs the arm ablation drives for parent seed `wildcards.seed`: under train.init shared_legs the parent every
+    mode continued from (fixed/seed{s}/parent/, D-walk-33), from scratch the fixed run's policy."""
+    folder = f"{POLICY_DIR}/fixed/seed{wildcards.seed}" + ("/parent" if SHARED_LEGS else "")
+    return f"{folder}/policy.pt"
 
 
 def arm_ablation_outputs():
