@@ -6,7 +6,7 @@
 - ``config.yaml``: the resolved config the runs used;
 - ``train/{mode}/seed{s}/``: each run's ``policy.pt``, ``provenance.json`` and ``learning_curve.parquet``, and under
   ``train.init: shared_legs`` ``train/fixed/seed{s}/parent/``, the parent every mode of seed s continued from (D-walk-33);
-- ``protocol/*.csv``: the training protocol's comparison (rule ``protocol``, issue 38);
+- ``protocol/*.csv``: the training protocol's comparison (rule ``protocol``, issue 38); ``arm_ablation/``: the scripted-arm ablation (issue 38);
 - ``metrics/*.parquet``, ``stats/*``, ``figures/*.png``, ``report/index.html`` with its gait clips
   (``report/clip_*.webp``, ``report/clips.json``), ``walk_check/*``;
 - ``eval/{mode}/seed{s}/{terrain}.parquet``, the per-rollout evaluations, only if the whole set then
@@ -48,7 +48,7 @@ RUN_FILES = ("policy.pt", "provenance.json", "learning_curve.parquet")
 ALWAYS = (("metrics", "*.parquet"), ("stats", "*"), ("figures", "*.png"), ("report", "index.html"),
           ("report", "clips.json"), ("report", "clip_*.webp"),
           ("walk_check", "*.csv"), ("walk_check", "*.json"), ("walk_check", "*.png"), ("stability", "*.parquet"),
-          ("protocol", "*.csv"))
+          ("protocol", "*.csv"), ("arm_ablation", "*.parquet"), ("arm_ablation", "summary.csv"))
 #: under ``train.init: shared_legs`` (D-walk-33) each seed's fixed parent, which every mode continued from
 PARENT_DIR = "parent"
 #: results/ outputs the set needs (the release rule's inputs): a set without them is not released
