@@ -44,7 +44,7 @@ def flat_line(numbers: dict, summary: dict | None, horizon_s: Any) -> dict[str, 
                      else f"{total - fell} of {total} flat rollouts stayed up")
         warn |= fell > 0
     return {"terrain": "flat", "text": "; ".join(parts[:1]) + (", and " + parts[1] if len(parts) > 1 else ""),
-            "warn": warn}
+            "warn": warn, "ladder": False}
 
 
 def rough_line(numbers: dict, summary: dict | None, rms_m: Any) -> dict[str, Any]:
