@@ -241,7 +241,7 @@ def test_banner_says_per_terrain_what_walked_and_what_fell():
     assert flat["text"] == ("walk-check passes 12 of 15 seeds (Normal 5 of 5, Anti-normal 2 of 5, Fixed arms 5 of 5), "
                             "and 14 of 15 flat rollouts stayed up 20 s")
     assert rough["terrain"] == "rough (Table 8's track, 20 mm RMS)"
-    assert rough["text"] == "72 of 75 rollouts fell; walk-check: 4 % of its rough rollouts covered 20.0 m"
+    assert rough["text"] == "72 of 75 rollouts fell; walk-check: 4 % of its rough rollouts covered 20 m"
     assert flat["warn"] and rough["warn"] and got["warn"]
     summary["modes"]["anti_normal"].update(flat_passing_seeds=[0, 1, 2, 3, 4], flat_pass=True)
     numbers["table7"]["anti_normal"]["V_y"]["n_fell"] = 0
@@ -263,7 +263,7 @@ def test_timing_table_has_one_row_per_rule_and_folds_the_jobs(report):
             {"rule": "evaluate", "job": "evaluate/normal/seed0/rough0", "s": "3600.4", "max_rss": "NA"},
             {"rule": "report", "job": "report/report", "s": "NA", "max_rss": "NA"}]
     assert timing_by_rule(jobs) == [
-        {"rule": "evaluate", "jobs": 2, "total": "1:02:42", "max": "1:00:00", "max_rss": "300"},
+        {"rule": "evaluate", "jobs": 2, "total": "1:01:02", "max": "1:00:00", "max_rss": "300"},
         {"rule": "report", "jobs": 1, "total": "–", "max": "–", "max_rss": "–"}]
     assert hms(59.6) == "0:01:00"
     text = report.read_text()

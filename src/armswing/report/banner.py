@@ -56,7 +56,7 @@ def rough_line(numbers: dict, summary: dict | None, rms_m: Any) -> dict[str, Any
         frac = summary["rough_success_fraction"]
         if isinstance(frac, float) and frac == frac:
             parts.append(f"walk-check: {100 * frac:.0f} % of its rough rollouts covered "
-                         f"{_get(summary, 'criteria', 'rough_distance_m', default=20)} m")
+                         f"{float(_get(summary, 'criteria', 'rough_distance_m', default=20)):g} m")
     label = "rough (Table 8's track" + (f", {1000 * float(rms_m):g} mm RMS" if rms_m is not None else "") + ")"
     return {"terrain": label, "text": "; ".join(parts), "warn": fell > 0 or (summary or {}).get("rough_pass") is False,
             "ladder": True}
