@@ -14,14 +14,17 @@ from typing import Any
 from armswing.report.fmt import MODE_LABEL, MODES, _get
 
 
-def _count(numbers: dict, table: str, key: str) -> tuple[int, int]:
-    """(sum of ``key``, sum of rollouts) over the modes of Table 7 or 8 (V_y's counts)."""
+def _count(numbers: dict, table: str, key: str | None) -> tuple[int, int]:
+    """(rollouts that fell, rollouts) over the modes of Table 7 or 8 (V_y's ``n_fell`` and ``key``); with
+    ``key`` None, one rollout per run of ``numbers["runs"]`` (Table 7's ``n`` counts only the seeds with a
+    steady-state value, so a seed that fell early is not in it)."""
     fell = total = 0
     for mode in MODES:
         rec = _get(numbers, table, mode, "V_y")
         if rec:
             fell += int(rec.get("n_fell") or 0)
-            total += int(rec.get(key) or 0)
+            runs = sum(r.get("mode") == mode for r in numbers.get("runs", []))
+            total += int(rec.get(key) or 0) if key is not None else runs or int(rec.get("n") or 0)
     return fell, total
 
 
@@ -38,7 +41,7 @@ def flat_line(numbers: dict, summary: dict | None, horizon_s: Any) -> dict[str, 
         warn |= any(passing[m] < trained[m] for m in modes) or not all(summary["modes"][m].get("flat_pass") for m in modes)
     else:
         parts.append("walk-check was not run for this report")
-    fell, total = _count(numbers, "table7", "n")
+    fell, total = _count(numbers, "table7", None)
     if total:
         parts.append(f"{total - fell} of {total} flat rollouts stayed up {horizon_s:g} s" if isinstance(horizon_s, (int, float))
                      else f"{total - fell} of {total} flat rollouts stayed up")
