@@ -30,6 +30,7 @@ DECLARED_SOURCES = [
     "src/armswing/analysis/claims.py",
     "src/armswing/analysis/stability_table.py",
     "src/armswing/figures/paper_figures.py",
+    "src/armswing/figures/stability_figures.py",
     "src/armswing/report/build.py",
     "src/armswing/analysis/walk_check.py",
     "src/armswing/analysis/protocol.py",
@@ -306,6 +307,7 @@ def test_changing_a_stability_key_reruns_only_stability_and_after(finished_workf
     assert plan_after(finished_workflow, "--configfile", str(override)) == {
         "stability": 90, "stability_gather": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
         "protocol_relief": 10, "protocol": 1, "arm_ablation": 5, "arm_ablation_gather": 1,
+        "clips": 1,  # the relief clip's level comes from the ladder
     }
 
 
