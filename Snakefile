@@ -19,9 +19,11 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/train.smk"
 include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/stability.smk"
+include: "workflow/rules/arm_ablation.smk"
 include: "workflow/rules/metrics.smk"
 include: "workflow/rules/stats.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/clips.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/tune.smk"
 include: "workflow/rules/ablation.smk"
@@ -32,5 +34,4 @@ include: "workflow/rules/protocol.smk"
 rule all:
     input:
         all_outputs(),
-        PROTOCOL_OUTPUTS,
     default_target: True

@@ -97,6 +97,7 @@ WALK_CHECK_DIR = f"{RESULTS}/walk_check"
 TUNE_DIR = f"{RESULTS}/tune"
 ABLATION_DIR = f"{RESULTS}/ablation"
 STABILITY_DIR = f"{RESULTS}/stability"
+ARM_ABLATION_DIR = f"{RESULTS}/arm_ablation"
 
 
 def write_resolved_config(cfg, directory):
@@ -275,6 +276,46 @@ FIGURES_OUTPUTS = {
     for ext in ["png", "pdf"]
 }
 REPORT_OUTPUT = f"{REPORT_DIR}/index.html"
+#: the report's gait clips (rule clips, issue 40), beside the report and released with it
+CLIPS_OUTPUTS = {"json": f"{REPORT_DIR}/clips.json",
+                 **{f"{mode}_{kind}": f"{REPORT_DIR}/clip_{mode}_{kind}.webp" for mode in MODES for kind in ("flat", "relief")}}
+
+
+#: the training protocol's effect (issue 38, D-walk-33; workflow/rules/protocol.smk)
+PROTOCOL_DIR = f"{RESULTS}/protocol"
+SCRATCH_POLICY_DIR = (config["protocol"]["scratch_dir"] if os.path.isabs(config["protocol"]["scratch_dir"])
+                      else source(config["protocol"]["scratch_dir"]))
+
+
+def protocol_runs():
+    """The configured swinging runs whose from-scratch policy protocol.scratch_dir holds."""
+    return [(m, s) for m, s in RUNS if m != "fixed" and os.path.isfile(f"{SCRATCH_POLICY_DIR}/{m}/seed{s}/policy.pt")]
+
+
+def protocol_files(pattern):
+    return [pattern.format(mode=m, seed=s) for m, s in protocol_runs()]
+
+
+PROTOCOL_OUTPUTS = [f"{PROTOCOL_DIR}/comparison.csv", f"{PROTOCOL_DIR}/summary.csv"] if protocol_runs() else []
+
+
+#: the arm ablation's per-parent measures (armswing.analysis.arm_ablation.MEASURES)
+ARM_ABLATION_MEASURES = ["flat", "push_tolerance", "relief_ladder"]
+
+
+def arm_ablation_parent(wildcards):
+    """The legs the arm ablation drives for parent seed `wildcards.seed`: under train.init shared_legs the parent every
+    mode continued from (fixed/seed{s}/parent/, D-walk-33), from scratch the fixed run's policy."""
+    folder = f"{POLICY_DIR}/fixed/seed{wildcards.seed}" + ("/parent" if SHARED_LEGS else "")
+    return f"{folder}/policy.pt"
+
+
+def arm_ablation_outputs():
+    """The gathered arm ablation (one Parquet per measure and summary.csv); none without fixed runs."""
+    if not any(mode == "fixed" for mode, _ in RUNS):
+        return {}
+    return {**{m: f"{ARM_ABLATION_DIR}/{m}.parquet" for m in ARM_ABLATION_MEASURES},
+            "summary": f"{ARM_ABLATION_DIR}/summary.csv"}
 
 
 def all_outputs():
@@ -283,10 +324,13 @@ def all_outputs():
         *train_outputs(),
         *eval_outputs(),
         *STABILITY_OUTPUTS.values(),
+        *arm_ablation_outputs().values(),
         *METRICS_OUTPUTS.values(),
         *STATS_OUTPUTS.values(),
         *FIGURES_OUTPUTS.values(),
+        *CLIPS_OUTPUTS.values(),
         REPORT_OUTPUT,
+        *PROTOCOL_OUTPUTS,
     ]
 
 

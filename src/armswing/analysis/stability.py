@@ -146,13 +146,13 @@ def bisect_largest(survives: Callable[[np.ndarray, np.ndarray], np.ndarray], lo:
     """The largest disturbance survived in [lo, hi] for n branches at once.
 
     ``survives(x, active)`` judges disturbances ``x`` (n,) for the ``active`` branches (others may return
-    anything). Tests lo, then hi, then halves [survived, failed] ``iterations`` times. Returns the largest
-    value known to survive (lo where lo fails) and a status per branch: ``bisected``, ``at_upper_bound``
-    or ``fails_undisturbed``."""
+    anything; it is never called with no active branch). Tests lo, then hi, then halves [survived, failed]
+    ``iterations`` times. Returns the largest value known to survive (lo where lo fails) and a status per
+    branch: ``bisected``, ``at_upper_bound`` or ``fails_undisturbed``."""
     lo, hi = np.asarray(lo, float).copy(), np.asarray(hi, float).copy()
     every = np.ones(lo.shape, bool)
     ok_lo = np.asarray(survives(lo, every), bool)
-    ok_hi = np.asarray(survives(hi, ok_lo), bool) & ok_lo
+    ok_hi = (np.asarray(survives(hi, ok_lo), bool) if ok_lo.any() else np.zeros(lo.shape, bool)) & ok_lo
     a, z = lo.copy(), hi.copy()
     active = ok_lo & ~ok_hi
     for _ in range(int(iterations)):

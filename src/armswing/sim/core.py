@@ -30,7 +30,7 @@ from armswing.sim.formulas import (
     scalar_where,
     termination_codes,
 )
-from armswing.sim.params import EnvParams, check_terrain_seed
+from armswing.sim.params import EnvParams, check_terrain_seed, setpoint_map
 
 INFO_ARRAY_KEYS = (
     "torso_pos_m",
@@ -90,13 +90,9 @@ class WalkerCore:
         self.act_dim = len(self.joint_names)
         self.observation_names = observation_names(self.joint_names)
         self.obs_dim = len(self.observation_names)
-        lo, hi = self.index.joint_range_rad.T
         if params.action_mode == "setpoint":  # a ∈ [−1, 1] ↦ θ0 ∈ [lo, hi]
-            self._ctrl_scale, self._ctrl_offset = (hi - lo) / 2.0, (hi + lo) / 2.0
-            if params.setpoint_center == "initial_pose":  # a = 0 holds the start pose; MuJoCo clamps to [lo, hi]
-                self._ctrl_offset = np.array(
-                    [math.radians(model_mod.INITIAL_JOINT_DEG[model_mod.joint_type(n)]) for n in self.joint_names]
-                )
+            self._ctrl_scale, self._ctrl_offset = setpoint_map(self.joint_names, self.index.joint_range_rad,
+                                                               params.setpoint_center)
         else:  # a ↦ τ = a · torque_limit
             self._ctrl_scale = np.full(self.act_dim, params.torque_limit_nm)
             self._ctrl_offset = np.zeros(self.act_dim)

@@ -112,6 +112,18 @@ class EnvParams:
         return {k: getattr(self, k) for k in keys}
 
 
+def setpoint_map(joint_names, joint_range_rad: np.ndarray, setpoint_center: str) -> tuple[np.ndarray, np.ndarray]:
+    """(scale, centre) of ``action_mode="setpoint"``, θ0 = centre + a · scale (rad) per joint: the scale is
+    half the joint's range (``joint_range_rad`` (n, 2)); the centre is the range's middle, or with
+    ``setpoint_center="initial_pose"`` the start pose (a = 0 holds it; MuJoCo clamps to the range)."""
+    model_mod.check_choice("setpoint_center", setpoint_center, SETPOINT_CENTERS)
+    lo, hi = np.asarray(joint_range_rad, dtype=np.float64).T
+    scale, centre = (hi - lo) / 2.0, (hi + lo) / 2.0
+    if setpoint_center == "initial_pose":
+        centre = np.array([math.radians(model_mod.INITIAL_JOINT_DEG[model_mod.joint_type(n)]) for n in joint_names])
+    return scale, centre
+
+
 def check_terrain_seed(terrain_seed: object) -> int:
     """terrain_seed must be a non-negative integer."""
     if isinstance(terrain_seed, bool) or not isinstance(terrain_seed, (int, np.integer)) or terrain_seed < 0:
