@@ -306,8 +306,8 @@ ARM_ABLATION_MEASURES = ["flat", "push_tolerance", "relief_ladder"]
 def arm_ablation_parent(wildcards):
     """The legs the arm ablation drives for parent seed `wildcards.seed`: under train.init shared_legs the parent every
     mode continued from (fixed/seed{s}/parent/, D-walk-33), from scratch the fixed run's policy."""
-    folder = f"{POLICY_DIR}/fixed/seed{wildcards.seed}" + ("/parent" if SHARED_LEGS else "")
-    return f"{folder}/policy.pt"
+    parts = [POLICY_DIR, "fixed", f"seed{wildcards.seed}", *(["parent"] if SHARED_LEGS else [])]
+    return os.path.join(*parts, "policy.pt")
 
 
 def arm_ablation_outputs():
@@ -371,3 +371,10 @@ def release_inputs(wildcards):
         "walk_check_table": f"{WALK_CHECK_DIR}/walk_check.csv",
         "walk_check_summary": f"{WALK_CHECK_DIR}/summary.json",
     }
+
+
+def release_allow_dirty():
+    """' --allow-dirty' when RELEASE_DIR lies outside the repository, else ''."""
+    repo = os.path.realpath(workflow.basedir)
+    inside = os.path.commonpath([repo, os.path.realpath(RELEASE_DIR)]) == repo
+    return "" if inside else " --allow-dirty"

@@ -8,13 +8,6 @@
 # the release into paper/results is from a clean tree only (issue 40).
 
 
-def release_allow_dirty():
-    """' --allow-dirty' when RELEASE_DIR lies outside the repository, else ''."""
-    repo = os.path.realpath(workflow.basedir)
-    inside = os.path.commonpath([repo, os.path.realpath(RELEASE_DIR)]) == repo
-    return "" if inside else " --allow-dirty"
-
-
 rule release:
     input:
         unpack(release_inputs),
