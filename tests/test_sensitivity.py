@@ -176,8 +176,9 @@ def test_a_policy_without_a_gait_gets_the_cap_everywhere():
         def reset(self):
             pass
 
-        def act(self, obs):
-            return np.zeros((len(obs), 8))
+        def act(self, obs):  # Policy.act's contract: one observation (obs_dim,) or a batch (B, obs_dim)
+            obs = np.asarray(obs)
+            return np.zeros(8) if obs.ndim == 1 else np.zeros((len(obs), 8))
 
     row = sn.sensitivity(Still(), "normal", 0, config, log=lambda line: None).iloc[0]
     assert row["status"] in ("no_steady_gait", "fails_undisturbed")

@@ -32,7 +32,7 @@ from armswing.analysis.evaluate import evaluate, make_env, rollout
 from armswing.config import load_config
 from armswing.gait import flat_passes, min_speed_mps, rollout_policy
 from armswing.provenance import machine
-from armswing.release import read_manifest, sha256
+from armswing.resultset import guard_seed, read_manifest, sha256
 from armswing.sim import model as model_mod
 
 REPO = Path(__file__).resolve().parents[1]
@@ -51,17 +51,10 @@ pytestmark = pytest.mark.shipped
 
 
 def shipped_guard_seed(summary: dict, mode: str, release: Path = RELEASE) -> tuple[int | None, bool]:
-    """The shipped seed of ``mode`` that guards it, and whether it walked when shipped: among the seeds that
-    passed walk-check, the one that walks from the most other start states (ties: the lower seed); when
-    none passed, the shipped seed that came closest (most start states, then the lower seed), whose
-    evaluation still guards the dynamics bit for bit. ``(None, False)`` when the set ships no seed of it."""
-    shipped = sorted(int(p.parent.name.removeprefix("seed")) for p in (release / "train" / mode).glob("seed*/policy.pt"))
-    passing = [s for s in summary["modes"].get(mode, {}).get("flat_passing_seeds", []) if s in shipped]
-    walks_from = summary.get("robustness", {}).get("flat_walks_from", {}).get(mode, {})
-    pool = passing or shipped
-    if not pool:
-        return None, False
-    return max(pool, key=lambda s: (walks_from.get(str(s), 0), -s)), bool(passing)
+    """The shipped seed of ``mode`` that guards it, and whether it walked when shipped: ``resultset.guard_seed``
+    (the one home of the choice, which the report's clips use too) over the seeds the set ships."""
+    shipped = [int(p.parent.name.removeprefix("seed")) for p in (release / "train" / mode).glob("seed*/policy.pt")]
+    return guard_seed(summary, mode, shipped)
 
 
 @pytest.fixture(scope="module")

@@ -145,6 +145,24 @@ select:
   push_interval_s: 2.0                   # not in paper: unused by training_return (D-walk-25)
   min_arm_phase_corr: 0.0                # not in paper: unused by training_return (D-walk-27)
 
+clips:                                   # not in paper: the report's gait clips (D-pipeline-8)
+  start_s: 2.0
+  duration_s: 6.0
+  fps: 20
+  width: 400
+  height: 300
+  quality: 50
+
+arm_ablation:                            # not in paper: the fixed legs with scripted shoulders (issue 38, D-walk-27)
+  posture_rad: 0.25
+  gains: [0.25, 0.46]
+  calibration_gains: [0.25, 0.35, 0.45, 0.55, 0.7, 0.85, 1.0]
+  flat_start_states: 16
+  flat_horizon_s: 20.0
+  push_phases: [0.0, 0.5]
+  bisection_iterations: 5
+  relief_ladder_m: [0.01]
+
 protocol:
   scratch_dir: paper/baselines/scratch   # not in paper: the from-scratch swinging policies compared (D-walk-33)
 
