@@ -30,6 +30,7 @@ DECLARED_SOURCES = [
     "src/armswing/analysis/claims.py",
     "src/armswing/analysis/stability_table.py",
     "src/armswing/figures/paper_figures.py",
+    "src/armswing/figures/stability_figures.py",
     "src/armswing/report/build.py",
     "src/armswing/analysis/walk_check.py",
     "src/armswing/analysis/protocol.py",
