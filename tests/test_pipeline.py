@@ -306,7 +306,7 @@ def test_changing_a_stability_key_reruns_only_stability_and_after(finished_workf
     override.write_text("stability:\n  survive_s: 4.0\n")
     assert plan_after(finished_workflow, "--configfile", str(override)) == {
         "stability": 90, "stability_gather": 1, "stats": 1, "figures": 1, "report": 1, "all": 1,
-        "protocol_relief": 10, "protocol": 1, "arm_ablation": 5, "arm_ablation_gather": 1,
+        "protocol_relief": 10, "protocol": 1, "arm_ablation": 5, "arm_ablation_gather": 1, "clips": 1,
     }
 
 
