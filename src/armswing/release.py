@@ -63,19 +63,29 @@ class DirtyTreeError(ValueError):
     """The source tree has uncommitted changes and the release was not given ``--allow-dirty``."""
 
 
-def _git_out(*args: str) -> str:
-    return subprocess.run(["git", *args], cwd=SOURCE_DIR, capture_output=True, text=True, timeout=60,
+def _git_out(*args: str, cwd: Path = SOURCE_DIR) -> str:
+    return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True, timeout=60,
                           check=True).stdout
 
 
-def source_tree() -> dict[str, Any]:
-    """The source tree's state: ``{"sha", "dirty", "diff", "untracked"}`` (``git diff HEAD`` and the untracked
-    files' names; empty when clean; ``dirty`` None outside git)."""
+def source_tree(exclude: Path | None = None) -> dict[str, Any]:
+    """The source tree's state: ``{"sha", "dirty", "diff", "untracked", "excluded"}`` (``git diff HEAD`` and the
+    untracked files' names; empty when clean; ``dirty`` None outside git). ``exclude``: a folder inside the
+    repository left out of it, the set the release replaces (Snakemake removes the release's MANIFEST before the
+    job runs, so that folder is never the code's state)."""
     state = git_state()
-    tree: dict[str, Any] = {"sha": state["sha"], "dirty": state["dirty"], "diff": "", "untracked": []}
-    if state["dirty"]:
-        tree["diff"] = _git_out("diff", "HEAD")
-        tree["untracked"] = _git_out("ls-files", "--others", "--exclude-standard").splitlines()
+    tree: dict[str, Any] = {"sha": state["sha"], "dirty": state["dirty"], "diff": "", "untracked": [], "excluded": None}
+    if state["dirty"] is None:
+        return tree
+    top = Path(_git_out("rev-parse", "--show-toplevel").strip())
+    spec: list[str] = []
+    if exclude is not None and Path(exclude).resolve().is_relative_to(top.resolve()):
+        tree["excluded"] = Path(exclude).resolve().relative_to(top.resolve()).as_posix()
+        spec = ["--", ".", f":(exclude){tree['excluded']}"]
+    tree["dirty"] = bool(_git_out("status", "--porcelain", *spec, cwd=top).strip())
+    if tree["dirty"]:
+        tree["diff"] = _git_out("diff", "HEAD", *spec, cwd=top)
+        tree["untracked"] = _git_out("ls-files", "--others", "--exclude-standard", *spec, cwd=top).splitlines()
     return tree
 
 
@@ -179,7 +189,8 @@ def build_set(config_path: Path, results: Path, train_dir: Path, out: Path, max_
         "training_git_sha": ", ".join(shas),
         "release_git_sha": f"{tree['sha']}{' (dirty)' if tree['dirty'] else ''}",
         "release_tree": ({"clean": False, "allowed": "--allow-dirty", "diff": DIFF_FILE, "untracked": UNTRACKED_FILE,
-                          "untracked_files": len(tree["untracked"])} if tree["dirty"] else {"clean": tree["dirty"] is False}),
+                          "untracked_files": len(tree["untracked"])} if tree["dirty"] else {"clean": tree["dirty"] is False})
+                         | ({"excluded": tree["excluded"]} if tree.get("excluded") else {}),
         "config_hash": sha256(out / "config.yaml")[:12],
         "released_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
         "release_machine": machine(),
@@ -206,7 +217,7 @@ def release(config_path: Path, results: Path, train_dir: Path, out: Path, max_mb
             benchmarks: Path | None = None, allow_dirty: bool = False, tree: dict[str, Any] | None = None) -> Path:
     """Build the set beside ``out`` and swap it in; return the MANIFEST's path. A dirty source tree
     (``tree``, default :func:`source_tree`) raises DirtyTreeError unless ``allow_dirty``."""
-    tree = source_tree() if tree is None else tree
+    tree = source_tree(exclude=Path(out)) if tree is None else tree
     check_tree(tree, allow_dirty)
     out = Path(out).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
