@@ -36,6 +36,34 @@ agent:
   target_entropy_per_action: -1.0
   warm_start_steps: 1024
   weight_decay: 1.0e-05
+arm_ablation:
+  bisection_iterations: 5
+  calibration_gains:
+  - 0.25
+  - 0.35
+  - 0.45
+  - 0.55
+  - 0.7
+  - 0.85
+  - 1.0
+  flat_horizon_s: 20.0
+  flat_start_states: 16
+  gains:
+  - 0.25
+  - 0.46
+  posture_rad: 0.25
+  push_phases:
+  - 0.0
+  - 0.5
+  relief_ladder_m:
+  - 0.01
+clips:
+  duration_s: 6.0
+  fps: 20
+  height: 300
+  quality: 50
+  start_s: 2.0
+  width: 400
 env:
   action_mode: setpoint
   arm_antiphase_weight: 1.0
@@ -101,8 +129,10 @@ modes:
 - anti_normal
 - fixed
 policies: trained
+protocol:
+  scratch_dir: paper/baselines/scratch
 release_dir: paper/results
-release_max_mb: 25
+release_max_mb: 28
 seeds:
 - 0
 - 1
@@ -121,6 +151,9 @@ select:
 stability:
   bisection_iterations: 8
   contact_height_m: 0.005
+  fall_cause:
+    large_roll_factor: 3.0
+    large_roll_min_rad: 0.01
   flat_horizon_s: 60.0
   flat_start_states: 16
   ladder_min_walked_terrains: 3
@@ -133,6 +166,13 @@ stability:
   - lateral
   - sagittal
   push_max_impulse_ns: 60.0
+  sensitivity:
+    floor_step_m: 0.003
+    horizon_strides: 15
+    lateral_impulse_ns: 1.5
+    margin_s: 2.0
+    max_s: 60.0
+    starts: 4
   settle_s: 5.0
   step_directions:
   - down
@@ -165,12 +205,22 @@ train:
   common_random_numbers: true
   device: cpu
   generations: 850
+  init: scratch
   late_episode_from_generation: 700
   late_episode_steps: 800
   max_env_steps: 0
   max_episode_steps: 400
   max_tilt_rad: 0.35
   obs_noise_std: 0.05
+  phase_penalty:
+    anti_normal:
+      bar: 0.5
+      weight: 0.0
+    normal:
+      bar: 0.5
+      weight: 0.0
+  process_noise_foot_n: 0.0
+  process_noise_torso_n: 0.0
   push_interval_s: 2.0
   push_max_impulse_ns: 10.0
   randomize_actuator_gain: 0.1
@@ -180,7 +230,35 @@ train:
   return_abort:
     generation: 200
     min_return: 300.0
+  shared_legs:
+    arm_gain: 0.25
+    arm_phase_guide_gain:
+      anti_normal: 0.0
+      normal: 0.0
+    arm_reward_ramp_generations: 0
+    arm_reward_warmup_generations: 0
+    generations: 100
+    late_episode_from_generation: 0
+    late_episode_steps: 0
+    obs_prior_samples: 26000
+    phase_penalty:
+      anti_normal:
+        bar: 0.5
+        weight: 2000.0
+      normal:
+        bar: 0.5
+        weight: 2000.0
+    return_abort:
+      generation: 0
+      min_return: 0.0
+    sigma: 0.5
+    walk_abort_generation: 0
+    walk_probe_min_arm_phase_corr:
+      anti_normal: 0.5
+      normal: 0.5
+    walk_restarts: 0
   torch_threads: 1
+  touchdown_impulse_ns: 0.0
   walk_abort_generation: 600
   walk_probe_every: 10
   walk_probe_min_arm_phase_corr:
