@@ -129,7 +129,7 @@ def test_the_release_rule_allows_a_dirty_tree_only_outside_the_repository(tmp_pa
 
     def release_command(*config):
         proc = subprocess.run([snakemake, "-s", str(repo / "Snakefile"), "--directory", str(tmp_path), "release",
-                               "--dry-run", "--printshellcmds", "--config", *config],
+                               "--dry-run", "--printshellcmds", "--forcerun", "release", "--config", *config],
                               capture_output=True, text=True, check=True)
         (line,) = [x for x in (proc.stdout + proc.stderr).splitlines() if "armswing release --config" in x]
         return line
