@@ -98,18 +98,13 @@ def test_shipped_gait_still_walks_20_s_on_flat_ground(shipped, mode):
 
 @pytest.mark.parametrize("mode", MODES)
 def test_shipped_flat_evaluation_is_bit_identical(shipped, mode, tmp_path):
-    seed, _ = shipped_guard_seed(shipped["summary"], mode)
-    if seed is None:
-        pytest.skip(f"{mode}: the set ships no policy of this mode")
-    rel = f"eval/{mode}/seed{seed}/flat.parquet"
-    if rel not in shipped["files"]:
-        pytest.skip(f"the set does not ship {rel} (over release_max_mb)")
+    seed, theirs = _guard_eval(shipped, mode)
     here, there = machine(), shipped["header"]["release_machine"]
     same_cpu = (here["cpu"], here["cpu_flags_sha256"]) == (there["cpu"], there["cpu_flags_sha256"])
     config = shipped["config"]
     policy = load_policy(RELEASE / "train" / mode / f"seed{seed}" / "policy.pt")
     out = evaluate(config, policy, mode, "flat", tmp_path / "flat.parquet", seed)
-    ours, theirs = pd.read_parquet(out), pd.read_parquet(RELEASE / rel)
+    ours = pd.read_parquet(out)
     equal = len(ours) == len(theirs) and ours.equals(theirs)
     if not equal and not same_cpu:  # another CPU type may differ in the last bits (D-agent-18)
         pytest.skip(f"evaluated on {there['cpu']} (flags {there['cpu_flags_sha256']}), this is {here['cpu']} "
