@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
@@ -41,9 +42,14 @@ DECLARED_SOURCES = [
 #: 15 runs; each evaluated on flat + 5 rough terrains and measured on 6 stability measures (issues 24 and 39); the
 #: 10 from-scratch swinging policies of paper/baselines/scratch through the flat evaluation and the relief ladder (issue 38);
 #: walk-check and the gait clips feed the report (issue 40); the 5 fixed runs' legs drive the arm ablation (issue 38)
-FULL_RUN = {"train": 15, "evaluate": 90, "stability": 90, "stability_gather": 1, "walk_check": 1, "clips": 1,
-            "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1, "protocol_evaluate": 10, "protocol_relief": 10,
-            "protocol": 1, "arm_ablation": 5, "arm_ablation_gather": 1}
+SCRATCH_RUN = {"train": 15, "evaluate": 90, "stability": 90, "stability_gather": 1, "walk_check": 1, "clips": 1,
+               "metrics": 1, "stats": 1, "figures": 1, "report": 1, "all": 1, "protocol_evaluate": 10,
+               "protocol_relief": 10, "protocol": 1, "arm_ablation": 5, "arm_ablation_gather": 1}
+#: the default's train.init (D-walk-33): under shared_legs one from-scratch parent per seed comes before the 15 runs
+SHARED_LEGS = yaml.safe_load((REPO / "config.yaml").read_text())["train"]["init"] == "shared_legs"
+FULL_RUN = {**SCRATCH_RUN, **({"train_parent": 5} if SHARED_LEGS else {})}
+#: the legs the arm ablation drives: the parent under shared legs, else the fixed run
+ABLATION_LEGS = "results/train/fixed/seed1/parent/policy.pt" if SHARED_LEGS else "results/train/fixed/seed1/policy.pt"
 STABILITY_FILES = ["relief_ladder", "flat_60s", "step_tolerance", "push_tolerance"]
 
 
@@ -102,7 +108,8 @@ def smoke_plan(tmp_path_factory):
 def test_smoke_config_plans_three_modes_two_seeds_two_terrain_seeds(smoke_plan):
     # 3 modes x 2 seeds trainings; each evaluated on flat + rough0 + rough1 and on the 4 stability measures
     assert job_counts(smoke_plan[1]) == {**FULL_RUN, "train": 6, "evaluate": 18, "stability": 36,
-                                         "protocol_evaluate": 4, "protocol_relief": 4, "arm_ablation": 2}
+                                         "protocol_evaluate": 4, "protocol_relief": 4, "arm_ablation": 2,
+                                         **({"train_parent": 2} if SHARED_LEGS else {})}
 
 
 @pytest.mark.xdist_group("smoke_plan")
@@ -120,7 +127,7 @@ def test_smoke_config_plans_the_stability_rules_and_their_outputs(smoke_plan):
 def test_smoke_config_plans_the_arm_ablation_on_the_fixed_runs(smoke_plan):
     out = smoke_plan[1]
     assert ("armswing arm-ablation --config results/config/" in out
-            and "--policy results/train/fixed/seed1/policy.pt --out-dir results/arm_ablation/seed1" in out)
+            and f"--policy {ABLATION_LEGS} --out-dir results/arm_ablation/seed1" in out)
     assert "armswing arm-ablation-gather --inputs" in out
     assert "--arm-ablation-dir results/arm_ablation" in out  # the report reads summary.csv
 
@@ -131,14 +138,15 @@ def test_slurm_profile_plans_the_paper_run_without_a_cluster(tmp_path):
         "--configfile", str(REPO / "workflow/configs/paper.yaml"),
         workdir=tmp_path,
     )
-    assert counts == FULL_RUN
+    assert counts == SCRATCH_RUN  # paper.yaml: train.init scratch
 
 
 def test_shipped_policies_plan_no_training_and_evaluate_exactly_the_shipped_runs(tmp_path):
     release = tmp_path / "release"
-    for mode, seed in (("normal", 4), ("fixed", 2)):
-        run = release / "train" / mode / f"seed{seed}"
-        run.mkdir(parents=True)
+    runs = [("normal", 4, ""), ("fixed", 2, "")] + ([("fixed", 2, "parent")] if SHARED_LEGS else [])
+    for mode, seed, sub in runs:
+        run = release / "train" / mode / f"seed{seed}" / sub
+        run.mkdir(parents=True, exist_ok=True)
         for name in ("policy.pt", "learning_curve.parquet", "provenance.json"):
             (run / name).write_bytes(b"")
     work = tmp_path / "work"
@@ -173,11 +181,13 @@ def test_release_plans_the_whole_pipeline_and_walk_check_first(tmp_path):
 def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outputs(tmp_path):
     proc = snakemake("--dry-run", "--printshellcmds", "results/train/normal/seed3/policy.pt", workdir=tmp_path)
     lines = (proc.stdout + proc.stderr).splitlines()
-    (command,) = [line.removeprefix("Shell command: ") for line in lines if "armswing train" in line]
+    (command,) = [line.removeprefix("Shell command: ") for line in lines if "armswing train" in line
+                  and "--mode normal" in line]
+    parent = r" --parent results/train/fixed/seed3/parent/policy\.pt" if SHARED_LEGS else ""
     assert re.fullmatch(
         r"armswing train --config results/config/[0-9a-f]{12}\.yaml --mode normal --seed 3"
         r" --out results/train/normal/seed3 --checkpoint-dir results/checkpoints/normal/seed3/[0-9a-f]{12}"
-        r" > logs/train/normal/seed3\.log 2>&1",
+        + parent + r" > logs/train/normal/seed3\.log 2>&1",
         command,
     ), command
 
