@@ -384,7 +384,10 @@ def test_shared_legs_trains_the_fixed_parent_and_continues_every_mode_from_it(tm
     out = proc.stdout
     assert job_counts(out).get("train_parent") == 1 and job_counts(out).get("train") == 3
     assert out.count("--parent results/train/fixed/seed2/parent/policy.pt") == 3
-    scratch = snakemake("--dry-run", "--printshellcmds", "results/train/fixed/seed2/policy.pt", workdir=tmp_path).stdout
+    from_scratch = tmp_path / "scratch.yaml"
+    from_scratch.write_text("train:\n  init: scratch\n")
+    scratch = snakemake("--dry-run", "--printshellcmds", "results/train/fixed/seed2/policy.pt",
+                        "--configfile", str(from_scratch), workdir=tmp_path).stdout
     parent_ckpt = [line for line in out.splitlines() if "--out results/train/fixed/seed2/parent" in line][0]
     scratch_ckpt = [line for line in scratch.splitlines() if "--out results/train/fixed/seed2 " in line][0]
     key = lambda line: line.split("--checkpoint-dir ")[1].split()[0]  # noqa: E731
