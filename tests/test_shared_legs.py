@@ -102,7 +102,7 @@ def test_parent_digest_follows_weights_and_statistics():
 
 
 def test_keys_scratch_runs_keep_theirs_continuations_get_their_own():
-    base = validate_config({})
+    base = validate_config({"train": {"init": "scratch"}})
     legs = validate_config({"train": {"init": "shared_legs"}})
     for mode in ("normal", "anti_normal", "fixed"):
         # a parent trained under init shared_legs is the from-scratch run: same settings, same checkpoint

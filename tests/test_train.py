@@ -27,8 +27,10 @@ def tiny_config(algorithm="es_sac", network="mlp", generations=2, **es_overrides
                "update_scheme": "matlab", "sigma_init": 0.25, "sigma_final": 0.02, **es_overrides},
         # the late-episode schedule off (the default switches at generation 700); the late tests set it
         # and no restarts (2 generations hold no walk probe, so the default would train 3 attempts)
+        # from scratch whatever the default's train.init: a stub run has no parent (D-walk-33)
         "train": {"generations": generations, "max_episode_steps": 20, "checkpoint_every": 1,
-                  "late_episode_steps": 0, "late_episode_from_generation": 0, "walk_restarts": 0},
+                  "late_episode_steps": 0, "late_episode_from_generation": 0, "walk_restarts": 0,
+                  "init": "scratch"},
         # the stub env's actor cannot drive walk-check's MuJoCo rollouts (select.method walk)
         "select": {"method": "training_return"},
     }))
