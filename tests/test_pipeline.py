@@ -21,8 +21,9 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-STAGE_ORDER = ["train", "evaluate", "stability", "protocol_evaluate", "protocol_relief", "stability_gather", "protocol",
-               "arm_ablation", "arm_ablation_gather", "walk_check", "clips", "metrics", "stats", "figures", "report"]
+STAGE_ORDER = ["train_parent", "train", "evaluate", "stability", "protocol_evaluate", "protocol_relief",
+               "stability_gather", "protocol", "arm_ablation", "arm_ablation_gather", "walk_check", "clips", "metrics",
+               "stats", "figures", "report"]
 #: files of the repository that rules declare as inputs (the code of the cheap stages, paper data)
 DECLARED_SOURCES = [
     "src/armswing/analysis/metrics.py",
