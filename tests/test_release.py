@@ -19,7 +19,9 @@ CLEAN = {"sha": "c1ea4", "dirty": False, "diff": "", "untracked": []}
 
 def fake_results(root: Path, runs: dict[str, list[int]], eval_bytes: int = 100) -> tuple[Path, Path]:
     """A finished-looking results/ for ``runs`` ({mode: seeds}) and its resolved config."""
-    config = validate_config({"modes": list(runs), "seeds_by_mode": runs, "terrain_seeds": [0]})
+    # from scratch whatever the default's train.init (the shared-legs test below sets it and adds the parent)
+    config = validate_config({"modes": list(runs), "seeds_by_mode": runs, "terrain_seeds": [0],
+                              "train": {"init": "scratch"}})
     cfg = root / "config" / "abc.yaml"
     cfg.parent.mkdir(parents=True)
     cfg.write_text(yaml.safe_dump(config))
