@@ -104,7 +104,7 @@ train:
   process_noise_foot_n: 0.0             # not in paper (D-walk-34)
   touchdown_impulse_ns: 0.0             # not in paper (D-walk-34)
   phase_penalty: {normal: {weight: 0.0, bar: 0.5}, anti_normal: {weight: 0.0, bar: 0.5}}  # not in paper (D-walk-33)
-  init: scratch                          # §4: from scratch; not in paper: shared_legs (D-walk-33)
+  init: shared_legs                      # §4: from scratch (init scratch); not in paper: shared_legs (D-walk-33)
   shared_legs:                           # not in paper: the continuation under init shared_legs (D-walk-33)
     generations: 100
     arm_gain: 0.25

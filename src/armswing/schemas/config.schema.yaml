@@ -348,7 +348,7 @@ properties:
         description: "not in paper (DEVIATIONS D-walk-33): where a run starts. scratch = a fresh actor (the paper's protocol, §4); shared_legs = fixed/seed{s} is trained from scratch as the parent (fixed/seed{s}/parent/) and all three modes continue from its policy for train.shared_legs.generations, the swinging modes with the mode's phase law written into the shoulder rows. Needs agent.network linear"
         type: string
         enum: [scratch, shared_legs]
-        default: scratch
+        default: shared_legs
       shared_legs:
         description: "not in paper (DEVIATIONS D-walk-33): the continuation's settings under train.init shared_legs; each key named like a train key replaces it in the continuation (its generation counter restarts at 0)"
         type: object
