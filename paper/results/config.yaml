@@ -205,7 +205,7 @@ train:
   common_random_numbers: true
   device: cpu
   generations: 850
-  init: scratch
+  init: shared_legs
   late_episode_from_generation: 700
   late_episode_steps: 800
   max_env_steps: 0
