@@ -195,7 +195,6 @@ def test_training_jobs_call_the_train_cli_with_a_checkpoint_dir_outside_the_outp
 
 @pytest.mark.xdist_group("smoke_plan")
 def test_resolved_config_holds_the_merged_config(smoke_plan):
-    import yaml
 
     (resolved,) = (smoke_plan[0] / "results/config").glob("*.yaml")
     config = yaml.safe_load(resolved.read_text())
@@ -339,7 +338,6 @@ BAD_CONFIGS = [
 
 def merged_over_the_defaults(text: str) -> dict:
     """config.yaml, then workflow/analysis.yaml, then `text`, merged as Snakemake merges --configfile."""
-    import yaml
     from snakemake.utils import update_config
 
     config: dict = {}

@@ -15,8 +15,9 @@ MIN_WALKING, MIN_5MM, MIN_10MM, MAX_MEDIAN_MIN = 4, 0.52, 0.14, 45.0
 def main() -> None:
     rows, gsn, shipped = pd.read_csv(sys.argv[1]), pd.read_parquet(sys.argv[2]), pd.read_parquet(sys.argv[3])
     train = Path(sys.argv[4])
+    at = lambda df, mm: df[(df.rms_m - mm / 1000).abs() < 1e-9].covers  # noqa: E731  (one relief level's rows)
     walking = int(rows.groupby("seed").flat_pass.first().sum())
-    cover = {mm: rows[(rows.rms_m - mm / 1000).abs() < 1e-9].covers for mm in (5, 10, 20)}
+    cover = {mm: at(rows, mm) for mm in (5, 10, 20)}
     minutes = {s: json.loads((train / "fixed" / f"seed{s}" / "parent" / "provenance.json").read_text())
                ["wall_s_all_attempts"] / 60 for s in sorted(rows.seed.unique())}
     median_min = pd.Series(minutes).median()
@@ -33,7 +34,7 @@ def main() -> None:
     for seed, df in rows.groupby("seed"):
         g = gsn[gsn.seed == seed].iloc[0] if (gsn.seed == seed).any() else None
         print(f"seed {seed}: walk-check {bool(df.flat_pass.iloc[0])}, covers "
-              + " / ".join(str(int(df[(df.rms_m - mm / 1000).abs() < 1e-9].covers.sum())) for mm in (5, 10, 20))
+              + " / ".join(str(int(at(df, mm).sum())) for mm in (5, 10, 20))
               + " of 10" + (f", gait sensitivity {g.gait_sensitivity:.1f} ({g.status})" if g is not None else ""))
     for text, ok in checks.items():
         print(("met    " if ok else "missed ") + text)

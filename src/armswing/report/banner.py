@@ -23,8 +23,11 @@ def _count(numbers: dict, table: str, key: str | None) -> tuple[int, int]:
         rec = _get(numbers, table, mode, "V_y")
         if rec:
             fell += int(rec.get("n_fell") or 0)
-            runs = sum(r.get("mode") == mode for r in numbers.get("runs", []))
-            total += int(rec.get(key) or 0) if key is not None else runs or int(rec.get("n") or 0)
+            if key is not None:
+                total += int(rec.get(key) or 0)
+            else:
+                runs = sum(r.get("mode") == mode for r in numbers.get("runs", []))
+                total += runs or int(rec.get("n") or 0)
     return fell, total
 
 

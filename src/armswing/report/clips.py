@@ -81,7 +81,8 @@ def _clip(policy, mode: str, seed: int, terrain: str, terrain_seed: int, env_kwa
     dt = float(env_kwargs.get("control_dt_s", 0.025))
     idx = clip_window(len(states), dt, clips["start_s"], clips["duration_s"], clips["fps"])
     render_clip(states[idx], mode, terrain, terrain_seed, env_kwargs, clips, out)
-    return {"file": out.name, "frames": len(idx), "from_s": round(idx[0] * dt, 3), "to_s": round((idx[-1] + (idx[1] - idx[0] if len(idx) > 1 else 1)) * dt, 3),
+    step = idx[1] - idx[0] if len(idx) > 1 else 1  # the window ends one frame step after its last frame
+    return {"file": out.name, "frames": len(idx), "from_s": round(idx[0] * dt, 3), "to_s": round((idx[-1] + step) * dt, 3),
             "fell": r.fell, "termination_reason": r.termination_reason, "rollout_s": round(r.duration_s, 3),
             "distance_m": round(r.distance_m, 2), "mean_vy_mps": round(r.mean_vy_mps, 3), "bytes": out.stat().st_size}
 
