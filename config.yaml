@@ -114,7 +114,7 @@ train:
     arm_reward_ramp_generations: 0
     arm_phase_guide_gain: {normal: 0.0, anti_normal: 0.0}
     walk_probe_min_arm_phase_corr: {normal: 0.5, anti_normal: 0.5}
-    late_episode_steps: 0
+    late_episode_steps: 800              # the parent's last episode cap, 20 s, from the continuation's generation 0 (D-walk-35)
     late_episode_from_generation: 0
     walk_restarts: 0
     walk_abort_generation: 0

@@ -33,7 +33,7 @@ train:
   arm_reward_ramp_generations: 1
   arm_phase_guide_fade_generations: 1    # exercises the anti-normal arm-phase guide: × 1, × 0.5, × 0
   walk_restarts: 1                       # exercises the restart: 3 generations hold no walk probe, so every run trains a second attempt
-  shared_legs: {generations: 2}          # the default init shared_legs: a 3-generation parent per seed, then 2 continued generations a mode
+  shared_legs: {generations: 2, late_episode_steps: 60, late_episode_from_generation: 1}  # the default init shared_legs: a 3-generation parent per seed, then 2 continued generations a mode, the second at 1.5 s episodes
 
 select:
   episodes: 2                            # walk choice over 2 rollouts of 1 s per candidate

@@ -379,7 +379,7 @@ properties:
             additionalProperties: false
             properties: {normal: {type: number, minimum: 0, maximum: 1, default: 0.5}, anti_normal: {type: number, minimum: 0, maximum: 1, default: 0.5}}
             default: {normal: 0.5, anti_normal: 0.5}
-          late_episode_steps: {$ref: "#/$defs/nonneg_int", default: 0}
+          late_episode_steps: {$ref: "#/$defs/nonneg_int", default: 800}  # D-walk-35
           late_episode_from_generation: {$ref: "#/$defs/nonneg_int", default: 0}
           walk_restarts: {type: integer, minimum: 0, default: 0}
           walk_abort_generation: {type: integer, minimum: 0, default: 0}
