@@ -239,7 +239,7 @@ train:
     arm_reward_warmup_generations: 0
     generations: 100
     late_episode_from_generation: 0
-    late_episode_steps: 0
+    late_episode_steps: 800
     obs_prior_samples: 26000
     phase_penalty:
       anti_normal:
