@@ -117,6 +117,19 @@ def test_keys_scratch_runs_keep_theirs_continuations_get_their_own():
     assert "phase_penalty" not in training_settings(continuation_config(legs), "fixed")["train"]
 
 
+def test_a_continuation_trains_every_generation_at_its_parents_20_s_episodes():
+    """D-walk-35 (pilot P16): the continuation's episode cap is the parent's late cap, 800 steps (20 s at 0.025 s),
+    from its generation 0, while the from-scratch run keeps 400 steps until generation 700."""
+    from armswing.agent.schedules import episode_cap_at
+
+    legs = validate_config({"train": {"init": "shared_legs"}})
+    cont, base = continuation_config(legs)["train"], scratch_config(legs)["train"]
+    caps = [episode_cap_at(g, t["max_episode_steps"], t["late_episode_steps"], t["late_episode_from_generation"])
+            for t in (cont, base) for g in (0, 99, 699, 700)]
+    assert caps == [800, 800, 800, 800, 400, 400, 400, 800]
+    assert 800 * legs["env"]["control_dt_s"] == pytest.approx(legs["walk_check"]["flat_horizon_s"])
+
+
 def test_shared_legs_needs_the_linear_actor():
     with pytest.raises(ValueError, match="agent.network must be linear"):
         continuation_config(validate_config({"agent": {"network": "lstm"}, "train": {"init": "shared_legs"}}))
