@@ -2,14 +2,19 @@
     .venv/bin/python paper/notebook/pilots/p17_verdict.py P17.csv P16.csv P17_GSN.parquet P16_GSN.parquet P17_TRAIN
 P17.csv / P16.csv: pilots/p16_eval.py rows; *_GSN.parquet: `armswing stability --measure sensitivity` rows (one per
 policy; the released set's is paper/results/stability/sensitivity.parquet); P17_TRAIN/{mode}/seed{s}/provenance.json."""
-import json
 import statistics
 import sys
 from pathlib import Path
 
 import pandas as pd
+from p16_verdict import (  # beside this script (sys.path[0])
+    in_phase,
+    print_verdict,
+    provenance,
+    trainer_minutes,
+)
 
-BAR, MAX_FLAT_DROP, MIN_GAIN, MAX_MIN = 0.5, 8, 0.10, 20.0
+MAX_FLAT_DROP, MIN_GAIN, MAX_MIN = 8, 0.10, 20.0
 NEED_WALKS = {"normal": 5, "anti_normal": 4, "fixed": 5}
 
 
@@ -19,7 +24,7 @@ def main() -> None:
     train, clauses = Path(sys.argv[5]), {}
     for mode, need in NEED_WALKS.items():
         n, o = new[new["mode"] == mode], old[old["mode"] == mode]
-        ok = n.walk_check.astype(bool) & ((mode == "fixed") | (n[["arm_R", "arm_L"]].min(axis=1) >= BAR))
+        ok = n.walk_check.astype(bool) if mode == "fixed" else in_phase(n)
         g_new = float(gsn_new[gsn_new["mode"] == mode].gait_sensitivity.median())
         g_old = float(gsn_old[gsn_old["mode"] == mode].gait_sensitivity.median())
         print(f"{mode}: walk-check in phase {int(ok.sum())} of 5 (P16 {int(o.walk_check.sum())}); development starts "
@@ -34,13 +39,10 @@ def main() -> None:
         a, b = new[col].sum() / new.tracks.sum(), old[col].sum() / old.tracks.sum()
         print(f"pooled {name}: {int(new[col].sum())} of {int(new.tracks.sum())} ({a:.0%}) against P16 {int(old[col].sum())} ({b:.0%})")
         clauses[f"3 pooled {name} >= P16 + 10 points"] = a >= b + MIN_GAIN
-    minutes = [json.loads((train / m / f"seed{s}" / "provenance.json").read_text())["wall_s_all_attempts"] / 60.0
-               for m, s in zip(new["mode"], new["seed"], strict=True)]
+    minutes = [trainer_minutes(provenance(train, m, s)) for m, s in zip(new["mode"], new["seed"], strict=True)]
     med = statistics.median(minutes)
     clauses[f"5 median continuation <= {MAX_MIN:.0f} trainer min ({med:.1f})"] = med <= MAX_MIN
-    for name, ok in sorted(clauses.items()):
-        print(f"  {'met   ' if ok else 'MISSED'} {name}")
-    print("->", "ADOPT" if all(clauses.values()) else "NOT ADOPTED")
+    print_verdict(clauses)
 
 
 if __name__ == "__main__":
